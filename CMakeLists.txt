@@ -1,0 +1,75 @@
+cmake_minimum_required(VERSION 3.25)
+project(rockcut VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ROCKCUT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ROCKCUT_NATIVE "Tune for this machine's CPU (-march=native)" ON)
+option(ROCKCUT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ROCKCUT_BUILD_BENCH "Build the Google Benchmark target" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB 2021 REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(yaml-cpp 0.7 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
+find_package(fmt 9 REQUIRED)
+find_package(spdlog 1.10 REQUIRED)
+find_package(NLopt CONFIG REQUIRED NAMES nlopt_cxx CONFIGS NLoptConfig.cmake)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(ROCKCUT_NATIVE AND NOT ROCKCUT_SANITIZE)
+  add_compile_options(-march=native)
+endif()
+if(ROCKCUT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Version and the git commit the binary was built from.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE ROCKCUT_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git status --porcelain --untracked-files=no
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE ROCKCUT_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT ROCKCUT_GIT_COMMIT)
+  set(ROCKCUT_GIT_COMMIT "unknown")
+elseif(ROCKCUT_GIT_DIRTY)
+  set(ROCKCUT_GIT_COMMIT "${ROCKCUT_GIT_COMMIT}-dirty")
+endif()
+configure_file(core/version.h.in ${CMAKE_BINARY_DIR}/generated/core/version.h @ONLY)
+
+file(GLOB ROCKCUT_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+add_library(rockcut_core STATIC ${ROCKCUT_CORE_SOURCES})
+target_include_directories(rockcut_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_compile_definitions(rockcut_core PUBLIC ROCKCUT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(rockcut_core PUBLIC Eigen3::Eigen TBB::tbb hdf5::hdf5_cpp hdf5::hdf5 yaml-cpp
+  nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog NLopt::nlopt_cxx)
+
+file(GLOB ROCKCUT_CAMPAIGN_SOURCES CONFIGURE_DEPENDS campaign/*.cpp)
+add_library(rockcut_campaign STATIC ${ROCKCUT_CAMPAIGN_SOURCES})
+target_link_libraries(rockcut_campaign PUBLIC rockcut_core SQLite::SQLite3)
+
+file(GLOB ROCKCUT_CLI_SOURCES CONFIGURE_DEPENDS campaign/cli/*.cpp)
+add_executable(rockcut ${ROCKCUT_CLI_SOURCES})
+target_link_libraries(rockcut PRIVATE rockcut_campaign CLI11::CLI11)
+
+if(ROCKCUT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ROCKCUT_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,3 @@
+#include <cstdio>
+#include "core/version.h"
+int main() { std::printf("rockcut %s (%s)\n", rockcut::kVersion, rockcut::kGitCommit); }

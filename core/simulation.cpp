@@ -1,0 +1,759 @@
+#include "core/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <numeric>
+
+#include <fmt/format.h>
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/info.h>
+#include <oneapi/tbb/parallel_for.h>
+
+#include "core/material.h"
+
+namespace rockcut {
+
+namespace {
+
+constexpr unsigned kFlagRebuild = 1u;
+constexpr unsigned kFlagBondBroke = 2u;
+constexpr unsigned kFlagBlowup = 4u;
+
+template <class F>
+void parallel_range(std::size_t n, std::size_t grain, F&& f) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t k = r.begin(); k != r.end(); ++k) f(k);
+                    });
+}
+
+double sign(double v) { return (v > 0.0) - (v < 0.0); }
+
+// Local (non-viscous) damping, PFC style: each component loses alpha |F| against
+// the direction of motion.
+Vec3 damped(const Vec3& f, const Vec3& v, double alpha) {
+  return Vec3(f.x() - alpha * std::abs(f.x()) * sign(v.x()),
+              f.y() - alpha * std::abs(f.y()) * sign(v.y()),
+              f.z() - alpha * std::abs(f.z()) * sign(v.z()));
+}
+
+}  // namespace
+
+SimulationParams simulation_params(const Material& m) {
+  SimulationParams p;
+  p.density = m.density;
+  p.contact_modulus = m.contact_modulus;
+  p.contact_kn_ks = m.contact_kn_ks;
+  p.friction = m.friction;
+  p.bond_modulus = m.bond_modulus;
+  p.bond_kn_ks = m.bond_kn_ks;
+  p.local_damping = m.local_damping;
+  return p;
+}
+
+template <class Dim>
+Simulation<Dim>::Simulation(const SimulationParams& p) : params_(p) {
+  threads_ = p.threads > 0 ? p.threads : tbb::info::default_concurrency();
+  arena_ = std::make_unique<tbb::task_arena>(threads_);
+}
+
+template <class Dim>
+Simulation<Dim>::~Simulation() = default;
+
+template <class Dim>
+std::uint32_t Simulation<Dim>::add_particle(const Vec3& x, double r, int zone) {
+  if (!(r > 0.0)) throw std::invalid_argument("ball radius must be positive");
+  Vec3 pos = x;
+  if constexpr (Dim::kDim == 2) pos.y() = 0.0;
+  const double m = Dim::mass(params_.density, r);
+  p_.x.push_back(pos);
+  p_.v.push_back(Vec3::Zero());
+  p_.w.push_back(Vec3::Zero());
+  p_.force.push_back(Vec3::Zero());
+  p_.moment.push_back(Vec3::Zero());
+  p_.external.push_back(Vec3::Zero());
+  p_.radius.push_back(r);
+  p_.mass.push_back(m);
+  p_.inv_mass.push_back(1.0 / m);
+  p_.inv_inertia.push_back(1.0 / Dim::moment_of_inertia(m, r));
+  p_.kn_ball.push_back(Dim::ball_normal_stiffness(params_.contact_modulus, r));
+  p_.zone.push_back(zone);
+  rebuild_needed_ = true;
+  return static_cast<std::uint32_t>(p_.size() - 1);
+}
+
+template <class Dim>
+LinearContact Simulation<Dim>::ball_contact(std::uint32_t i, std::uint32_t j) const {
+  const double kn = LinearContact::series(p_.kn_ball[i], p_.kn_ball[j]);
+  return LinearContact{kn, kn / params_.contact_kn_ks, params_.friction};
+}
+
+template <class Dim>
+std::size_t Simulation<Dim>::add_bond(std::uint32_t i, std::uint32_t j, double radius,
+                                      double tensile_strength, double shear_strength) {
+  if (i == j || i >= p_.size() || j >= p_.size())
+    throw std::invalid_argument(fmt::format("bond between invalid balls {} and {}", i, j));
+  BondedPair b;
+  b.i = std::min(i, j);
+  b.j = std::max(i, j);
+  b.radius = radius;
+  b.tensile_strength = tensile_strength;
+  b.shear_strength = shear_strength;
+  b.law = ParallelBond::make<Dim>(params_.bond_modulus, params_.bond_kn_ks, radius,
+                                  p_.radius[b.i], p_.radius[b.j]);
+  b.contact = ball_contact(b.i, b.j);
+  bonds_.push_back(b);
+  bond_partners_dirty_ = true;
+  rebuild_needed_ = true;
+  return bonds_.size() - 1;
+}
+
+template <class Dim>
+void Simulation<Dim>::load_specimen(const Specimen& s) {
+  if (s.dim != Dim::kDim)
+    throw std::invalid_argument(fmt::format("a {}D specimen cannot be loaded into a {}D run", s.dim,
+                                            Dim::kDim));
+  p_ = ParticleArrays{};
+  bonds_.clear();
+  contacts_.clear();
+  wall_contacts_.clear();
+  for (std::size_t k = 0; k < s.size(); ++k) add_particle(s.position[k], s.radius[k], s.zone[k]);
+  bonds_.reserve(s.bonds.size());
+  for (const BondRecord& b : s.bonds)
+    add_bond(b.i, b.j, b.radius, b.tensile_strength, b.shear_strength);
+}
+
+template <class Dim>
+Specimen Simulation<Dim>::to_specimen() const {
+  Specimen s;
+  s.dim = Dim::kDim;
+  s.position = p_.x;
+  s.radius = p_.radius;
+  s.zone = p_.zone;
+  for (const BondedPair& b : bonds_)
+    if (b.mode == BondMode::Intact)
+      s.bonds.push_back({b.i, b.j, b.radius, b.tensile_strength, b.shear_strength});
+  return s;
+}
+
+template <class Dim>
+void Simulation<Dim>::set_radius(std::uint32_t i, double r) {
+  p_.radius[i] = r;
+  p_.mass[i] = Dim::mass(params_.density, r);
+  p_.inv_mass[i] = 1.0 / p_.mass[i];
+  p_.inv_inertia[i] = 1.0 / Dim::moment_of_inertia(p_.mass[i], r);
+  p_.kn_ball[i] = Dim::ball_normal_stiffness(params_.contact_modulus, r);
+  rebuild_needed_ = true;
+}
+
+template <class Dim>
+void Simulation<Dim>::scale_radii(double factor) {
+  for (std::uint32_t i = 0; i < p_.size(); ++i) set_radius(i, p_.radius[i] * factor);
+  // Contact stiffness depends on the radii in 3D.
+  for (ContactPair& c : contacts_) c.contact = ball_contact(c.i, c.j);
+}
+
+template <class Dim>
+void Simulation<Dim>::remove_particles(const std::vector<char>& remove) {
+  if (!bonds_.empty()) throw std::logic_error("remove_particles: bonds already installed");
+  ParticleArrays q;
+  auto keep = [&](auto& dst, const auto& src) {
+    dst.clear();
+    for (std::size_t k = 0; k < src.size(); ++k)
+      if (!remove[k]) dst.push_back(src[k]);
+  };
+  keep(q.x, p_.x);
+  keep(q.v, p_.v);
+  keep(q.w, p_.w);
+  keep(q.force, p_.force);
+  keep(q.moment, p_.moment);
+  keep(q.external, p_.external);
+  keep(q.radius, p_.radius);
+  keep(q.mass, p_.mass);
+  keep(q.inv_mass, p_.inv_mass);
+  keep(q.inv_inertia, p_.inv_inertia);
+  keep(q.kn_ball, p_.kn_ball);
+  keep(q.zone, p_.zone);
+  p_ = std::move(q);
+  contacts_.clear();
+  wall_contacts_.clear();
+  rebuild_needed_ = true;
+}
+
+template <class Dim>
+void Simulation<Dim>::set_phase(const std::string& name) {
+  auto it = std::find(phases_.begin(), phases_.end(), name);
+  if (it == phases_.end()) {
+    phases_.push_back(name);
+    phase_ = static_cast<int>(phases_.size()) - 1;
+  } else {
+    phase_ = static_cast<int>(it - phases_.begin());
+  }
+}
+
+template <class Dim>
+void Simulation<Dim>::set_friction(double mu) {
+  params_.friction = mu;
+  for (ContactPair& c : contacts_) c.contact.friction = mu;
+  for (BondedPair& b : bonds_) b.contact.friction = mu;
+}
+
+// --- neighbour search -------------------------------------------------------
+
+template <class Dim>
+void Simulation<Dim>::rebuild_lists() {
+  const std::size_t n = p_.size();
+  ++rebuilds_;
+  if (bond_partners_dirty_) {
+    std::vector<std::uint32_t> count(n + 1, 0);
+    for (const BondedPair& b : bonds_) {
+      ++count[b.i + 1];
+      ++count[b.j + 1];
+    }
+    std::partial_sum(count.begin(), count.end(), count.begin());
+    bond_partner_start_ = count;
+    bond_partners_.assign(bonds_.size() * 2, 0);
+    std::vector<std::uint32_t> fill(count.begin(), count.end() - 1);
+    for (const BondedPair& b : bonds_) {
+      bond_partners_[fill[b.i]++] = b.j;
+      bond_partners_[fill[b.j]++] = b.i;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      std::sort(bond_partners_.begin() + bond_partner_start_[i],
+                bond_partners_.begin() + bond_partner_start_[i + 1]);
+    bond_partners_dirty_ = false;
+  }
+
+  double rmin = std::numeric_limits<double>::max(), rmax = 0.0;
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max());
+  Vec3 hi = -lo;
+  for (std::size_t i = 0; i < n; ++i) {
+    rmin = std::min(rmin, p_.radius[i]);
+    rmax = std::max(rmax, p_.radius[i]);
+    lo = lo.cwiseMin(p_.x[i]);
+    hi = hi.cwiseMax(p_.x[i]);
+  }
+  if (n == 0) {
+    contacts_.clear();
+    wall_contacts_.clear();
+    build_gather();
+    return;
+  }
+  skin_ = params_.skin > 0.0 ? params_.skin : 0.25 * rmin;
+  const double cell = 2.0 * rmax + skin_;
+  int dims[3];
+  for (int a = 0; a < 3; ++a) {
+    const double extent = hi[a] - lo[a];
+    dims[a] = std::max(1, static_cast<int>(std::min(extent / cell, 2000.0)) + 1);
+  }
+  if constexpr (Dim::kDim == 2) dims[1] = 1;
+  // Cap the grid for scattered balls; blow-up detection catches the runaways.
+  while (static_cast<double>(dims[0]) * dims[1] * dims[2] > 8.0 * static_cast<double>(n) + 64)
+    for (int a = 0; a < 3; ++a) dims[a] = std::max(1, dims[a] / 2);
+  const double inv[3] = {dims[0] / (hi[0] - lo[0] + 1e-300), dims[1] / (hi[1] - lo[1] + 1e-300),
+                         dims[2] / (hi[2] - lo[2] + 1e-300)};
+  auto cell_of = [&](const Vec3& x, int a) {
+    return std::clamp(static_cast<int>((x[a] - lo[a]) * inv[a]), 0, dims[a] - 1);
+  };
+  const std::size_t ncells = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
+  std::vector<std::uint32_t> cell_start(ncells + 1, 0), cell_index(n), cell_balls(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t c = (static_cast<std::size_t>(cell_of(p_.x[i], 2)) * dims[1] +
+                           cell_of(p_.x[i], 1)) * dims[0] + cell_of(p_.x[i], 0);
+    cell_index[i] = static_cast<std::uint32_t>(c);
+    ++cell_start[c + 1];
+  }
+  std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_balls[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  // Scan the neighbour cells of ball i; j > i only, bonded pairs excluded.
+  auto for_neighbours = [&](std::uint32_t i, auto&& emit) {
+    const int ci[3] = {cell_of(p_.x[i], 0), cell_of(p_.x[i], 1), cell_of(p_.x[i], 2)};
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int z = ci[2] + dz;
+      if (z < 0 || z >= dims[2]) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int y = ci[1] + dy;
+        if (y < 0 || y >= dims[1]) continue;
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = ci[0] + dx;
+          if (x < 0 || x >= dims[0]) continue;
+          const std::size_t c = (static_cast<std::size_t>(z) * dims[1] + y) * dims[0] + x;
+          for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) {
+            const std::uint32_t j = cell_balls[k];
+            if (j <= i) continue;
+            const double cut = p_.radius[i] + p_.radius[j] + skin_;
+            if ((p_.x[j] - p_.x[i]).squaredNorm() >= cut * cut) continue;
+            const auto b0 = bond_partners_.begin() + bond_partner_start_[i];
+            const auto b1 = bond_partners_.begin() + bond_partner_start_[i + 1];
+            if (std::binary_search(b0, b1, j)) continue;
+            emit(j);
+          }
+        }
+      }
+    }
+  };
+
+  std::vector<std::uint32_t> count(n + 1, 0);
+  arena_->execute([&] {
+    parallel_range(n, 256, [&](std::size_t i) {
+      std::uint32_t c = 0;
+      for_neighbours(static_cast<std::uint32_t>(i), [&](std::uint32_t) { ++c; });
+      count[i + 1] = c;
+    });
+  });
+  std::partial_sum(count.begin(), count.end(), count.begin());
+
+  // Old contacts by first ball, to carry their shear history over.
+  std::vector<ContactPair> old = std::move(contacts_);
+  std::vector<std::uint32_t> old_start(n + 1, 0);
+  for (const ContactPair& c : old)
+    if (c.i < n) ++old_start[c.i + 1];
+  std::partial_sum(old_start.begin(), old_start.end(), old_start.begin());
+
+  contacts_.assign(count[n], ContactPair{});
+  arena_->execute([&] {
+    parallel_range(n, 256, [&](std::size_t i) {
+      std::uint32_t k = count[i];
+      const std::uint32_t first = k;
+      for_neighbours(static_cast<std::uint32_t>(i), [&](std::uint32_t j) {
+        ContactPair& c = contacts_[k++];
+        c.i = static_cast<std::uint32_t>(i);
+        c.j = j;
+      });
+      std::sort(contacts_.begin() + first, contacts_.begin() + k,
+                [](const ContactPair& a, const ContactPair& b) { return a.j < b.j; });
+      std::uint32_t o = old_start[i];
+      for (std::uint32_t q = first; q < k; ++q) {
+        ContactPair& c = contacts_[q];
+        c.contact = ball_contact(c.i, c.j);
+        while (o < old_start[i + 1] && old[o].j < c.j) ++o;
+        if (o < old_start[i + 1] && old[o].j == c.j) {
+          c.shear = old[o].shear;
+          c.normal_force = old[o].normal_force;
+        }
+      }
+    });
+  });
+
+  // Ball-wall candidates; history carried over by (ball, face).
+  std::vector<WallContact> old_wall = std::move(wall_contacts_);
+  wall_contacts_.clear();
+  const auto& faces = walls_.faces();
+  std::size_t o = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      if (!walls_.walls()[static_cast<std::size_t>(faces[f].wall)].active) continue;
+      const FaceDistance d = face_distance(faces[f], p_.x[i]);
+      if (d.distance >= p_.radius[i] + skin_) continue;
+      if (faces[f].kind == FaceKind::Plane && d.distance < -p_.radius[i] - skin_) continue;
+      WallContact wc;
+      wc.particle = i;
+      wc.face = static_cast<int>(f);
+      while (o < old_wall.size() &&
+             (old_wall[o].particle < i || (old_wall[o].particle == i && old_wall[o].face < wc.face)))
+        ++o;
+      if (o < old_wall.size() && old_wall[o].particle == i && old_wall[o].face == wc.face)
+        wc.shear = old_wall[o].shear;
+      wall_contacts_.push_back(wc);
+    }
+  }
+  wall_contact_start_.assign(n + 1, 0);
+  for (const WallContact& wc : wall_contacts_) ++wall_contact_start_[wc.particle + 1];
+  std::partial_sum(wall_contact_start_.begin(), wall_contact_start_.end(),
+                   wall_contact_start_.begin());
+
+  x_at_build_ = p_.x;
+  wall_disp_at_build_.clear();
+  for (const Wall& w : walls_.walls()) wall_disp_at_build_.push_back(w.displacement);
+  build_gather();
+  update_timestep();
+  rebuild_needed_ = false;
+}
+
+template <class Dim>
+void Simulation<Dim>::build_gather() {
+  const std::size_t n = p_.size();
+  const std::size_t nb = bonds_.size();
+  out_.assign(nb + contacts_.size(), PairOutput{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+  gather_start_.assign(n + 1, 0);
+  for (const BondedPair& b : bonds_) {
+    ++gather_start_[b.i + 1];
+    ++gather_start_[b.j + 1];
+  }
+  for (const ContactPair& c : contacts_) {
+    ++gather_start_[c.i + 1];
+    ++gather_start_[c.j + 1];
+  }
+  std::partial_sum(gather_start_.begin(), gather_start_.end(), gather_start_.begin());
+  gather_entry_.assign(gather_start_[n], 0);
+  std::vector<std::uint32_t> fill(gather_start_.begin(), gather_start_.end() - 1);
+  for (std::size_t k = 0; k < nb; ++k) {
+    gather_entry_[fill[bonds_[k].i]++] = static_cast<std::uint32_t>(k << 1);
+    gather_entry_[fill[bonds_[k].j]++] = static_cast<std::uint32_t>((k << 1) | 1u);
+  }
+  for (std::size_t k = 0; k < contacts_.size(); ++k) {
+    const std::size_t idx = nb + k;
+    gather_entry_[fill[contacts_[k].i]++] = static_cast<std::uint32_t>(idx << 1);
+    gather_entry_[fill[contacts_[k].j]++] = static_cast<std::uint32_t>((idx << 1) | 1u);
+  }
+}
+
+// dt = safety * min sqrt(m / sum k) over balls, translational and rotational. Every
+// pair within the cut-off counts, touching or not, so that contacts forming before
+// the next rebuild cannot make the step unstable.
+template <class Dim>
+void Simulation<Dim>::update_timestep() {
+  const std::size_t n = p_.size();
+  std::vector<double> kt(n, 0.0), kr(n, 0.0);
+  for (const BondedPair& b : bonds_) {
+    double k = b.contact.kn, r = b.contact.ks;
+    if (b.mode == BondMode::Intact) {
+      k += b.law.kn_area;
+      r += b.law.ks_area;
+    }
+    const double rot = b.mode == BondMode::Intact ? b.law.kn_inertia + b.law.ks_polar : 0.0;
+    kt[b.i] += k;
+    kt[b.j] += k;
+    kr[b.i] += r * p_.radius[b.i] * p_.radius[b.i] + rot;
+    kr[b.j] += r * p_.radius[b.j] * p_.radius[b.j] + rot;
+  }
+  for (const ContactPair& c : contacts_) {
+    kt[c.i] += c.contact.kn;
+    kt[c.j] += c.contact.kn;
+    kr[c.i] += c.contact.ks * p_.radius[c.i] * p_.radius[c.i];
+    kr[c.j] += c.contact.ks * p_.radius[c.j] * p_.radius[c.j];
+  }
+  for (const WallContact& wc : wall_contacts_) {
+    const Wall& w = walls_.walls()[static_cast<std::size_t>(walls_.faces()[wc.face].wall)];
+    const double kn = LinearContact::series(p_.kn_ball[wc.particle], w.normal_stiffness);
+    kt[wc.particle] += kn;
+    kr[wc.particle] += kn / w.kn_ks * p_.radius[wc.particle] * p_.radius[wc.particle];
+  }
+  double best = std::numeric_limits<double>::max();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (kt[i] > 0.0) best = std::min(best, std::sqrt(p_.mass[i] / kt[i]));
+    if (kr[i] > 0.0) best = std::min(best, std::sqrt(1.0 / (p_.inv_inertia[i] * kr[i])));
+  }
+  if (best == std::numeric_limits<double>::max()) {
+    // No neighbours at all: use a lone ball against one stiff partner.
+    for (std::size_t i = 0; i < n; ++i)
+      best = std::min(best, std::sqrt(p_.mass[i] / p_.kn_ball[i]));
+  }
+  if (n > 0) dt_ = params_.timestep_safety * best;
+}
+
+// --- forces -------------------------------------------------------------------
+
+template <class Dim>
+void Simulation<Dim>::compute_bond_forces() {
+  const double dt = dt_;
+  parallel_range(bonds_.size(), 512, [&](std::size_t k) {
+    BondedPair& b = bonds_[k];
+    const PairKinematics kin = pair_kinematics(p_.x[b.i], p_.x[b.j], p_.radius[b.i],
+                                               p_.radius[b.j], p_.v[b.i], p_.v[b.j], p_.w[b.i],
+                                               p_.w[b.j], dt);
+    Vec3 f = b.contact.evaluate(kin, dt, b.contact_shear, b.contact_normal_force);
+    Vec3 m = Vec3::Zero();
+    if (b.mode == BondMode::Intact) {
+      Vec3 mb;
+      const Vec3 fb = b.law.evaluate(kin, dt, b.state, mb);
+      const BondMode failed = b.law.failure(b.state, b.tensile_strength, b.shear_strength);
+      if (failed == BondMode::Intact) {
+        f += fb;
+        m = mb;
+      } else {
+        b.mode = failed;
+        b.state = BondState{};
+        step_flags_.fetch_or(kFlagBondBroke, std::memory_order_relaxed);
+      }
+    }
+    const Vec3 nxf = kin.normal.cross(f);
+    out_[k] = PairOutput{f, -kin.arm_i * nxf - m, -kin.arm_j * nxf + m};
+  });
+}
+
+template <class Dim>
+void Simulation<Dim>::compute_contact_forces() {
+  const double dt = dt_;
+  const std::size_t nb = bonds_.size();
+  parallel_range(contacts_.size(), 1024, [&](std::size_t k) {
+    ContactPair& c = contacts_[k];
+    const Vec3 d = p_.x[c.j] - p_.x[c.i];
+    const double reach = p_.radius[c.i] + p_.radius[c.j];
+    if (d.squaredNorm() >= reach * reach) {
+      c.shear.setZero();
+      c.normal_force = 0.0;
+      out_[nb + k] = PairOutput{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+      return;
+    }
+    const PairKinematics kin = pair_kinematics(p_.x[c.i], p_.x[c.j], p_.radius[c.i],
+                                               p_.radius[c.j], p_.v[c.i], p_.v[c.j], p_.w[c.i],
+                                               p_.w[c.j], dt);
+    const Vec3 f = c.contact.evaluate(kin, dt, c.shear, c.normal_force);
+    const Vec3 nxf = kin.normal.cross(f);
+    out_[nb + k] = PairOutput{f, -kin.arm_i * nxf, -kin.arm_j * nxf};
+  });
+}
+
+template <class Dim>
+void Simulation<Dim>::compute_wall_forces() {
+  const double dt = dt_;
+  const auto& faces = walls_.faces();
+  const auto& walls = walls_.walls();
+  parallel_range(wall_contacts_.size(), 256, [&](std::size_t k) {
+    WallContact& wc = wall_contacts_[k];
+    const WallFace& face = faces[static_cast<std::size_t>(wc.face)];
+    const Wall& wall = walls[static_cast<std::size_t>(face.wall)];
+    const std::uint32_t i = wc.particle;
+    const FaceDistance d = face_distance(face, p_.x[i]);
+    const double overlap = p_.radius[i] - d.distance;
+    if (overlap <= 0.0 || !wall.active) {
+      wc.shear.setZero();
+      wc.force.setZero();
+      wc.moment.setZero();
+      return;
+    }
+    const double kn = LinearContact::series(p_.kn_ball[i], wall.normal_stiffness);
+    const double ks = LinearContact::series(p_.kn_ball[i] / params_.contact_kn_ks,
+                                            wall.normal_stiffness / wall.kn_ks);
+    const double mu = std::min(params_.friction, wall.friction);
+    const Vec3& n = d.normal;  // from the face to the ball
+    const Vec3 arm = -(p_.radius[i] - 0.5 * overlap) * n;
+    const Vec3 v = p_.v[i] + p_.w[i].cross(arm) - wall.velocity;
+    const Vec3 vs = v - v.dot(n) * n;
+    rotate_into_plane(wc.shear, n, p_.w[i] * dt);
+    wc.shear -= ks * dt * vs;
+    const double fn = kn * overlap;
+    const double s2 = wc.shear.squaredNorm();
+    if (s2 > mu * mu * fn * fn) wc.shear *= mu * fn / std::sqrt(s2);
+    wc.force = fn * n + wc.shear;
+    wc.moment = arm.cross(wc.force);
+  });
+}
+
+template <class Dim>
+void Simulation<Dim>::integrate() {
+  const double dt = dt_;
+  const double alpha = params_.local_damping;
+  const Vec3 g = params_.gravity;
+  const double half_skin2 = 0.25 * skin_ * skin_;
+  const double vmax2 = params_.max_speed * params_.max_speed;
+  const Vec3 span = params_.domain_hi - params_.domain_lo;
+  const Vec3 dom_lo = params_.domain_lo - span, dom_hi = params_.domain_hi + span;
+  parallel_range(p_.size(), 512, [&](std::size_t i) {
+    Vec3 f = p_.external[i] + p_.mass[i] * g;
+    Vec3 m = Vec3::Zero();
+    for (std::uint32_t e = gather_start_[i]; e < gather_start_[i + 1]; ++e) {
+      const std::uint32_t code = gather_entry_[e];
+      const PairOutput& o = out_[code >> 1];
+      if (code & 1u) {
+        f += o.force_j;
+        m += o.moment_j;
+      } else {
+        f -= o.force_j;
+        m += o.moment_i;
+      }
+    }
+    for (std::uint32_t e = wall_contact_start_[i]; e < wall_contact_start_[i + 1]; ++e) {
+      f += wall_contacts_[e].force;
+      m += wall_contacts_[e].moment;
+    }
+    Dim::project_translation(f);
+    Dim::project_rotation(m);
+    p_.force[i] = f;
+    p_.moment[i] = m;
+    p_.v[i] += damped(f, p_.v[i], alpha) * (p_.inv_mass[i] * dt);
+    p_.w[i] += damped(m, p_.w[i], alpha) * (p_.inv_inertia[i] * dt);
+    p_.x[i] += p_.v[i] * dt;
+    const Vec3& x = p_.x[i];
+    const double v2 = p_.v[i].squaredNorm();
+    if (!(v2 <= vmax2) || !std::isfinite(x.sum()) || (x.array() < dom_lo.array()).any() ||
+        (x.array() > dom_hi.array()).any())
+      step_flags_.fetch_or(kFlagBlowup, std::memory_order_relaxed);
+    if ((x - x_at_build_[i]).squaredNorm() > half_skin2)
+      step_flags_.fetch_or(kFlagRebuild, std::memory_order_relaxed);
+  });
+}
+
+template <class Dim>
+void Simulation<Dim>::finish_step() {
+  const unsigned flags = step_flags_.exchange(0);
+  if (flags & kFlagBlowup) {
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      const Vec3& x = p_.x[i];
+      if (!std::isfinite(x.sum()) || !std::isfinite(p_.v[i].sum()))
+        throw SimulationError(fmt::format(
+            "blow-up at step {} (t = {:.6g} s): ball {} has a non-finite position or velocity",
+            steps_, time_, i));
+      if (p_.v[i].norm() > params_.max_speed)
+        throw SimulationError(fmt::format(
+            "blow-up at step {} (t = {:.6g} s): ball {} moves at {:.3g} m/s (limit {:.3g} m/s)",
+            steps_, time_, i, p_.v[i].norm(), params_.max_speed));
+    }
+    throw SimulationError(fmt::format(
+        "lost balls at step {} (t = {:.6g} s): a ball left the domain far behind the walls",
+        steps_, time_));
+  }
+  if (flags & kFlagBondBroke) {
+    for (std::size_t k = 0; k < bonds_.size(); ++k) {
+      BondedPair& b = bonds_[k];
+      if (b.mode == BondMode::Intact || b.crack_recorded) continue;
+      const Vec3 d = p_.x[b.j] - p_.x[b.i];
+      const double dist = d.norm();
+      const double overlap = p_.radius[b.i] + p_.radius[b.j] - dist;
+      Crack c;
+      c.time = time_;
+      c.position = p_.x[b.i] + (p_.radius[b.i] - 0.5 * overlap) * d / dist;
+      c.mode = b.mode;
+      c.radius = b.radius;
+      c.phase = phase_;
+      c.i = b.i;
+      c.j = b.j;
+      cracks_.push_back(c);
+      b.crack_recorded = true;
+    }
+  }
+  if (flags & kFlagRebuild) rebuild_needed_ = true;
+  const auto& walls = walls_.walls();
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    if (walls[w].velocity.squaredNorm() > 0.0)
+      walls_.translate(static_cast<int>(w), walls[w].velocity * dt_);
+    if (w < wall_disp_at_build_.size() &&
+        (walls[w].displacement - wall_disp_at_build_[w]).squaredNorm() > 0.25 * skin_ * skin_)
+      rebuild_needed_ = true;
+  }
+  for (WallFace& f : walls_.faces()) f.force.setZero();
+  for (const WallContact& wc : wall_contacts_) walls_.faces()[wc.face].force -= wc.force;
+  time_ += dt_;
+  ++steps_;
+}
+
+template <class Dim>
+void Simulation<Dim>::step() {
+  if (walls_.walls().size() != wall_disp_at_build_.size()) rebuild_needed_ = true;
+  if (rebuild_needed_) rebuild_lists();
+  arena_->execute([&] {
+    compute_bond_forces();
+    compute_contact_forces();
+    compute_wall_forces();
+    integrate();
+  });
+  finish_step();
+}
+
+template <class Dim>
+void Simulation<Dim>::run(std::int64_t steps) {
+  for (std::int64_t s = 0; s < steps; ++s) step();
+}
+
+// --- diagnostics --------------------------------------------------------------
+
+template <class Dim>
+std::size_t Simulation<Dim>::intact_bonds() const {
+  return static_cast<std::size_t>(std::count_if(
+      bonds_.begin(), bonds_.end(), [](const BondedPair& b) { return b.mode == BondMode::Intact; }));
+}
+
+template <class Dim>
+std::size_t Simulation<Dim>::cracks_of(BondMode m) const {
+  return static_cast<std::size_t>(
+      std::count_if(cracks_.begin(), cracks_.end(), [m](const Crack& c) { return c.mode == m; }));
+}
+
+template <class Dim>
+std::vector<int> Simulation<Dim>::contact_numbers() const {
+  std::vector<int> z(p_.size(), 0);
+  auto touching = [&](std::uint32_t i, std::uint32_t j) {
+    const double reach = p_.radius[i] + p_.radius[j];
+    return (p_.x[j] - p_.x[i]).squaredNorm() < reach * reach;
+  };
+  for (const BondedPair& b : bonds_)
+    if (b.mode == BondMode::Intact || touching(b.i, b.j)) {
+      ++z[b.i];
+      ++z[b.j];
+    }
+  for (const ContactPair& c : contacts_)
+    if (touching(c.i, c.j)) {
+      ++z[c.i];
+      ++z[c.j];
+    }
+  return z;
+}
+
+template <class Dim>
+double Simulation<Dim>::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    e += 0.5 * p_.mass[i] * p_.v[i].squaredNorm() + 0.5 * p_.w[i].squaredNorm() / p_.inv_inertia[i];
+  return e;
+}
+
+template <class Dim>
+double Simulation<Dim>::strain_energy() const {
+  double e = 0.0;
+  for (const BondedPair& b : bonds_) {
+    const double overlap = p_.radius[b.i] + p_.radius[b.j] - (p_.x[b.j] - p_.x[b.i]).norm();
+    e += b.contact.strain_energy(overlap, b.contact_shear);
+    if (b.mode == BondMode::Intact) e += b.law.strain_energy(b.state);
+  }
+  for (const ContactPair& c : contacts_) {
+    const double overlap = p_.radius[c.i] + p_.radius[c.j] - (p_.x[c.j] - p_.x[c.i]).norm();
+    e += c.contact.strain_energy(overlap, c.shear);
+  }
+  for (const WallContact& wc : wall_contacts_) {
+    const WallFace& face = walls_.faces()[static_cast<std::size_t>(wc.face)];
+    const Wall& w = walls_.walls()[static_cast<std::size_t>(face.wall)];
+    const double overlap = p_.radius[wc.particle] - face_distance(face, p_.x[wc.particle]).distance;
+    if (overlap > 0.0) {
+      const double kn = LinearContact::series(p_.kn_ball[wc.particle], w.normal_stiffness);
+      e += 0.5 * kn * overlap * overlap;
+    }
+  }
+  return e;
+}
+
+template <class Dim>
+double Simulation<Dim>::unbalanced_force_ratio() const {
+  double net = 0.0, contact = 0.0;
+  std::size_t nc = 0;
+  for (std::size_t i = 0; i < p_.size(); ++i) net += p_.force[i].norm();
+  for (std::size_t k = 0; k < out_.size(); ++k) {
+    const double f = out_[k].force_j.norm();
+    if (f > 0.0) {
+      contact += f;
+      ++nc;
+    }
+  }
+  for (const WallContact& wc : wall_contacts_) {
+    const double f = wc.force.norm();
+    if (f > 0.0) {
+      contact += f;
+      ++nc;
+    }
+  }
+  if (nc == 0 || p_.size() == 0) return 0.0;
+  return (net / static_cast<double>(p_.size())) / (contact / static_cast<double>(nc));
+}
+
+template <class Dim>
+Eigen::Matrix3d Simulation<Dim>::contact_stress(double volume) const {
+  Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
+  const std::size_t nb = bonds_.size();
+  for (std::size_t k = 0; k < out_.size(); ++k) {
+    const std::uint32_t i = k < nb ? bonds_[k].i : contacts_[k - nb].i;
+    const std::uint32_t j = k < nb ? bonds_[k].j : contacts_[k - nb].j;
+    s += out_[k].force_j * (p_.x[j] - p_.x[i]).transpose();
+  }
+  return s / volume;
+}
+
+template class Simulation<Space3D>;
+template class Simulation<Plane2D>;
+
+}  // namespace rockcut

@@ -1,0 +1,216 @@
+// The DEM engine: balls, linear contacts, parallel bonds and kinematic walls,
+// advanced by the PFC cycle (contacts -> force-displacement -> law of motion).
+//
+// Determinism: every parallel loop writes only its own elements; forces reach the
+// balls through a fixed-order gather, never through atomics, so the same inputs
+// give bit-identical results on any thread count.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/contact_linear.h"
+#include "core/dimension.h"
+#include "core/parallel_bond.h"
+#include "core/specimen.h"
+#include "core/walls.h"
+#include <oneapi/tbb/task_arena.h>
+
+
+namespace rockcut {
+
+struct Material;
+
+// A run that went wrong (non-finite values, runaway or lost balls): never garbage.
+class SimulationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct SimulationParams {
+  double density = 2650.0;
+  double contact_modulus = 4e9;
+  double contact_kn_ks = 3.0;
+  double friction = 0.5;
+  double bond_modulus = 16e9;
+  double bond_kn_ks = 4.0;
+  double local_damping = 0.7;
+  double timestep_safety = 0.8;  // fraction of sqrt(m/k)
+  double skin = 0.0;             // Verlet skin, m; 0 = a quarter of the smallest radius
+  Vec3 gravity = Vec3::Zero();
+  double max_speed = 500.0;  // m/s; faster balls mean a blow-up
+  // Balls outside this box (grown by its own size on each side) are lost.
+  Vec3 domain_lo = Vec3::Constant(-1.0);
+  Vec3 domain_hi = Vec3::Constant(1.0);
+  int threads = 0;  // 0 = all cores
+};
+
+SimulationParams simulation_params(const Material& m);
+
+// A broken bond.
+struct Crack {
+  double time = 0.0;
+  Vec3 position = Vec3::Zero();  // contact point
+  BondMode mode = BondMode::Tension;
+  double radius = 0.0;  // bond radius
+  int phase = 0;        // index into Simulation::phases()
+  std::uint32_t i = 0, j = 0;
+};
+
+// A bonded pair: the bond and the linear contact that acts beside it (and alone,
+// once the bond has broken, while the balls touch).
+struct BondedPair {
+  std::uint32_t i = 0, j = 0;
+  BondMode mode = BondMode::Intact;
+  double radius = 0.0;
+  double tensile_strength = 0.0;
+  double shear_strength = 0.0;
+  ParallelBond law{};
+  LinearContact contact{};
+  BondState state{};
+  Vec3 contact_shear = Vec3::Zero();
+  double contact_normal_force = 0.0;
+  bool crack_recorded = false;
+};
+
+// An unbonded ball-ball pair within the neighbour cut-off.
+struct ContactPair {
+  std::uint32_t i = 0, j = 0;
+  LinearContact contact{};
+  Vec3 shear = Vec3::Zero();
+  double normal_force = 0.0;
+};
+
+struct WallContact {
+  std::uint32_t particle = 0;
+  int face = 0;
+  Vec3 shear = Vec3::Zero();
+  Vec3 force = Vec3::Zero();   // on the ball
+  Vec3 moment = Vec3::Zero();  // on the ball
+};
+
+struct ParticleArrays {
+  std::vector<Vec3> x, v, w;       // position, velocity, angular velocity
+  std::vector<Vec3> force, moment;  // last net force and moment, before damping
+  std::vector<Vec3> external;       // applied by the caller (confinement), N
+  std::vector<double> radius, mass, inv_mass, inv_inertia, kn_ball;
+  std::vector<std::int32_t> zone;
+  std::size_t size() const { return radius.size(); }
+};
+
+template <class Dim>
+class Simulation {
+ public:
+  explicit Simulation(const SimulationParams& p);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  std::uint32_t add_particle(const Vec3& x, double r, int zone = 0);
+  // Adds a parallel bond between two balls; returns its index.
+  std::size_t add_bond(std::uint32_t i, std::uint32_t j, double radius, double tensile_strength,
+                       double shear_strength);
+  // Replaces every ball and bond with the specimen's.
+  void load_specimen(const Specimen& s);
+  // Balls, radii and intact bonds as a specimen (box and metadata are the caller's).
+  Specimen to_specimen() const;
+
+  void step();
+  void run(std::int64_t steps);
+
+  // Geometry changes invalidate the neighbour lists.
+  void set_radius(std::uint32_t i, double r);
+  void scale_radii(double factor);
+  void remove_particles(const std::vector<char>& remove);  // only before bonds exist
+  void request_rebuild() { rebuild_needed_ = true; }
+
+  WallSet& walls() { return walls_; }
+  const WallSet& walls() const { return walls_; }
+  ParticleArrays& particles() { return p_; }
+  const ParticleArrays& particles() const { return p_; }
+  const std::vector<BondedPair>& bonds() const { return bonds_; }
+  const std::vector<ContactPair>& contacts() const { return contacts_; }
+  const std::vector<WallContact>& wall_contacts() const { return wall_contacts_; }
+  const std::vector<Crack>& cracks() const { return cracks_; }
+  const std::vector<std::string>& phases() const { return phases_; }
+  SimulationParams& params() { return params_; }
+  const SimulationParams& params() const { return params_; }
+
+  // Starts a named phase (seating, loading, cutting...); cracks record it.
+  void set_phase(const std::string& name);
+  void set_damping(double alpha) { params_.local_damping = alpha; }
+  void set_friction(double mu);
+
+  double dt() const { return dt_; }
+  double time() const { return time_; }
+  std::int64_t steps() const { return steps_; }
+  std::int64_t rebuilds() const { return rebuilds_; }
+  int threads() const { return threads_; }
+
+  std::size_t intact_bonds() const;
+  std::size_t cracks_of(BondMode m) const;
+  // Ball-ball contacts (overlap > 0) touching ball i, bonded or not.
+  std::vector<int> contact_numbers() const;
+  double kinetic_energy() const;
+  double strain_energy() const;
+  // Mean |net force| over mean |contact force|: the equilibrium measure.
+  double unbalanced_force_ratio() const;
+  // Average stress (compression positive) of the ball-ball forces over `volume`.
+  Eigen::Matrix3d contact_stress(double volume) const;
+
+ private:
+  void rebuild_lists();
+  void build_gather();
+  void update_timestep();
+  void compute_bond_forces();
+  void compute_contact_forces();
+  void compute_wall_forces();
+  void integrate();
+  void finish_step();
+  LinearContact ball_contact(std::uint32_t i, std::uint32_t j) const;
+
+  struct PairOutput {
+    Vec3 force_j, moment_i, moment_j;
+  };
+
+  SimulationParams params_;
+  int threads_ = 1;
+  std::unique_ptr<tbb::task_arena> arena_;
+  ParticleArrays p_;
+  std::vector<BondedPair> bonds_;
+  std::vector<ContactPair> contacts_;
+  std::vector<WallContact> wall_contacts_;
+  WallSet walls_;
+  std::vector<Crack> cracks_;
+  std::vector<std::string> phases_{"setup"};
+  int phase_ = 0;
+
+  // Bonded partners per ball (CSR), to keep bonded pairs out of the contact list.
+  std::vector<std::uint32_t> bond_partner_start_, bond_partners_;
+  bool bond_partners_dirty_ = true;
+  // Fixed-order gather: entries (output index << 1 | side) per ball.
+  std::vector<std::uint32_t> gather_start_, gather_entry_;
+  std::vector<std::uint32_t> wall_contact_start_;
+  std::vector<PairOutput> out_;
+  std::vector<Vec3> x_at_build_;
+  std::vector<Vec3> wall_disp_at_build_;
+
+  double skin_ = 0.0;
+  double dt_ = 0.0;
+  double time_ = 0.0;
+  std::int64_t steps_ = 0;
+  std::int64_t rebuilds_ = 0;
+  bool rebuild_needed_ = true;
+  // Raised by the parallel loops: 1 rebuild due, 2 a bond broke, 4 blow-up.
+  std::atomic<unsigned> step_flags_{0};
+  std::string blowup_reason_;
+};
+
+extern template class Simulation<Space3D>;
+extern template class Simulation<Plane2D>;
+
+}  // namespace rockcut

@@ -1,0 +1,499 @@
+#include "core/table_io.h"
+
+#include <H5Cpp.h>
+#include <fmt/format.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <set>
+#include <stdexcept>
+#include <system_error>
+
+extern char** environ;  // NOLINT: POSIX provides it undeclared
+
+namespace rockcut {
+
+std::size_t Table::rows() const { return columns.empty() ? 0 : columns.front().values.size(); }
+
+const Column& Table::col(const std::string& name) const {
+  for (const Column& c : columns) {
+    if (c.name == name) return c;
+  }
+  throw std::out_of_range("Table::col: no column '" + name + "'");
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// HDF5 prints its error stack to stderr by default; we report through exceptions instead.
+class QuietHdf5Errors {
+ public:
+  QuietHdf5Errors() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+  QuietHdf5Errors(const QuietHdf5Errors&) = delete;
+  QuietHdf5Errors& operator=(const QuietHdf5Errors&) = delete;
+
+ private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
+// Owns a raw HDF5 id, for the few calls the C++ API does not wrap.
+class Hid {
+ public:
+  Hid(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~Hid() {
+    if (id_ >= 0) close_(id_);
+  }
+  Hid(const Hid&) = delete;
+  Hid& operator=(const Hid&) = delete;
+  hid_t get() const { return id_; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+// pid keeps processes apart, the counter keeps threads of one process apart.
+std::string unique_suffix() {
+  static std::atomic<unsigned> counter{0};
+  return fmt::format("{}.{}", ::getpid(), counter.fetch_add(1));
+}
+
+std::string temp_path(const std::string& path) { return path + ".tmp." + unique_suffix(); }
+
+void remove_quietly(const std::string& path) {
+  std::error_code ignored;
+  fs::remove(path, ignored);
+}
+
+void commit(const std::string& tmp, const std::string& path, const char* who) {
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    remove_quietly(tmp);
+    throw std::runtime_error(
+        fmt::format("{}: cannot rename '{}' to '{}': {}", who, tmp, path, ec.message()));
+  }
+}
+
+void check_lengths(const Table& t, const char* who) {
+  for (const Column& c : t.columns) {
+    if (c.values.size() != t.rows()) {
+      throw std::invalid_argument(fmt::format("{}: column '{}' has {} rows, '{}' has {}", who,
+                                              c.name, c.values.size(), t.columns.front().name,
+                                              t.rows()));
+    }
+  }
+}
+
+// --- CSV ---
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + '"';
+}
+
+class FileWriter {
+ public:
+  FileWriter(const std::string& path, const char* who) : path_(path), who_(who) {
+    f_ = std::fopen(path.c_str(), "wb");
+    if (!f_) fail();
+  }
+  ~FileWriter() {
+    if (f_) std::fclose(f_);
+  }
+  FileWriter(const FileWriter&) = delete;
+  FileWriter& operator=(const FileWriter&) = delete;
+  void write(const fmt::memory_buffer& buf) {
+    if (std::fwrite(buf.data(), 1, buf.size(), f_) != buf.size()) fail();
+  }
+  void close() {
+    const int rc = std::fclose(f_);
+    f_ = nullptr;
+    if (rc != 0) fail();
+  }
+
+ private:
+  [[noreturn]] void fail() const {
+    throw std::runtime_error(
+        fmt::format("{}: cannot write '{}': {}", who_, path_, std::strerror(errno)));
+  }
+  std::string path_;
+  const char* who_;
+  std::FILE* f_ = nullptr;
+};
+
+// Writes `rows` lines of `columns`, separated by `sep`, flushing in chunks so large signals
+// need not fit in one string.
+void write_rows(FileWriter& out, fmt::memory_buffer& buf, const std::vector<const Column*>& columns,
+                std::size_t rows, char sep) {
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      if (c > 0) buf.push_back(sep);
+      fmt::format_to(std::back_inserter(buf), "{}", columns[c]->values[r]);
+    }
+    buf.push_back('\n');
+    if (buf.size() > (1u << 20)) {
+      out.write(buf);
+      buf.clear();
+    }
+  }
+  out.write(buf);
+  buf.clear();
+}
+
+// --- HDF5 ---
+
+void write_string_attr(const H5::H5Object& obj, const std::string& name, const std::string& v) {
+  H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+  type.setCset(H5T_CSET_UTF8);
+  obj.createAttribute(name, type, H5::DataSpace(H5S_SCALAR)).write(type, v);
+}
+
+std::string read_string_attr(const H5::Attribute& a) {
+  std::string v;
+  a.read(a.getStrType(), v);
+  return v;
+}
+
+constexpr unsigned kCreationOrder = H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED;
+
+bool is_root(const std::string& group) {
+  return group.empty() || group.find_first_not_of('/') == std::string::npos;
+}
+
+H5::Group create_group(const H5::H5File& f, const std::string& group) {
+  if (is_root(group)) return f.openGroup("/");
+  const Hid lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+  const Hid gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
+  if (lcpl.get() < 0 || gcpl.get() < 0 || H5Pset_create_intermediate_group(lcpl.get(), 1) < 0 ||
+      H5Pset_link_creation_order(gcpl.get(), kCreationOrder) < 0) {
+    throw std::runtime_error("cannot set up group properties");
+  }
+  const Hid g(H5Gcreate2(f.getId(), group.c_str(), lcpl.get(), gcpl.get(), H5P_DEFAULT), H5Gclose);
+  if (g.get() < 0) throw std::runtime_error("cannot create group " + group);
+  return f.openGroup(group);
+}
+
+herr_t collect_hard_link(hid_t /*group*/, const char* name, const H5L_info_t* info, void* out) {
+  try {
+    if (info->type == H5L_TYPE_HARD)
+      static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+    return 0;
+  } catch (...) {
+    return -1;  // an exception must not unwind through HDF5's C frames
+  }
+}
+
+std::vector<std::string> link_names(const H5::Group& g) {
+  std::vector<std::string> names;
+  hsize_t idx = 0;
+  // Creation order is only indexed in files that asked for it; others fall back to names.
+  if (H5Literate(g.getId(), H5_INDEX_CRT_ORDER, H5_ITER_INC, &idx, collect_hard_link, &names) >=
+      0) {
+    return names;
+  }
+  names.clear();
+  idx = 0;
+  if (H5Literate(g.getId(), H5_INDEX_NAME, H5_ITER_INC, &idx, collect_hard_link, &names) < 0) {
+    throw std::runtime_error("cannot list the group");
+  }
+  return names;
+}
+
+Table read_table_file(const std::string& path, const std::string& group) {
+  if (!fs::is_regular_file(path)) throw std::runtime_error("no such file");
+  if (!H5::H5File::isHdf5(path)) throw std::runtime_error("not an HDF5 file");
+  const H5::H5File f(path, H5F_ACC_RDONLY);
+  const std::string gname = is_root(group) ? "/" : group;
+  H5::Group g;
+  try {
+    g = f.openGroup(gname);
+  } catch (const H5::Exception&) {
+    throw std::runtime_error("no group " + gname);
+  }
+
+  Table t;
+  for (const std::string& name : link_names(g)) {
+    if (g.childObjType(name) != H5O_TYPE_DATASET) continue;
+    const H5::DataSet ds = g.openDataSet(name);
+    const H5T_class_t cls = ds.getTypeClass();
+    const H5::DataSpace space = ds.getSpace();
+    if ((cls != H5T_FLOAT && cls != H5T_INTEGER) || space.getSimpleExtentNdims() != 1) continue;
+    Column c;
+    c.name = name;
+    c.values.resize(static_cast<std::size_t>(space.getSimpleExtentNpoints()));
+    if (!c.values.empty()) ds.read(c.values.data(), H5::PredType::NATIVE_DOUBLE);
+    if (ds.attrExists("unit")) {
+      const H5::Attribute a = ds.openAttribute("unit");
+      if (a.getTypeClass() == H5T_STRING) c.unit = read_string_attr(a);
+    }
+    t.columns.push_back(std::move(c));
+  }
+  for (const Column& c : t.columns) {
+    if (c.values.size() != t.rows()) {
+      throw std::runtime_error(fmt::format("column '{}' has {} rows, '{}' has {}", c.name,
+                                           c.values.size(), t.columns.front().name, t.rows()));
+    }
+  }
+  const int n_attrs = g.getNumAttrs();
+  for (int k = 0; k < n_attrs; ++k) {
+    const H5::Attribute a = g.openAttribute(static_cast<unsigned>(k));
+    if (a.getTypeClass() == H5T_STRING) t.attributes[a.getName()] = read_string_attr(a);
+  }
+  return t;
+}
+
+// --- gnuplot ---
+
+// What `command -v` does for a plain name, without a shell.
+std::string find_on_path(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr || *path == '\0') return {};
+  const std::string dirs = path;
+  std::size_t begin = 0;
+  while (begin <= dirs.size()) {
+    std::size_t end = dirs.find(':', begin);
+    if (end == std::string::npos) end = dirs.size();
+    const std::string dir = dirs.substr(begin, end - begin);
+    const fs::path candidate = fs::path(dir.empty() ? "." : dir) / program;
+    std::error_code ec;
+    if (fs::is_regular_file(candidate, ec) && ::access(candidate.c_str(), X_OK) == 0) {
+      return candidate.string();
+    }
+    begin = end + 1;
+  }
+  return {};
+}
+
+// Single-quoted gnuplot strings take everything literally except '' for a quote.
+std::string gp_quote(const std::string& s) {
+  std::string out = "'";
+  for (const char c : s) {
+    if (c == '\'') {
+      out += "''";
+    } else if (c == '\n' || c == '\r') {
+      out += ' ';  // a newline would end the command
+    } else {
+      out += c;
+    }
+  }
+  return out + '\'';
+}
+
+// Runs `program script` and waits; true when it exits with status 0.
+bool run_program(const std::string& program, const std::string& script) {
+  std::string arg0 = program;
+  std::string arg1 = script;
+  char* argv[] = {arg0.data(), arg1.data(), nullptr};
+  pid_t pid = 0;
+  if (posix_spawn(&pid, program.c_str(), nullptr, nullptr, argv, environ) != 0) return false;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return false;
+  }
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+}  // namespace
+
+void write_csv(const Table& t, const std::string& path) {
+  check_lengths(t, "write_csv");
+  const std::string tmp = temp_path(path);
+  try {
+    FileWriter out(tmp, "write_csv");
+    fmt::memory_buffer buf;
+    std::vector<const Column*> columns;
+    for (std::size_t c = 0; c < t.columns.size(); ++c) {
+      const Column& col = t.columns[c];
+      if (c > 0) buf.push_back(',');
+      const std::string head = col.unit.empty() ? col.name : col.name + " [" + col.unit + "]";
+      fmt::format_to(std::back_inserter(buf), "{}", csv_field(head));
+      columns.push_back(&col);
+    }
+    buf.push_back('\n');
+    write_rows(out, buf, columns, t.rows(), ',');
+    out.close();
+  } catch (...) {
+    remove_quietly(tmp);
+    throw;
+  }
+  commit(tmp, path, "write_csv");
+}
+
+void write_hdf5(const Table& t, const std::string& path, const std::string& group) {
+  check_lengths(t, "write_hdf5");
+  std::set<std::string> seen;
+  for (const Column& c : t.columns) {
+    if (c.name.empty() || c.name == "." || c.name.find('/') != std::string::npos ||
+        !seen.insert(c.name).second) {
+      throw std::invalid_argument(
+          fmt::format("write_hdf5: column name '{}' is empty, has a '/' or repeats", c.name));
+    }
+  }
+  const std::string tmp = temp_path(path);
+  try {
+    const QuietHdf5Errors quiet;
+    const H5::FileCreatPropList fcpl;
+    // The root's link order comes from the file creation list.
+    if (H5Pset_link_creation_order(fcpl.getId(), kCreationOrder) < 0) {
+      throw std::runtime_error("cannot set up file properties");
+    }
+    const H5::H5File f(tmp, H5F_ACC_TRUNC, fcpl);
+    const H5::Group g = create_group(f, group);
+    for (const Column& c : t.columns) {
+      const hsize_t n = c.values.size();
+      const H5::DataSet ds =
+          g.createDataSet(c.name, H5::PredType::IEEE_F64LE, H5::DataSpace(1, &n));
+      if (n > 0) ds.write(c.values.data(), H5::PredType::NATIVE_DOUBLE);
+      write_string_attr(ds, "unit", c.unit);
+    }
+    for (const auto& [key, value] : t.attributes) write_string_attr(g, key, value);
+  } catch (const H5::Exception& e) {
+    remove_quietly(tmp);
+    throw std::runtime_error(fmt::format("write_hdf5: cannot write '{}': {} failed: {}", path,
+                                         e.getFuncName(), e.getDetailMsg()));
+  } catch (const std::runtime_error& e) {
+    remove_quietly(tmp);
+    throw std::runtime_error(fmt::format("write_hdf5: cannot write '{}': {}", path, e.what()));
+  } catch (...) {
+    remove_quietly(tmp);
+    throw;
+  }
+  commit(tmp, path, "write_hdf5");
+}
+
+Table read_hdf5(const std::string& path, const std::string& group) {
+  const QuietHdf5Errors quiet;
+  try {
+    return read_table_file(path, group);
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(
+        fmt::format("read_hdf5: '{}': {} failed: {}", path, e.getFuncName(), e.getDetailMsg()));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("read_hdf5: '{}': {}", path, e.what()));
+  }
+}
+
+bool write_plot(const Table& t, const PlotSpec& spec, const std::string& png_or_svg_path) {
+  std::string ext = fs::path(png_or_svg_path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::string terminal;
+  if (ext == ".png") {
+    terminal = "pngcairo size 1000,700 noenhanced";
+  } else if (ext == ".svg") {
+    terminal = "svg size 1000,700 noenhanced background rgb 'white'";
+  } else {
+    throw std::invalid_argument("write_plot: '" + png_or_svg_path + "' is neither .png nor .svg");
+  }
+  if (spec.series.empty() && spec.series_y2.empty()) {
+    throw std::invalid_argument("write_plot: no series to plot");
+  }
+  check_lengths(t, "write_plot");
+
+  // Only the columns in use go to the data file; map each to its 1-based gnuplot column.
+  std::vector<const Column*> used;
+  auto index_of = [&](const std::string& name) {
+    for (std::size_t k = 0; k < used.size(); ++k) {
+      if (used[k]->name == name) return k + 1;
+    }
+    const auto it = std::find_if(t.columns.begin(), t.columns.end(),
+                                 [&](const Column& c) { return c.name == name; });
+    if (it == t.columns.end()) {
+      throw std::invalid_argument("write_plot: no column '" + name + "'");
+    }
+    used.push_back(&*it);
+    return used.size();
+  };
+  std::vector<std::string> plots;
+  auto add = [&](const std::vector<PlotSeries>& series, const char* axes) {
+    for (const PlotSeries& s : series) {
+      const std::size_t x = index_of(s.x_column);
+      const std::size_t y = index_of(s.y_column);
+      plots.push_back(fmt::format("using {}:{} with lines lw 1.5 title {} axes {}", x, y,
+                                  gp_quote(s.title.empty() ? s.y_column : s.title), axes));
+    }
+  };
+  add(spec.series, "x1y1");
+  add(spec.series_y2, "x1y2");
+
+  const std::string gnuplot = find_on_path("gnuplot");
+  if (gnuplot.empty()) return false;
+
+  const fs::path base = fs::temp_directory_path() / ("rockcut_plot_" + unique_suffix());
+  const std::string data = base.string() + ".dat";
+  const std::string script = base.string() + ".gp";
+  const std::string out_tmp = temp_path(png_or_svg_path);
+  bool ok = false;
+  try {
+    {
+      FileWriter out(data, "write_plot");
+      fmt::memory_buffer buf;
+      write_rows(out, buf, used, t.rows(), ' ');
+      out.close();
+    }
+    {
+      FileWriter out(script, "write_plot");
+      fmt::memory_buffer buf;
+      auto line = [&](const std::string& s) {
+        buf.append(s);
+        buf.push_back('\n');
+      };
+      line("set terminal " + terminal);
+      line("set output " + gp_quote(out_tmp));
+      if (!spec.title.empty()) line("set title " + gp_quote(spec.title));
+      line("set xlabel " + gp_quote(spec.x_label));
+      line("set ylabel " + gp_quote(spec.y_label));
+      line("set grid");
+      if (!spec.series_y2.empty()) {
+        line("set y2label " + gp_quote(spec.y2_label));
+        line("set ytics nomirror");
+        line("set y2tics");
+      }
+      std::string plot = "plot ";
+      for (std::size_t k = 0; k < plots.size(); ++k) {
+        plot += (k == 0 ? "" : ", ") + gp_quote(data) + " " + plots[k];
+      }
+      line(plot);
+      line("set output");  // closes the file so it is complete before gnuplot exits
+      out.write(buf);
+      out.close();
+    }
+    std::error_code ec;
+    ok = run_program(gnuplot, script) && fs::file_size(out_tmp, ec) > 0 && !ec;
+  } catch (const std::runtime_error&) {
+    ok = false;  // temp files could not be written: same as a failed plot
+  }
+  remove_quietly(data);
+  remove_quietly(script);
+  if (!ok) {
+    remove_quietly(out_tmp);
+    return false;
+  }
+  std::error_code ec;
+  fs::rename(out_tmp, png_or_svg_path, ec);
+  if (ec) remove_quietly(out_tmp);
+  return !ec;
+}
+
+}  // namespace rockcut

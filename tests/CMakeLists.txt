@@ -1,0 +1,7 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB ROCKCUT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(rockcut_tests ${ROCKCUT_TEST_SOURCES})
+target_link_libraries(rockcut_tests PRIVATE rockcut_campaign GTest::gtest_main)
+target_compile_definitions(rockcut_tests PRIVATE ROCKCUT_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
+gtest_discover_tests(rockcut_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
