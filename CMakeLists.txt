@@ -51,7 +51,9 @@ configure_file(core/version.h.in ${CMAKE_BINARY_DIR}/generated/core/version.h @O
 file(GLOB ROCKCUT_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 add_library(rockcut_core STATIC ${ROCKCUT_CORE_SOURCES})
 target_include_directories(rockcut_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_compile_definitions(rockcut_core PUBLIC ROCKCUT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(rockcut_core PUBLIC ROCKCUT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  # GCC otherwise leaves Eigen's small fixed-size loops out of line in the pair kernels.
+  "EIGEN_STRONG_INLINE=inline __attribute__((always_inline))")
 target_link_libraries(rockcut_core PUBLIC Eigen3::Eigen TBB::tbb hdf5::hdf5_cpp hdf5::hdf5 yaml-cpp
   nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog NLopt::nlopt_cxx)
 

@@ -19,7 +19,8 @@ struct LinearContact {
 
   // `shear` is the stored shear force on j (history). Returns the force on j, and
   // sets `normal_force` (compression positive). Out of contact, the history resets.
-  Vec3 evaluate(const PairKinematics& k, double dt, Vec3& shear, double& normal_force) const {
+  [[gnu::always_inline]] Vec3 evaluate(const PairKinematics& k, double dt, Vec3& shear,
+                                       double& normal_force) const {
     if (k.overlap <= 0.0) {
       shear.setZero();
       normal_force = 0.0;

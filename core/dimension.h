@@ -27,6 +27,10 @@ struct Space3D {
   static double ball_normal_stiffness(double contact_modulus, double r) {
     return 4.0 * r * contact_modulus;
   }
+  // The two balls' stiffnesses in series.
+  static double contact_stiffness(double contact_modulus, double ri, double rj) {
+    return 4.0 * contact_modulus * ri * rj / (ri + rj);
+  }
   static BondSection bond_section(double rb) {
     const double r2 = rb * rb;
     return {std::numbers::pi * r2, std::numbers::pi * r2 * r2 / 4.0,
@@ -51,6 +55,9 @@ struct Plane2D {
   static double moment_of_inertia(double mass, double r) { return 0.5 * mass * r * r; }
   static double ball_normal_stiffness(double contact_modulus, double) {
     return 2.0 * kThickness * contact_modulus;
+  }
+  static double contact_stiffness(double contact_modulus, double, double) {
+    return kThickness * contact_modulus;
   }
   static BondSection bond_section(double rb) {
     return {2.0 * rb * kThickness, 2.0 / 3.0 * kThickness * rb * rb * rb, 1.0, false};

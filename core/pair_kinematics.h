@@ -17,7 +17,7 @@ struct PairKinematics {
   Vec3 mean_spin_dt;   // rotation of the pair as a whole during the step (for objectivity)
 };
 
-inline PairKinematics pair_kinematics(const Vec3& xi, const Vec3& xj, double ri, double rj,
+[[gnu::always_inline]] inline PairKinematics pair_kinematics(const Vec3& xi, const Vec3& xj, double ri, double rj,
                                       const Vec3& vi, const Vec3& vj, const Vec3& wi,
                                       const Vec3& wj, double dt) {
   PairKinematics k;
@@ -35,14 +35,17 @@ inline PairKinematics pair_kinematics(const Vec3& xi, const Vec3& xj, double ri,
 }
 
 // Keeps a stored shear vector in the current contact plane as the pair rolls and
-// spins: drops the out-of-plane part (preserving the magnitude) and turns it with
-// the pair's mean spin about the normal.
-inline void rotate_into_plane(Vec3& v, const Vec3& n, const Vec3& mean_spin_dt) {
+// spins: drops the out-of-plane part (restoring the magnitude when that part is not
+// negligible) and turns it with the pair's mean spin about the normal.
+[[gnu::always_inline]] inline void rotate_into_plane(Vec3& v, const Vec3& n,
+                                                     const Vec3& mean_spin_dt) {
   const double mag2 = v.squaredNorm();
   if (mag2 == 0.0) return;
-  v -= v.dot(n) * n;
-  const double proj2 = v.squaredNorm();
-  if (proj2 > 0.0) v *= std::sqrt(mag2 / proj2);
+  const double vn = v.dot(n);
+  v -= vn * n;
+  // The normal turns by ~1e-8 rad a step in quasi-static runs: the magnitude lost by
+  // the projection is then far below rounding over a whole run, and the sqrt is skipped.
+  if (vn * vn > 1e-12 * mag2) v *= std::sqrt(mag2 / (mag2 - vn * vn));
   v += mean_spin_dt.dot(n) * n.cross(v);
 }
 

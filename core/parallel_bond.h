@@ -46,7 +46,8 @@ struct ParallelBond {
   }
 
   // Incremental update; returns the force on j and sets the pure moment on j.
-  Vec3 evaluate(const PairKinematics& k, double dt, BondState& st, Vec3& moment_on_j) const {
+  [[gnu::always_inline]] Vec3 evaluate(const PairKinematics& k, double dt, BondState& st,
+                                       Vec3& moment_on_j) const {
     const Vec3& n = k.normal;
     rotate_into_plane(st.shear_force, n, k.mean_spin_dt);
     rotate_into_plane(st.bending, n, k.mean_spin_dt);
@@ -70,9 +71,16 @@ struct ParallelBond {
     return st.shear_force.norm() / area + std::abs(st.twist) * radius_over_polar;
   }
 
+  // Compares squares where it can: two square roots a bond a step add up.
   BondMode failure(const BondState& st, double tensile_strength, double shear_strength) const {
-    if (max_tensile_stress(st) >= tensile_strength) return BondMode::Tension;
-    if (max_shear_stress(st) >= shear_strength) return BondMode::Shear;
+    const double tension_left = tensile_strength + st.normal_force / area;
+    if (tension_left <= 0.0 ||
+        st.bending.squaredNorm() * radius_over_inertia * radius_over_inertia >=
+            tension_left * tension_left)
+      return BondMode::Tension;
+    const double shear_left = shear_strength - std::abs(st.twist) * radius_over_polar;
+    if (shear_left <= 0.0 || st.shear_force.squaredNorm() >= shear_left * shear_left * area * area)
+      return BondMode::Shear;
     return BondMode::Intact;
   }
 

@@ -33,7 +33,7 @@ double sign(double v) { return (v > 0.0) - (v < 0.0); }
 
 // Local (non-viscous) damping, PFC style: each component loses alpha |F| against
 // the direction of motion.
-Vec3 damped(const Vec3& f, const Vec3& v, double alpha) {
+[[gnu::always_inline]] inline Vec3 damped(const Vec3& f, const Vec3& v, double alpha) {
   return Vec3(f.x() - alpha * std::abs(f.x()) * sign(v.x()),
               f.y() - alpha * std::abs(f.y()) * sign(v.y()),
               f.z() - alpha * std::abs(f.z()) * sign(v.z()));
@@ -80,14 +80,21 @@ std::uint32_t Simulation<Dim>::add_particle(const Vec3& x, double r, int zone) {
   p_.inv_inertia.push_back(1.0 / Dim::moment_of_inertia(m, r));
   p_.kn_ball.push_back(Dim::ball_normal_stiffness(params_.contact_modulus, r));
   p_.zone.push_back(zone);
+  p_.id.push_back(static_cast<std::uint32_t>(p_.id.size()));
   rebuild_needed_ = true;
   return static_cast<std::uint32_t>(p_.size() - 1);
 }
 
 template <class Dim>
 LinearContact Simulation<Dim>::ball_contact(std::uint32_t i, std::uint32_t j) const {
-  const double kn = LinearContact::series(p_.kn_ball[i], p_.kn_ball[j]);
+  const double kn = Dim::contact_stiffness(params_.contact_modulus, p_.radius[i], p_.radius[j]);
   return LinearContact{kn, kn / params_.contact_kn_ks, params_.friction};
+}
+
+template <class Dim>
+ParallelBond Simulation<Dim>::bond_law(const BondedPair& b) const {
+  return ParallelBond::make<Dim>(params_.bond_modulus, params_.bond_kn_ks, b.radius,
+                                 p_.radius[b.i], p_.radius[b.j]);
 }
 
 template <class Dim>
@@ -101,14 +108,50 @@ std::size_t Simulation<Dim>::add_bond(std::uint32_t i, std::uint32_t j, double r
   b.radius = radius;
   b.tensile_strength = tensile_strength;
   b.shear_strength = shear_strength;
-  b.law = ParallelBond::make<Dim>(params_.bond_modulus, params_.bond_kn_ks, radius,
-                                  p_.radius[b.i], p_.radius[b.j]);
-  b.contact = ball_contact(b.i, b.j);
   bonds_.push_back(b);
   bond_partners_dirty_ = true;
   rebuild_needed_ = true;
   return bonds_.size() - 1;
 }
+
+namespace {
+
+// Spreads the low 10 bits of v so that two zero bits separate each.
+std::uint32_t spread_bits(std::uint32_t v) {
+  v &= 0x3ffu;
+  v = (v | (v << 16)) & 0x030000ffu;
+  v = (v | (v << 8)) & 0x0300f00fu;
+  v = (v | (v << 4)) & 0x030c30c3u;
+  v = (v | (v << 2)) & 0x09249249u;
+  return v;
+}
+
+// Morton (Z-order) permutation of the balls: neighbours in space become
+// neighbours in memory, which is what keeps the pair loops in cache.
+std::vector<std::uint32_t> spatial_order(const Specimen& s) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
+  double rmax = 0.0;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    lo = lo.cwiseMin(s.position[k]);
+    hi = hi.cwiseMax(s.position[k]);
+    rmax = std::max(rmax, s.radius[k]);
+  }
+  const double cell = std::max(2.0 * rmax, (hi - lo).maxCoeff() / 1023.0);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> keyed(s.size());
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const Vec3 c = (s.position[k] - lo) / cell;
+    keyed[k] = {spread_bits(static_cast<std::uint32_t>(c.x())) |
+                    (spread_bits(static_cast<std::uint32_t>(c.y())) << 1) |
+                    (spread_bits(static_cast<std::uint32_t>(c.z())) << 2),
+                static_cast<std::uint32_t>(k)};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::uint32_t> order(s.size());
+  for (std::size_t k = 0; k < s.size(); ++k) order[k] = keyed[k].second;
+  return order;
+}
+
+}  // namespace
 
 template <class Dim>
 void Simulation<Dim>::load_specimen(const Specimen& s) {
@@ -119,22 +162,50 @@ void Simulation<Dim>::load_specimen(const Specimen& s) {
   bonds_.clear();
   contacts_.clear();
   wall_contacts_.clear();
-  for (std::size_t k = 0; k < s.size(); ++k) add_particle(s.position[k], s.radius[k], s.zone[k]);
-  bonds_.reserve(s.bonds.size());
-  for (const BondRecord& b : s.bonds)
-    add_bond(b.i, b.j, b.radius, b.tensile_strength, b.shear_strength);
+  const std::vector<std::uint32_t> order = spatial_order(s);
+  std::vector<std::uint32_t> slot(s.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const std::uint32_t src = order[k];
+    slot[src] = static_cast<std::uint32_t>(k);
+    add_particle(s.position[src], s.radius[src], s.zone[src]);
+    p_.id.back() = src;
+  }
+  std::vector<BondRecord> sorted = s.bonds;
+  for (BondRecord& b : sorted) {
+    const std::uint32_t i = slot.at(b.i), j = slot.at(b.j);
+    b.i = std::min(i, j);
+    b.j = std::max(i, j);
+  }
+  std::sort(sorted.begin(), sorted.end(), [](const BondRecord& a, const BondRecord& b) {
+    return a.i != b.i ? a.i < b.i : a.j < b.j;
+  });
+  bonds_.reserve(sorted.size());
+  for (const BondRecord& b : sorted) add_bond(b.i, b.j, b.radius, b.tensile_strength, b.shear_strength);
 }
 
 template <class Dim>
 Specimen Simulation<Dim>::to_specimen() const {
+  // Back in the order of the ids, so a loaded specimen saves as it came.
+  const std::size_t n = p_.size();
+  std::vector<std::uint32_t> by_id(n);
+  std::iota(by_id.begin(), by_id.end(), 0u);
+  std::sort(by_id.begin(), by_id.end(), [&](std::uint32_t a, std::uint32_t b) { return p_.id[a] < p_.id[b]; });
+  std::vector<std::uint32_t> rank(n);
+  for (std::size_t k = 0; k < n; ++k) rank[by_id[k]] = static_cast<std::uint32_t>(k);
   Specimen s;
   s.dim = Dim::kDim;
-  s.position = p_.x;
-  s.radius = p_.radius;
-  s.zone = p_.zone;
+  for (std::uint32_t k : by_id) {
+    s.position.push_back(p_.x[k]);
+    s.radius.push_back(p_.radius[k]);
+    s.zone.push_back(p_.zone[k]);
+  }
   for (const BondedPair& b : bonds_)
     if (b.mode == BondMode::Intact)
-      s.bonds.push_back({b.i, b.j, b.radius, b.tensile_strength, b.shear_strength});
+      s.bonds.push_back({std::min(rank[b.i], rank[b.j]), std::max(rank[b.i], rank[b.j]), b.radius,
+                         b.tensile_strength, b.shear_strength});
+  std::sort(s.bonds.begin(), s.bonds.end(), [](const BondRecord& a, const BondRecord& b) {
+    return a.i != b.i ? a.i < b.i : a.j < b.j;
+  });
   return s;
 }
 
@@ -151,8 +222,6 @@ void Simulation<Dim>::set_radius(std::uint32_t i, double r) {
 template <class Dim>
 void Simulation<Dim>::scale_radii(double factor) {
   for (std::uint32_t i = 0; i < p_.size(); ++i) set_radius(i, p_.radius[i] * factor);
-  // Contact stiffness depends on the radii in 3D.
-  for (ContactPair& c : contacts_) c.contact = ball_contact(c.i, c.j);
 }
 
 template <class Dim>
@@ -176,6 +245,7 @@ void Simulation<Dim>::remove_particles(const std::vector<char>& remove) {
   keep(q.inv_inertia, p_.inv_inertia);
   keep(q.kn_ball, p_.kn_ball);
   keep(q.zone, p_.zone);
+  keep(q.id, p_.id);
   p_ = std::move(q);
   contacts_.clear();
   wall_contacts_.clear();
@@ -196,8 +266,6 @@ void Simulation<Dim>::set_phase(const std::string& name) {
 template <class Dim>
 void Simulation<Dim>::set_friction(double mu) {
   params_.friction = mu;
-  for (ContactPair& c : contacts_) c.contact.friction = mu;
-  for (BondedPair& b : bonds_) b.contact.friction = mu;
 }
 
 // --- neighbour search -------------------------------------------------------
@@ -331,11 +399,9 @@ void Simulation<Dim>::rebuild_lists() {
       std::uint32_t o = old_start[i];
       for (std::uint32_t q = first; q < k; ++q) {
         ContactPair& c = contacts_[q];
-        c.contact = ball_contact(c.i, c.j);
         while (o < old_start[i + 1] && old[o].j < c.j) ++o;
         if (o < old_start[i + 1] && old[o].j == c.j) {
           c.shear = old[o].shear;
-          c.normal_force = old[o].normal_force;
         }
       }
     });
@@ -412,22 +478,25 @@ void Simulation<Dim>::update_timestep() {
   const std::size_t n = p_.size();
   std::vector<double> kt(n, 0.0), kr(n, 0.0);
   for (const BondedPair& b : bonds_) {
-    double k = b.contact.kn, r = b.contact.ks;
+    const LinearContact contact = ball_contact(b.i, b.j);
+    const ParallelBond law = bond_law(b);
+    double k = contact.kn, r = contact.ks;
     if (b.mode == BondMode::Intact) {
-      k += b.law.kn_area;
-      r += b.law.ks_area;
+      k += law.kn_area;
+      r += law.ks_area;
     }
-    const double rot = b.mode == BondMode::Intact ? b.law.kn_inertia + b.law.ks_polar : 0.0;
+    const double rot = b.mode == BondMode::Intact ? law.kn_inertia + law.ks_polar : 0.0;
     kt[b.i] += k;
     kt[b.j] += k;
     kr[b.i] += r * p_.radius[b.i] * p_.radius[b.i] + rot;
     kr[b.j] += r * p_.radius[b.j] * p_.radius[b.j] + rot;
   }
   for (const ContactPair& c : contacts_) {
-    kt[c.i] += c.contact.kn;
-    kt[c.j] += c.contact.kn;
-    kr[c.i] += c.contact.ks * p_.radius[c.i] * p_.radius[c.i];
-    kr[c.j] += c.contact.ks * p_.radius[c.j] * p_.radius[c.j];
+    const LinearContact contact = ball_contact(c.i, c.j);
+    kt[c.i] += contact.kn;
+    kt[c.j] += contact.kn;
+    kr[c.i] += contact.ks * p_.radius[c.i] * p_.radius[c.i];
+    kr[c.j] += contact.ks * p_.radius[c.j] * p_.radius[c.j];
   }
   for (const WallContact& wc : wall_contacts_) {
     const Wall& w = walls_.walls()[static_cast<std::size_t>(walls_.faces()[wc.face].wall)];
@@ -458,12 +527,14 @@ void Simulation<Dim>::compute_bond_forces() {
     const PairKinematics kin = pair_kinematics(p_.x[b.i], p_.x[b.j], p_.radius[b.i],
                                                p_.radius[b.j], p_.v[b.i], p_.v[b.j], p_.w[b.i],
                                                p_.w[b.j], dt);
-    Vec3 f = b.contact.evaluate(kin, dt, b.contact_shear, b.contact_normal_force);
+    double fn;
+    Vec3 f = ball_contact(b.i, b.j).evaluate(kin, dt, b.contact_shear, fn);
     Vec3 m = Vec3::Zero();
     if (b.mode == BondMode::Intact) {
       Vec3 mb;
-      const Vec3 fb = b.law.evaluate(kin, dt, b.state, mb);
-      const BondMode failed = b.law.failure(b.state, b.tensile_strength, b.shear_strength);
+      const ParallelBond law = bond_law(b);
+      const Vec3 fb = law.evaluate(kin, dt, b.state, mb);
+      const BondMode failed = law.failure(b.state, b.tensile_strength, b.shear_strength);
       if (failed == BondMode::Intact) {
         f += fb;
         m = mb;
@@ -488,14 +559,14 @@ void Simulation<Dim>::compute_contact_forces() {
     const double reach = p_.radius[c.i] + p_.radius[c.j];
     if (d.squaredNorm() >= reach * reach) {
       c.shear.setZero();
-      c.normal_force = 0.0;
       out_[nb + k] = PairOutput{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
       return;
     }
     const PairKinematics kin = pair_kinematics(p_.x[c.i], p_.x[c.j], p_.radius[c.i],
                                                p_.radius[c.j], p_.v[c.i], p_.v[c.j], p_.w[c.i],
                                                p_.w[c.j], dt);
-    const Vec3 f = c.contact.evaluate(kin, dt, c.shear, c.normal_force);
+    double fn;
+    const Vec3 f = ball_contact(c.i, c.j).evaluate(kin, dt, c.shear, fn);
     const Vec3 nxf = kin.normal.cross(f);
     out_[nb + k] = PairOutput{f, -kin.arm_i * nxf, -kin.arm_j * nxf};
   });
@@ -613,8 +684,8 @@ void Simulation<Dim>::finish_step() {
       c.mode = b.mode;
       c.radius = b.radius;
       c.phase = phase_;
-      c.i = b.i;
-      c.j = b.j;
+      c.i = p_.id[b.i];
+      c.j = p_.id[b.j];
       cracks_.push_back(c);
       b.crack_recorded = true;
     }
@@ -699,12 +770,12 @@ double Simulation<Dim>::strain_energy() const {
   double e = 0.0;
   for (const BondedPair& b : bonds_) {
     const double overlap = p_.radius[b.i] + p_.radius[b.j] - (p_.x[b.j] - p_.x[b.i]).norm();
-    e += b.contact.strain_energy(overlap, b.contact_shear);
-    if (b.mode == BondMode::Intact) e += b.law.strain_energy(b.state);
+    e += ball_contact(b.i, b.j).strain_energy(overlap, b.contact_shear);
+    if (b.mode == BondMode::Intact) e += bond_law(b).strain_energy(b.state);
   }
   for (const ContactPair& c : contacts_) {
     const double overlap = p_.radius[c.i] + p_.radius[c.j] - (p_.x[c.j] - p_.x[c.i]).norm();
-    e += c.contact.strain_energy(overlap, c.shear);
+    e += ball_contact(c.i, c.j).strain_energy(overlap, c.shear);
   }
   for (const WallContact& wc : wall_contacts_) {
     const WallFace& face = walls_.faces()[static_cast<std::size_t>(wc.face)];

@@ -69,20 +69,15 @@ struct BondedPair {
   double radius = 0.0;
   double tensile_strength = 0.0;
   double shear_strength = 0.0;
-  ParallelBond law{};
-  LinearContact contact{};
+  bool crack_recorded = false;
   BondState state{};
   Vec3 contact_shear = Vec3::Zero();
-  double contact_normal_force = 0.0;
-  bool crack_recorded = false;
 };
 
 // An unbonded ball-ball pair within the neighbour cut-off.
 struct ContactPair {
   std::uint32_t i = 0, j = 0;
-  LinearContact contact{};
   Vec3 shear = Vec3::Zero();
-  double normal_force = 0.0;
 };
 
 struct WallContact {
@@ -99,6 +94,7 @@ struct ParticleArrays {
   std::vector<Vec3> external;       // applied by the caller (confinement), N
   std::vector<double> radius, mass, inv_mass, inv_inertia, kn_ball;
   std::vector<std::int32_t> zone;
+  std::vector<std::uint32_t> id;  // index in the specimen as loaded (storage is sorted in space)
   std::size_t size() const { return radius.size(); }
 };
 
@@ -171,7 +167,10 @@ class Simulation {
   void compute_wall_forces();
   void integrate();
   void finish_step();
+  // Laws are rebuilt from the radii on the fly: cheaper than streaming stored
+  // stiffnesses through memory every step.
   LinearContact ball_contact(std::uint32_t i, std::uint32_t j) const;
+  ParallelBond bond_law(const BondedPair& b) const;
 
   struct PairOutput {
     Vec3 force_j, moment_i, moment_j;
