@@ -13,7 +13,7 @@
 
 namespace rockcut {
 
-double default_lab_size(int dim) { return dim == 3 ? 6.0e-3 : 10.0e-3; }
+double default_lab_size(int dim) { return dim == 3 ? 6.0e-3 : 15.0e-3; }
 double default_strain_rate() { return 20.0; }
 
 namespace {
@@ -281,20 +281,26 @@ LabResult run_with(const Material& m, const LabOptions& o, const Specimen& s) {
 
 }  // namespace
 
+Specimen lab_specimen(const Material& m, const LabOptions& o, bool* was_cached) {
+  const double size = o.size > 0.0 ? o.size : default_lab_size(m.dim);
+  SpecimenSpec spec;
+  spec.dim = m.dim;
+  spec.box_lo = Vec3::Zero();
+  spec.box_hi = Vec3(size, m.dim == 3 ? size : 0.0, size);
+  spec.seed = o.seed;
+  return cached_or_generated(m, spec, o.threads,
+                             o.cache_dir.empty() ? default_specimen_cache_dir() : o.cache_dir,
+                             was_cached);
+}
+
 LabResult run_lab_test(const Material& m, const LabOptions& opts) {
   LabOptions o = opts;
   if (o.size <= 0.0) o.size = default_lab_size(m.dim);
   if (o.strain_rate <= 0.0) o.strain_rate = default_strain_rate();
   if (o.sigma3 < 0.0) throw std::invalid_argument("confining stress must not be negative");
   const auto t0 = std::chrono::steady_clock::now();
-  SpecimenSpec spec;
-  spec.dim = m.dim;
-  spec.box_lo = Vec3::Zero();
-  spec.box_hi = Vec3(o.size, m.dim == 3 ? o.size : 0.0, o.size);
-  spec.seed = o.seed;
   bool cached = false;
-  const Specimen s = cached_or_generated(
-      m, spec, o.threads, o.cache_dir.empty() ? default_specimen_cache_dir() : o.cache_dir, &cached);
+  const Specimen s = lab_specimen(m, o, &cached);
   LabResult r = m.dim == 3 ? run_with<Space3D>(m, o, s) : run_with<Plane2D>(m, o, s);
   r.porosity = s.porosity;
   r.specimen_key = s.key;

@@ -60,4 +60,8 @@ struct LabResult {
 
 LabResult run_lab_test(const Material& m, const LabOptions& o);
 
+// The cube (square) specimen a lab test of these options uses, built once and cached.
+struct Specimen;
+Specimen lab_specimen(const Material& m, const LabOptions& o, bool* was_cached = nullptr);
+
 }  // namespace rockcut

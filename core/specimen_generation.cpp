@@ -15,13 +15,29 @@
 
 namespace rockcut {
 
+// The packing is geometry: only what shapes it enters the key, so materials that
+// differ in stiffness or cement (calibration iterations, say) share one packing.
 std::string SpecimenSpec::fingerprint(const Material& m) const {
-  std::string s = fmt::format("specimen-v1 dim={} lo={},{},{} hi={},{},{} seed={} seat={}", dim,
-                              box_lo.x(), box_lo.y(), box_lo.z(), box_hi.x(), box_hi.y(),
-                              box_hi.z(), seed, seating_stress);
+  std::string s = fmt::format(
+      "packing-v2 dim={} lo={},{},{} hi={},{},{} seed={} seat={} rmin={} rmax={} porosity={} "
+      "gap={} density={} packing_modulus={}",
+      dim, box_lo.x(), box_lo.y(), box_lo.z(), box_hi.x(), box_hi.y(), box_hi.z(), seed,
+      seating_stress, m.radius_min, m.radius_max, m.porosity, m.bond_gap_tolerance, m.density,
+      kPackingModulus);
   for (const SizeZone& z : zones)
     s += fmt::format(" zone={},{},{}", z.z_min, z.z_max, z.radius_multiplier);
-  return s + " | " + material_fingerprint(m);
+  return s;
+}
+
+void install_bond_strengths(Specimen& s, const Material& m) {
+  const bool resample = m.negative_draw == NegativeDrawRule::Resample;
+  Rng rng(s.seed ^ 0x5bd1e995ULL);
+  for (BondRecord& b : s.bonds) {
+    b.radius = m.bond_radius_multiplier * std::min(s.radius[b.i], s.radius[b.j]);
+    b.tensile_strength = draw_strength(rng, m.bond_tensile.mean, m.bond_tensile.std, resample);
+    b.shear_strength = draw_strength(rng, m.bond_shear.mean, m.bond_shear.std, resample);
+  }
+  s.material_name = m.name;
 }
 
 double draw_strength(Rng& rng, double mean, double std, bool resample_negative) {
@@ -164,6 +180,7 @@ Specimen generate(const Material& m, const SpecimenSpec& spec, int threads,
   constexpr double kStartFraction = 0.55;
   Rng rng(spec.seed);
   SimulationParams params = simulation_params(m);
+  params.contact_modulus = kPackingModulus;
   params.threads = threads;
   params.friction = 0.0;  // frictionless packing reaches the target density
   params.local_damping = 0.7;
@@ -199,7 +216,7 @@ Specimen generate(const Material& m, const SpecimenSpec& spec, int threads,
       final_radius.push_back(r);
     }
   }
-  const double ball_kn = Dim::ball_normal_stiffness(m.contact_modulus, m.radius_max);
+  const double ball_kn = Dim::ball_normal_stiffness(kPackingModulus, m.radius_max);
   add_box_walls(sim, lo, hi, 10.0 * ball_kn);
 
   sim.set_phase("generation");
@@ -267,8 +284,6 @@ Specimen generate(const Material& m, const SpecimenSpec& spec, int threads,
   out.position = sim.particles().x;
   out.radius = sim.particles().radius;
   out.zone = sim.particles().zone;
-  const bool resample = m.negative_draw == NegativeDrawRule::Resample;
-  Rng strength_rng(spec.seed ^ 0x5bd1e995ULL);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   for (const ContactPair& c : sim.contacts()) {
     const double gap = (out.position[c.j] - out.position[c.i]).norm() - out.radius[c.i] -
@@ -280,17 +295,13 @@ Specimen generate(const Material& m, const SpecimenSpec& spec, int threads,
     BondRecord b;
     b.i = i;
     b.j = j;
-    b.radius = m.bond_radius_multiplier * std::min(out.radius[i], out.radius[j]);
-    b.tensile_strength = draw_strength(strength_rng, m.bond_tensile.mean, m.bond_tensile.std,
-                                       resample);
-    b.shear_strength = draw_strength(strength_rng, m.bond_shear.mean, m.bond_shear.std, resample);
     out.bonds.push_back(b);
   }
+  out.seed = spec.seed;
+  install_bond_strengths(out, m);
   double vol = 0.0;
   for (double r : out.radius) vol += Dim::ball_volume(r);
   out.porosity = 1.0 - vol / box_volume;
-  out.material_name = m.name;
-  out.seed = spec.seed;
   out.key = hash_key(spec.fingerprint(m));
   if (report) {
     report->balls = out.size();
@@ -330,6 +341,7 @@ Specimen cached_or_generated(const Material& m, const SpecimenSpec& spec, int th
     return generate_specimen(m, spec, threads);
   });
   if (was_cached) *was_cached = !built;
+  install_bond_strengths(s, m);
   return s;
 }
 

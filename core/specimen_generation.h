@@ -29,6 +29,14 @@ struct GenerationReport {
 Specimen generate_specimen(const Material& m, const SpecimenSpec& spec, int threads,
                            GenerationReport* report = nullptr);
 
+// Packings are made with this contact modulus whatever the card says (the packing is
+// geometry; the seating stress it locks in scales with Ec / kPackingModulus).
+inline constexpr double kPackingModulus = 4.0e9;
+
+// Sets each bond's radius (lambda min(Ri, Rj)) and draws its strengths from the card,
+// reproducibly from the specimen's seed, in bond order.
+void install_bond_strengths(Specimen& s, const Material& m);
+
 // Draws a bond strength from N(mean, std) under the card's negative-draw rule.
 class Rng;
 double draw_strength(Rng& rng, double mean, double std, bool resample_negative);

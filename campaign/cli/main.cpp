@@ -1,3 +1,45 @@
 #include <cstdio>
+#include <exception>
+
+#include <fmt/format.h>
+#include <spdlog/cfg/env.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "campaign/cli/commands.h"
+#include "core/material.h"
+#include "core/simulation.h"
 #include "core/version.h"
-int main() { std::printf("rockcut %s (%s)\n", rockcut::kVersion, rockcut::kGitCommit); }
+
+int main(int argc, char** argv) {
+  // Logs go to stderr: stdout carries the results (JSON for scripts).
+  spdlog::set_default_logger(spdlog::stderr_color_mt("rockcut"));
+  spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
+  spdlog::cfg::load_env_levels();  // SPDLOG_LEVEL=debug for the engine's chatter
+  CLI::App app{"rockcut: DEM simulation of PDC single-cutter rock cutting under confinement"};
+  app.set_version_flag("--version", fmt::format("rockcut {} (commit {})", rockcut::kVersion,
+                                                rockcut::kGitCommit));
+  app.require_subcommand(1);
+  rockcut::cli::add_lab_commands(app);
+  rockcut::cli::add_bench_command(app);
+  rockcut::cli::add_calibrate_command(app);
+  rockcut::cli::add_specimen_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const rockcut::MaterialError& e) {
+    fmt::print(stderr, "rockcut: error: {}\n", e.what());
+    return 2;
+  } catch (const rockcut::cli::UsageError& e) {
+    fmt::print(stderr, "rockcut: error: {}\n", e.what());
+    return 2;
+  } catch (const rockcut::SimulationError& e) {
+    fmt::print(stderr, "rockcut: simulation failed: {}\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "rockcut: error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

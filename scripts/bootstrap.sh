@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# One entry point for a fresh Debian 12 machine:
+#   scripts/bootstrap.sh run    install what is missing, build, run the main job
+#   scripts/bootstrap.sh test   install what is missing, build (Release and ASan+UBSan), run the tests
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+mode=${1:-run}
+jobs=$(nproc)
+
+packages=(build-essential cmake pkg-config git libeigen3-dev libtbb-dev libsqlite3-dev
+  libsqlitecpp-dev libhdf5-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
+  libspdlog-dev libnlopt-cxx-dev libgtest-dev libgmock-dev libbenchmark-dev sqlite3)
+
+install_missing() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  # gnuplot-nox conflicts with the other flavours: any gnuplot will do.
+  command -v gnuplot >/dev/null 2>&1 || missing+=(gnuplot-nox)
+  if ((${#missing[@]})); then
+    echo "bootstrap: installing ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -ne 0 ] && sudo=sudo
+    $sudo apt-get update -q
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+  fi
+}
+
+build() {  # build DIR [cmake args...]
+  local dir=$1
+  shift
+  cmake -S "$here" -B "$here/$dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+  cmake --build "$here/$dir" -j "$jobs"
+}
+
+install_missing
+case "$mode" in
+  run)
+    build build -DROCKCUT_BUILD_TESTS=OFF
+    # The main job on its defaults: a UCS test of the calibrated 3D sandstone.
+    "$here/build/rockcut" lab ucs --material vosges-3d
+    ;;
+  test)
+    build build
+    (cd "$here/build" && ctest --output-on-failure -j "$jobs")
+    # The same suite under AddressSanitizer and UndefinedBehaviorSanitizer.
+    build build-asan -DROCKCUT_SANITIZE=ON -DROCKCUT_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
+    (cd "$here/build-asan" && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+      ctest --output-on-failure -j "$jobs")
+    ;;
+  *)
+    echo "usage: $0 run|test" >&2
+    exit 2
+    ;;
+esac
