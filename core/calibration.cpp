@@ -81,6 +81,9 @@ class Calibrator {
       : start_(start), t_(t), o_(o) {}
 
   CalibrationEvaluation evaluate(double a, double b, double c) {
+    // NLopt starts by evaluating its initial point, which is often already known.
+    for (const CalibrationEvaluation& e : history_)
+      if (e.a == a && e.b == b && e.c == c) return e;
     const auto t0 = std::chrono::steady_clock::now();
     const Material m = scaled_material(start_, a, b, c);
     LabOptions ucs = o_.lab, tri = o_.lab;
@@ -104,7 +107,8 @@ class Calibrator {
     e.behaviour_confined = rt.behaviour;
     const double eu = e.ucs / t_.ucs - 1.0, ee = e.young_modulus / t_.young_modulus - 1.0,
                  ec = e.confined_peak / t_.confined_peak - 1.0;
-    e.objective = eu * eu + ee * ee + ec * ec;
+    // A wrong brittle/ductile behaviour costs as much as a 10 % error.
+    e.objective = eu * eu + ee * ee + ec * ec + (behaviour_ok(e) ? 0.0 : 0.01);
     e.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     history_.push_back(e);
     if (o_.on_evaluation) o_.on_evaluation(e, static_cast<int>(history_.size()));
@@ -112,8 +116,13 @@ class Calibrator {
     return e;
   }
 
+  bool behaviour_ok(const CalibrationEvaluation& e) const {
+    return e.behaviour_unconfined == t_.behaviour_unconfined &&
+           e.behaviour_confined == t_.behaviour_confined;
+  }
+
   bool good(const CalibrationEvaluation& e, double limit) const {
-    return std::abs(e.ucs / t_.ucs - 1.0) < limit &&
+    return behaviour_ok(e) && std::abs(e.ucs / t_.ucs - 1.0) < limit &&
            std::abs(e.young_modulus / t_.young_modulus - 1.0) < limit &&
            std::abs(e.confined_peak / t_.confined_peak - 1.0) < limit;
   }
@@ -135,9 +144,8 @@ class Calibrator {
     r.best = best_;
     r.history = history_;
     r.material = scaled_material(start_, best_.a, best_.b, best_.c);
+    r.behaviour_matches = behaviour_ok(best_);
     r.within_tolerance = good(best_, t_.tolerance);
-    r.behaviour_matches = best_.behaviour_unconfined == t_.behaviour_unconfined &&
-                          best_.behaviour_confined == t_.behaviour_confined;
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
   }

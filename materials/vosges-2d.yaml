@@ -1,30 +1,36 @@
-# rockcut material card: engineering units (mm, GPa, MPa); loaded by core/material.cpp.
+# rockcut material card (engineering units: mm, GPa, MPa; see core/material.h)
 name: vosges-2d
 dim: 2
 grain:
   density_kg_m3: 2650
   radius_min_mm: 0.1
-  radius_ratio: 3              # R_max / R_min, uniform radius distribution
-  contact_modulus_gpa: 6.5     # Ec, PFC 4.0 definition
+  radius_ratio: 3
+  contact_modulus_gpa: 7.68472910984955
   kn_ks: 3
   friction: 20
 cement:
   radius_multiplier: 1
-  modulus_gpa: 6.5             # Eb, PFC 4.0 definition
+  modulus_gpa: 7.68472910984955
   kn_ks: 3
-  tensile_strength_mpa: {mean: 50, std: 35}
-  shear_strength_mpa: {mean: 50, std: 35}
-  negative_draw: resample      # the study is silent on negative draws
+  tensile_strength_mpa: {mean: 71.06479920069689, std: 49.74535944048782}
+  shear_strength_mpa: {mean: 82.56551716397916, std: 57.79586201478541}
+  negative_draw: resample
 packing:
   porosity: 0.2
   bond_gap_tolerance_mm: 0.001
 damping:
   local: 0.7
-cutter_contact:                # not given by the study: sets the face friction angle
+cutter_contact:
   normal_stiffness_n_per_m: 1.0e8
   kn_ks: 1
   friction: 0.4
 provenance:
-  status: "uncalibrated placeholder, to be replaced by rockcut calibrate"
-  copied_from: "pfc-vosges-2d"
-  source: "reference study of DEM cutting of Vosges sandstone (doctoral study, PFC 4.0): calibrated synthetic Vosges sandstone micro-properties, shared/reference/micro_properties.csv, brief section 2"
+  achieved: "UCS 72.83 MPa, E 8.603 GPa, sigma1 147.28 MPa; brittle unconfined, ductile confined"
+  calibrated_by: "rockcut calibrate --target lab-vosges --dim 2d (rockcut 0.1.0, commit cb354f3b4cd6-dirty)"
+  iterations: "14"
+  lab_protocol: "specimen 15 mm, seed 1, strain rate 20 /s"
+  multipliers: "moduli x1.18227, strengths x1.42130, shear x1.16183"
+  optimiser: "NLopt LN_SBPLX (Subplex) on ln a, ln b, ln c, after a proportional scaling step"
+  start_card: "pfc-vosges-2d"
+  target: "lab-vosges: UCS 71 MPa, E 8.668 GPa, sigma1 148 MPa at sigma3 20 MPa"
+  within_tolerance: "yes"

@@ -204,15 +204,26 @@ TEST(Material, ShippedPfcVosges2dHoldsTheStudyValuesInSi) {
   EXPECT_EQ(m.porosity, 0.2);
 }
 
-TEST(Material, PlaceholderCardsCopyThePfcPhysicsAndSaySo) {
+// The calibrated cards keep the study's grains and packing and change only what
+// the calibration moves: the moduli and the bond strengths.
+TEST(Material, CalibratedCardsKeepThePfcGrainsAndRecordTheirCalibration) {
   for (const char* dim : {"2d", "3d"}) {
     const Material pfc = shipped(std::string("pfc-vosges-") + dim);
-    const Material placeholder = shipped(std::string("vosges-") + dim);
-    EXPECT_EQ(placeholder.name, std::string("vosges-") + dim);
-    EXPECT_EQ(material_fingerprint(placeholder), material_fingerprint(pfc));
-    ASSERT_TRUE(placeholder.provenance.count("status"));
-    EXPECT_EQ(placeholder.provenance.at("status"),
-              "uncalibrated placeholder, to be replaced by rockcut calibrate");
+    const Material cal = shipped(std::string("vosges-") + dim);
+    EXPECT_EQ(cal.name, std::string("vosges-") + dim);
+    EXPECT_EQ(cal.dim, pfc.dim);
+    EXPECT_EQ(cal.radius_min, pfc.radius_min);
+    EXPECT_EQ(cal.radius_max, pfc.radius_max);
+    EXPECT_EQ(cal.porosity, pfc.porosity);
+    EXPECT_EQ(cal.friction, pfc.friction);
+    EXPECT_EQ(cal.contact_kn_ks, pfc.contact_kn_ks);
+    EXPECT_EQ(cal.bond_kn_ks, pfc.bond_kn_ks);
+    // One multiplier for both moduli keeps their ratio.
+    EXPECT_NEAR(cal.bond_modulus / cal.contact_modulus, pfc.bond_modulus / pfc.contact_modulus,
+                1e-12 * pfc.bond_modulus / pfc.contact_modulus);
+    ASSERT_TRUE(cal.provenance.count("calibrated_by"));
+    EXPECT_NE(cal.provenance.at("calibrated_by").find("rockcut calibrate"), std::string::npos);
+    EXPECT_EQ(cal.provenance.at("start_card"), std::string("pfc-vosges-") + dim);
   }
 }
 
