@@ -1,5 +1,7 @@
 #include "core/specimen_io.h"
 
+#include "core/file_publish.h"
+
 #include <H5Cpp.h>
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -19,23 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kUnits = "SI: m, Pa";
-
-// HDF5 prints its error stack to stderr by default; we report through exceptions instead.
-// The setting is per thread in this thread-safe HDF5 build, so restoring it is enough.
-class QuietHdf5Errors {
- public:
-  QuietHdf5Errors() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-  QuietHdf5Errors(const QuietHdf5Errors&) = delete;
-  QuietHdf5Errors& operator=(const QuietHdf5Errors&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
 
 // File types are spelled out (little-endian IEEE) so files are identical on every platform;
 // on x86-64 they equal the native types, so no conversion touches the bits.
@@ -65,12 +50,6 @@ struct H5Traits<std::uint64_t> {
   static const H5::PredType& mem() { return H5::PredType::NATIVE_UINT64; }
   static constexpr H5T_class_t kClass = H5T_INTEGER;
 };
-
-// A per-call counter next to the pid keeps two threads of one process off the same file.
-std::string temp_path(const std::string& path) {
-  static std::atomic<unsigned> counter{0};
-  return fmt::format("{}.tmp.{}.{}", path, ::getpid(), counter.fetch_add(1));
-}
 
 // Without this a crash soon after rename() can leave an empty file under the final name,
 // which the cache would then trust. Specimens are written rarely, so the cost is nil.
@@ -303,16 +282,9 @@ Specimen read_specimen_file(const std::string& path) {
 }  // namespace
 
 void save_specimen(const Specimen& s, const std::string& path) {
-  const std::string tmp = temp_path(path);
+  const std::string tmp = unique_temp_path(path);
   write_specimen_file(s, tmp, path);
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw std::runtime_error(
-        fmt::format("save_specimen: cannot rename '{}' to '{}': {}", tmp, path, ec.message()));
-  }
+  publish_file(tmp, path, "save_specimen");
 }
 
 Specimen load_specimen(const std::string& path) {
@@ -346,7 +318,7 @@ Specimen cached_specimen(const std::string& cache_dir, const std::string& key,
   if (fs::exists(path)) return load_specimen(path);
 
   Specimen s = build();
-  const std::string tmp = temp_path(path);
+  const std::string tmp = unique_temp_path(path);
   write_specimen_file(s, tmp, path);
   std::error_code ignored;
   // link() publishes only if nobody did yet, where rename() would silently replace a

@@ -1,5 +1,7 @@
 #include "core/table_io.h"
 
+#include "core/file_publish.h"
+
 #include <H5Cpp.h>
 #include <fmt/format.h>
 #include <spawn.h>
@@ -35,22 +37,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// HDF5 prints its error stack to stderr by default; we report through exceptions instead.
-class QuietHdf5Errors {
- public:
-  QuietHdf5Errors() {
-    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
-  QuietHdf5Errors(const QuietHdf5Errors&) = delete;
-  QuietHdf5Errors& operator=(const QuietHdf5Errors&) = delete;
-
- private:
-  H5E_auto2_t func_ = nullptr;
-  void* data_ = nullptr;
-};
-
 // Owns a raw HDF5 id, for the few calls the C++ API does not wrap.
 class Hid {
  public:
@@ -66,29 +52,6 @@ class Hid {
   hid_t id_;
   herr_t (*close_)(hid_t);
 };
-
-// pid keeps processes apart, the counter keeps threads of one process apart.
-std::string unique_suffix() {
-  static std::atomic<unsigned> counter{0};
-  return fmt::format("{}.{}", ::getpid(), counter.fetch_add(1));
-}
-
-std::string temp_path(const std::string& path) { return path + ".tmp." + unique_suffix(); }
-
-void remove_quietly(const std::string& path) {
-  std::error_code ignored;
-  fs::remove(path, ignored);
-}
-
-void commit(const std::string& tmp, const std::string& path, const char* who) {
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    remove_quietly(tmp);
-    throw std::runtime_error(
-        fmt::format("{}: cannot rename '{}' to '{}': {}", who, tmp, path, ec.message()));
-  }
-}
 
 void check_lengths(const Table& t, const char* who) {
   for (const Column& c : t.columns) {
@@ -318,7 +281,7 @@ bool run_program(const std::string& program, const std::string& script) {
 
 void write_csv(const Table& t, const std::string& path) {
   check_lengths(t, "write_csv");
-  const std::string tmp = temp_path(path);
+  const std::string tmp = unique_temp_path(path);
   try {
     FileWriter out(tmp, "write_csv");
     fmt::memory_buffer buf;
@@ -337,7 +300,7 @@ void write_csv(const Table& t, const std::string& path) {
     remove_quietly(tmp);
     throw;
   }
-  commit(tmp, path, "write_csv");
+  publish_file(tmp, path, "write_csv");
 }
 
 void write_hdf5(const Table& t, const std::string& path, const std::string& group) {
@@ -350,7 +313,7 @@ void write_hdf5(const Table& t, const std::string& path, const std::string& grou
           fmt::format("write_hdf5: column name '{}' is empty, has a '/' or repeats", c.name));
     }
   }
-  const std::string tmp = temp_path(path);
+  const std::string tmp = unique_temp_path(path);
   try {
     const QuietHdf5Errors quiet;
     const H5::FileCreatPropList fcpl;
@@ -379,7 +342,7 @@ void write_hdf5(const Table& t, const std::string& path, const std::string& grou
     remove_quietly(tmp);
     throw;
   }
-  commit(tmp, path, "write_hdf5");
+  publish_file(tmp, path, "write_hdf5");
 }
 
 Table read_hdf5(const std::string& path, const std::string& group) {
@@ -440,10 +403,10 @@ bool write_plot(const Table& t, const PlotSpec& spec, const std::string& png_or_
   const std::string gnuplot = find_on_path("gnuplot");
   if (gnuplot.empty()) return false;
 
-  const fs::path base = fs::temp_directory_path() / ("rockcut_plot_" + unique_suffix());
+  const fs::path base = unique_temp_path((fs::temp_directory_path() / "rockcut_plot").string());
   const std::string data = base.string() + ".dat";
   const std::string script = base.string() + ".gp";
-  const std::string out_tmp = temp_path(png_or_svg_path);
+  const std::string out_tmp = unique_temp_path(png_or_svg_path);
   bool ok = false;
   try {
     {

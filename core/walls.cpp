@@ -65,6 +65,14 @@ int WallSet::add_wall(const std::string& name, double normal_stiffness, double k
   return static_cast<int>(walls_.size()) - 1;
 }
 
+int WallSet::add_face(WallFace f) {
+  f.force.setZero();
+  faces_.push_back(f);
+  const int index = static_cast<int>(faces_.size()) - 1;
+  walls_.at(static_cast<std::size_t>(f.wall)).faces.push_back(index);
+  return index;
+}
+
 int WallSet::add_plane(int wall, const std::string& face_name, const Vec3& point,
                        const Vec3& normal) {
   WallFace f;
@@ -73,9 +81,7 @@ int WallSet::add_plane(int wall, const std::string& face_name, const Vec3& point
   f.wall = wall;
   f.a = point;
   f.normal = normal.normalized();
-  faces_.push_back(f);
-  walls_.at(static_cast<std::size_t>(wall)).faces.push_back(static_cast<int>(faces_.size()) - 1);
-  return static_cast<int>(faces_.size()) - 1;
+  return add_face(f);
 }
 
 int WallSet::add_triangle(int wall, const std::string& face_name, const Vec3& a, const Vec3& b,
@@ -88,9 +94,7 @@ int WallSet::add_triangle(int wall, const std::string& face_name, const Vec3& a,
   f.b = b;
   f.c = c;
   f.normal = (b - a).cross(c - a).normalized();
-  faces_.push_back(f);
-  walls_.at(static_cast<std::size_t>(wall)).faces.push_back(static_cast<int>(faces_.size()) - 1);
-  return static_cast<int>(faces_.size()) - 1;
+  return add_face(f);
 }
 
 int WallSet::add_segment(int wall, const std::string& face_name, const Vec3& a, const Vec3& b) {
@@ -103,9 +107,7 @@ int WallSet::add_segment(int wall, const std::string& face_name, const Vec3& a, 
   // In-plane normal of a 2D segment (x-z plane): the left normal of a->b.
   const Vec3 t = (b - a).normalized();
   f.normal = Vec3(-t.z(), 0.0, t.x());
-  faces_.push_back(f);
-  walls_.at(static_cast<std::size_t>(wall)).faces.push_back(static_cast<int>(faces_.size()) - 1);
-  return static_cast<int>(faces_.size()) - 1;
+  return add_face(f);
 }
 
 void WallSet::translate(int wall, const Vec3& d) {

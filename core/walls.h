@@ -68,6 +68,7 @@ class WallSet {
   const std::vector<WallFace>& faces() const { return faces_; }
 
  private:
+  int add_face(WallFace f);
   std::vector<Wall> walls_;
   std::vector<WallFace> faces_;
 };
