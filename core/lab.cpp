@@ -13,7 +13,7 @@
 
 namespace rockcut {
 
-double default_lab_size(int dim) { return dim == 3 ? 6.0e-3 : 15.0e-3; }
+double default_lab_size(int dim) { return dim == 3 ? 10.0e-3 : 15.0e-3; }
 double default_strain_rate() { return 20.0; }
 
 namespace {

@@ -45,7 +45,16 @@ struct PairKinematics {
   v -= vn * n;
   // The normal turns by ~1e-8 rad a step in quasi-static runs: the magnitude lost by
   // the projection is then far below rounding over a whole run, and the sqrt is skipped.
-  if (vn * vn > 1e-12 * mag2) v *= std::sqrt(mag2 / (mag2 - vn * vn));
+  if (vn * vn > 1e-12 * mag2) {
+    // A history that has turned onto the normal (rounding-level leftovers of a purely
+    // normal motion) has no in-plane direction left to keep.
+    const double rest = mag2 - vn * vn;
+    if (!(rest > 0.0)) {
+      v.setZero();
+      return;
+    }
+    v *= std::sqrt(mag2 / rest);
+  }
   v += mean_spin_dt.dot(n) * n.cross(v);
 }
 

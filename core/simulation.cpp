@@ -314,7 +314,9 @@ void Simulation<Dim>::rebuild_lists() {
   int dims[3];
   for (int a = 0; a < 3; ++a) {
     const double extent = hi[a] - lo[a];
-    dims[a] = std::max(1, static_cast<int>(std::min(extent / cell, 2000.0)) + 1);
+    // floor, not floor + 1: every cell must be at least the cut-off wide, or a pair
+    // within the cut-off can sit two cells apart and be missed.
+    dims[a] = std::max(1, static_cast<int>(std::min(extent / cell, 2000.0)));
   }
   if constexpr (Dim::kDim == 2) dims[1] = 1;
   // Cap the grid for scattered balls; blow-up detection catches the runaways.
@@ -783,7 +785,9 @@ double Simulation<Dim>::strain_energy() const {
     const double overlap = p_.radius[wc.particle] - face_distance(face, p_.x[wc.particle]).distance;
     if (overlap > 0.0) {
       const double kn = LinearContact::series(p_.kn_ball[wc.particle], w.normal_stiffness);
-      e += 0.5 * kn * overlap * overlap;
+      const double ks = LinearContact::series(p_.kn_ball[wc.particle] / params_.contact_kn_ks,
+                                              w.normal_stiffness / w.kn_ks);
+      e += 0.5 * kn * overlap * overlap + 0.5 * wc.shear.squaredNorm() / ks;
     }
   }
   return e;

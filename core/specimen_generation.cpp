@@ -139,7 +139,8 @@ std::int64_t settle(Simulation<Dim>& sim, double ratio, std::int64_t min_steps,
 }
 
 // Contacts for floater removal: pairs within the bond gap tolerance count, since
-// those are the pairs that will be bonded.
+// those are the pairs that will be bonded, and so do the box walls (as in PFC): a
+// ball seated on a wall is held, and without it the boundary layer cascades out.
 template <class Dim>
 std::vector<int> near_contact_numbers(const Simulation<Dim>& sim, double tolerance) {
   const ParticleArrays& p = sim.particles();
@@ -150,6 +151,11 @@ std::vector<int> near_contact_numbers(const Simulation<Dim>& sim, double toleran
       ++z[c.i];
       ++z[c.j];
     }
+  }
+  for (const WallContact& wc : sim.wall_contacts()) {
+    const WallFace& f = sim.walls().faces()[static_cast<std::size_t>(wc.face)];
+    if (face_distance(f, p.x[wc.particle]).distance - p.radius[wc.particle] <= tolerance)
+      ++z[wc.particle];
   }
   return z;
 }

@@ -163,9 +163,8 @@ TEST(Bonds, EvaluatorBreaksInTensionAtSigmaCTimesArea) {
   EXPECT_NEAR(law.kn_inertia, kn_b * kPi * std::pow(rb, 4) / 4, 1e-6 * law.kn_inertia);
   EXPECT_NEAR(law.ks_polar, kn_b / kBondKnKs * kPi * std::pow(rb, 4) / 2, 1e-6 * law.ks_polar);
   const double u = sigma_c / (kn_b * dt * 50.5);
-  const PairKinematics k =
-      pair_kinematics(Vec3::Zero(), Vec3(2 * r, 0, 0), r, r, Vec3::Zero(), Vec3(u, 0, 0),
-                      Vec3::Zero(), Vec3::Zero(), dt);
+  const PairKinematics k = pair_kinematics(Vec3::Zero(), Vec3(2 * r, 0, 0), r, r, Vec3::Zero(),
+                                           Vec3(u, 0, 0), Vec3::Zero(), Vec3::Zero(), dt);
   BondState st;
   Vec3 m;
   for (int step = 1; step <= 51; ++step) {
@@ -216,8 +215,8 @@ TEST(Bonds, PeripheralStressCombinesForceAndMoment) {
 // Equal balls spinning in opposite senses: no slip at the contact point
 // (w x n (arm_j - arm_i) = 0), mean spin 0, relative rotation 2 w dt a step.
 template <class Dim>
-std::unique_ptr<Simulation<Dim>> spin_pair(const Vec3& n, const Vec3& spin_axis,
-                                           double theta_total, int steps) {
+std::unique_ptr<Simulation<Dim>> spin_pair(const Vec3& n, const Vec3& spin_axis, double theta_total,
+                                           int steps) {
   const double r = 1e-3;
   auto sim = std::make_unique<Simulation<Dim>>(clean_params());
   const Vec3 xi = Vec3::Zero(), xj = (2 * r + 1e-9) * n;
@@ -298,9 +297,8 @@ TEST(Bonds, PlaneBondHasNoTwist) {
   EXPECT_EQ(law.radius_over_polar, 0.0);
   // A (hypothetical) spin about n leaves the twist at zero.
   const double dt = 1e-7;
-  const PairKinematics k =
-      pair_kinematics(Vec3::Zero(), Vec3(2e-3, 0, 0), 1e-3, 1e-3, Vec3::Zero(), Vec3::Zero(),
-                      Vec3::Zero(), Vec3(10, 0, 0), dt);
+  const PairKinematics k = pair_kinematics(Vec3::Zero(), Vec3(2e-3, 0, 0), 1e-3, 1e-3, Vec3::Zero(),
+                                           Vec3::Zero(), Vec3::Zero(), Vec3(10, 0, 0), dt);
   BondState st;
   Vec3 m;
   for (int s = 0; s < 10; ++s) law.evaluate(k, dt, st, m);

@@ -2,12 +2,15 @@
 // objectivity of the shear history. Every expected number is derived by hand.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "core/contact_linear.h"
 #include "core/dimension.h"
 #include "core/pair_kinematics.h"
+#include "core/random.h"
 #include "core/simulation.h"
 
 namespace rockcut {
@@ -110,8 +113,8 @@ TEST(ContactLaws, EvaluatorShearGrowsThenSlipsAtMuFn) {
   // Fixed geometry, j slides at u along +y relative to i: Fs_k = -Ks u dt k until
   // |Fs| reaches mu Fn; u is chosen so that this happens between steps 100 and 101.
   const double kn = 1.0e7, ks = kn / kKnKs, mu = 0.5, overlap = 2e-6, dt = 1e-7;
-  const double fn_expected = kn * overlap;                   // 20 N
-  const double u = mu * fn_expected / (ks * dt * 100.5);     // m/s
+  const double fn_expected = kn * overlap;                // 20 N
+  const double u = mu * fn_expected / (ks * dt * 100.5);  // m/s
   const LinearContact law{kn, ks, mu};
   const double ri = 1e-3, rj = 1e-3;
   const PairKinematics k =
@@ -261,6 +264,86 @@ TEST(ContactLaws, EvaluatorOutOfContactResetsHistory) {
   EXPECT_EQ(shear, Vec3::Zero());
 }
 
+// --- contact detection -----------------------------------------------------------
+
+TEST(ContactLaws, OverlappingPairNearACellBoundaryIsFound) {
+  // Equal balls R = 1 mm: neighbour cells must be at least 2 Rmax + skin = 2.25 mm wide
+  // (skin = Rmin / 4) for every pair within the cut-off to lie in adjacent cells. The
+  // centres span 5.625 mm in x (2.5 cut-offs); A at x = 1.8 mm and B at x = 3.75 mm
+  // overlap by 2R - 1.95 mm = 50 um and must push each other with Kn 50 um = 8e6 * 5e-5
+  // = 400 N, whatever the cell layout.
+  const double r = 1e-3;
+  Simulation<Space3D> sim(clean_params(0.5));
+  sim.add_particle(Vec3(1.8e-3, 0, 0), r);
+  sim.add_particle(Vec3(3.75e-3, 0, 0), r);
+  sim.add_particle(Vec3(0, 0, 1e-2), r);  // these two only set the extent of the cloud
+  sim.add_particle(Vec3(5.625e-3, 0, 1e-2), r);
+  sim.step();
+  EXPECT_NEAR(sim.particles().force[1].x(), 400.0, 1e-6);
+  EXPECT_NEAR(sim.particles().force[0].x(), -400.0, 1e-6);
+  EXPECT_EQ(sim.contacts().size(), 1u);  // A-B is the only pair within the cut-off
+}
+
+// Random cloud with small overlaps, all at rest: the net force on every ball after
+// one step must be the brute-force sum of Kn overlap n over all its overlapping pairs.
+template <class Dim>
+void check_all_overlaps_found(std::uint64_t seed) {
+  Rng rng(seed);
+  // Solid fraction ~30 % (3D: 40 balls in a 6 mm cube; 2D: 12 disks in 8 x 8 mm), few
+  // neighbour cells across the cloud, radii 0.6-0.9 mm: many pairs near the cut-off.
+  const double box = Dim::kDim == 3 ? 6e-3 : 8e-3, rmin = 0.6e-3, rmax = 0.9e-3;
+  const std::size_t count = Dim::kDim == 3 ? 40 : 12;
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  for (int attempt = 0; attempt < 100000 && x.size() < count; ++attempt) {
+    const double rad = rng.uniform(rmin, rmax);
+    Vec3 p(rng.uniform(0, box), Dim::kDim == 3 ? rng.uniform(0, box) : 0.0, rng.uniform(0, box));
+    if (!x.empty() && rng.uniform() < 0.8) {
+      // Most balls are put against an earlier one, up to 5 % into it.
+      const std::size_t k = static_cast<std::size_t>(rng.uniform() * x.size());
+      Vec3 d(rng.normal(), Dim::kDim == 3 ? rng.normal() : 0.0, rng.normal());
+      p = x[k] + (r[k] + rad - 0.05 * rng.uniform() * std::min(r[k], rad)) * d.normalized();
+    }
+    bool ok = true;
+    for (std::size_t k = 0; k < x.size() && ok; ++k)
+      ok = (x[k] - p).norm() > r[k] + rad - 0.05 * std::min(r[k], rad);  // overlap <= 5 %
+    if (!ok) continue;
+    x.push_back(p);
+    r.push_back(rad);
+  }
+  Simulation<Dim> sim(clean_params(0.5));
+  for (std::size_t k = 0; k < x.size(); ++k) sim.add_particle(x[k], r[k]);
+  sim.step();
+  std::vector<Vec3> expected(x.size(), Vec3::Zero());
+  int pairs = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t j = i + 1; j < x.size(); ++j) {
+      const Vec3 d = x[j] - x[i];
+      const double overlap = r[i] + r[j] - d.norm();
+      if (overlap <= 0) continue;
+      const Vec3 f = Dim::contact_stiffness(kEc, r[i], r[j]) * overlap * d.normalized();
+      expected[j] += f;
+      expected[i] -= f;
+      ++pairs;
+    }
+  ASSERT_EQ(x.size(), count);
+  ASSERT_GT(pairs, static_cast<int>(count) / 4);
+  const double scale = Dim::contact_stiffness(kEc, rmax, rmax) * 1e-6;  // 1 um of overlap
+  int wrong = 0;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    if ((sim.particles().force[k] - expected[k]).norm() > 1e-9 * (scale + expected[k].norm()))
+      ++wrong;
+  EXPECT_EQ(wrong, 0) << "seed " << seed << ": " << wrong << " of " << count
+                      << " balls miss contact forces";
+}
+
+TEST(ContactLaws, EveryOverlappingPairIsFound3D) {
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) check_all_overlaps_found<Space3D>(seed);
+}
+TEST(ContactLaws, EveryOverlappingPairIsFound2D) {
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) check_all_overlaps_found<Plane2D>(seed);
+}
+
 // --- objectivity --------------------------------------------------------------------
 
 TEST(ContactLaws, ShearHistoryRotatesWithRigidlyRotatingPair3D) {
@@ -362,9 +445,8 @@ TEST(ContactLaws, EvaluatorShearTurnsWithSpinAboutNormal) {
   const double dt = 1e-7, w = 1e-4 / dt;
   const LinearContact law{1e7, 1e7 / 3, 10.0};
   const Vec3 n = Vec3::UnitX();
-  const PairKinematics k =
-      pair_kinematics(Vec3::Zero(), Vec3(2e-3 - 1e-6, 0, 0), 1e-3, 1e-3, Vec3::Zero(),
-                      Vec3::Zero(), w * n, w * n, dt);
+  const PairKinematics k = pair_kinematics(Vec3::Zero(), Vec3(2e-3 - 1e-6, 0, 0), 1e-3, 1e-3,
+                                           Vec3::Zero(), Vec3::Zero(), w * n, w * n, dt);
   EXPECT_LT(k.velocity.norm(), 1e-12);  // spinning about the line of centres: no slip
   Vec3 shear(0, 2.0, 0);
   double fn = 0.0;

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <set>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -106,12 +107,14 @@ TEST_P(Generation, PorosityAfterGrowthIsTheTarget) {
     EXPECT_GE(s.position[k].z(), 0.0);
     EXPECT_LE(s.position[k].x(), dim == 3 ? 1.5e-3 : 3e-3);
     EXPECT_LE(s.position[k].z(), dim == 3 ? 1.5e-3 : 3e-3);
-    if (dim == 2) EXPECT_EQ(s.position[k].y(), 0.0);
+    if (dim == 2) {
+      EXPECT_EQ(s.position[k].y(), 0.0);
+    }
   }
 }
 
 TEST_P(Generation, NoFloaters) {
-  // Every ball keeps at least 3 (3D) / 2 (2D) bonds or contacts with other balls.
+  // Every ball keeps at least 3 (3D) / 2 (2D) bonds or contacts.
   const int dim = GetParam();
   const Specimen& s = generated(dim, 1, 1).specimen;
   std::vector<std::set<std::uint32_t>> partners(s.size());
@@ -125,9 +128,18 @@ TEST_P(Generation, NoFloaters) {
         partners[i].insert(j);
         partners[j].insert(i);
       }
+  // The box walls count as contacts (as in PFC): a ball seated on a wall is held.
+  const double tol = card(dim).bond_gap_tolerance;
   const std::size_t min_partners = dim == 3 ? 3 : 2;
-  for (std::uint32_t i = 0; i < s.size(); ++i)
-    EXPECT_GE(partners[i].size(), min_partners) << "ball " << i << " is a floater";
+  for (std::uint32_t i = 0; i < s.size(); ++i) {
+    std::size_t walls = 0;
+    for (int a = 0; a < 3; ++a) {
+      if (dim == 2 && a == 1) continue;
+      if (s.position[i][a] - s.radius[i] - s.box_lo[a] <= tol) ++walls;
+      if (s.box_hi[a] - s.position[i][a] - s.radius[i] <= tol) ++walls;
+    }
+    EXPECT_GE(partners[i].size() + walls, min_partners) << "ball " << i << " is a floater";
+  }
 }
 
 TEST_P(Generation, BondsOnEveryContactWithinTheGapTolerance) {
@@ -289,10 +301,29 @@ TEST_F(GenerationCache, BuildsOnceThenLoads) {
   const Specimen other = cached_or_generated(m, box_spec(2, 2), 1, dir_.string(), &was_cached);
   EXPECT_FALSE(was_cached);
   EXPECT_NE(other.key, key);
-  // A change in the material is another key too.
-  Material stiffer = m;
-  stiffer.contact_modulus *= 2;
-  EXPECT_NE(hash_key(spec.fingerprint(stiffer)), key);
+  // The packing is geometry: a card that differs only in stiffness or cement shares it
+  // (loaded, not rebuilt) and gets its own bond strengths drawn on it.
+  Material cement = m;
+  cement.contact_modulus *= 2;
+  cement.bond_tensile.mean *= 2;
+  EXPECT_EQ(hash_key(spec.fingerprint(cement)), key);
+  const Specimen shared = cached_or_generated(cement, spec, 1, dir_.string(), &was_cached);
+  EXPECT_TRUE(was_cached);
+  ASSERT_EQ(shared.size(), first.size());
+  EXPECT_EQ(shared.position, first.position);
+  ASSERT_EQ(shared.bonds.size(), first.bonds.size());
+  double mean_first = 0.0, mean_shared = 0.0;
+  for (std::size_t k = 0; k < first.bonds.size(); ++k) {
+    EXPECT_EQ(shared.bonds[k].i, first.bonds[k].i);
+    EXPECT_EQ(shared.bonds[k].j, first.bonds[k].j);
+    mean_first += first.bonds[k].tensile_strength / first.bonds.size();
+    mean_shared += shared.bonds[k].tensile_strength / first.bonds.size();
+  }
+  EXPECT_GT(mean_shared, 1.3 * mean_first);
+  // What shapes the packing is another key: other radii.
+  Material finer = m;
+  finer.radius_min *= 0.9;
+  EXPECT_NE(hash_key(spec.fingerprint(finer)), key);
 }
 
 }  // namespace

@@ -77,8 +77,7 @@ TEST(Walls, BallOffTheWallFeelsNothing) {
   const int w = sim.walls().add_wall("floor", 1e7, 1.0, 0.5);
   sim.walls().add_plane(w, "floor", Vec3::Zero(), Vec3::UnitZ());
   const int t = sim.walls().add_wall("tri", 1e7, 1.0, 0.5);
-  sim.walls().add_triangle(t, "tri", Vec3(-1e-3, 5e-3, 0), Vec3(1e-3, 5e-3, 0),
-                           Vec3(0, 7e-3, 0));
+  sim.walls().add_triangle(t, "tri", Vec3(-1e-3, 5e-3, 0), Vec3(1e-3, 5e-3, 0), Vec3(0, 7e-3, 0));
   sim.particles().v[0] = Vec3(1e-3, 0, 0);
   sim.run(3);
   EXPECT_EQ(sim.particles().force[0], Vec3::Zero());
@@ -148,8 +147,8 @@ TEST(Walls, TriangleFaceIsItsOwnSensor) {
   sim.add_particle(Vec3(1e-3, 1e-3, kR - overlap), kR);
   sim.add_particle(Vec3(11e-3, 1e-3, kR - 2 * overlap), kR);
   const int w = sim.walls().add_wall("cutter", 1e7, 1.0, 0.5);
-  const int f1 = sim.walls().add_triangle(w, "rake", Vec3::Zero(), Vec3(4e-3, 0, 0),
-                                          Vec3(0, 4e-3, 0));
+  const int f1 =
+      sim.walls().add_triangle(w, "rake", Vec3::Zero(), Vec3(4e-3, 0, 0), Vec3(0, 4e-3, 0));
   const int f2 = sim.walls().add_triangle(w, "chamfer", Vec3(10e-3, 0, 0), Vec3(14e-3, 0, 0),
                                           Vec3(10e-3, 4e-3, 0));
   sim.step();
@@ -169,12 +168,11 @@ TEST(Walls, BallSegmentContact2D) {
   struct Case {
     Vec3 closest, direction;
   };
-  const Case cases[] = {
-      {Vec3::Zero(), normal},           // over the middle, either side
-      {Vec3::Zero(), -normal},
-      {Vec3(1e-3, 0, 0.5e-3), normal},  // three quarters along
-      {b, Vec3(1, 0, 0.2).normalized()},    // past the end b: from the end point
-      {a, Vec3(-1, 0, 0.5).normalized()}};  // past the end a
+  const Case cases[] = {{Vec3::Zero(), normal},  // over the middle, either side
+                        {Vec3::Zero(), -normal},
+                        {Vec3(1e-3, 0, 0.5e-3), normal},      // three quarters along
+                        {b, Vec3(1, 0, 0.2).normalized()},    // past the end b: from the end point
+                        {a, Vec3(-1, 0, 0.5).normalized()}};  // past the end a
   for (const Case& c : cases) {
     const Vec3 x = c.closest + (kR - overlap) * c.direction;
     EXPECT_LT((closest_point_on_segment(x, a, b) - c.closest).norm(), 1e-15);

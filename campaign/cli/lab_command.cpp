@@ -40,7 +40,7 @@ void add_common(CLI::App* c, LabArgs& a) {
   c->add_option("--material", a.material, "material card: a name in materials/ or a YAML file")
       ->capture_default_str();
   c->add_option("--size-mm", a.size_mm,
-                "specimen side, mm (default: 6 in 3D, 15 in 2D; see docs/lab.md)");
+                "specimen side, mm (default: 10 in 3D, 15 in 2D; see docs/lab.md)");
   c->add_flag("--reference-size", a.reference_size,
               "the study's specimen: 20 mm cube (3D) or 30 mm square (2D)");
   c->add_option("--strain-rate", a.strain_rate, "axial strain rate, 1/s (default 20)");

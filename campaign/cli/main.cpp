@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   rockcut::cli::add_bench_command(app);
   rockcut::cli::add_calibrate_command(app);
   rockcut::cli::add_specimen_command(app);
+  rockcut::cli::add_cut_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

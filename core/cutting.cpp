@@ -1,0 +1,456 @@
+#include "core/cutting.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "core/confinement.h"
+#include "core/simulation.h"
+#include "core/specimen_generation.h"
+#include "core/vtk_writer.h"
+
+namespace rockcut {
+
+namespace {
+
+const std::vector<FidelityProfile>& profiles() {
+  static const std::vector<FidelityProfile> p = [] {
+    std::vector<FidelityProfile> v;
+    FidelityProfile thesis;
+    thesis.name = "thesis";
+    thesis.description = "the study's resolution: R 0.1-0.3 mm, 3D block 25 x 8 mm, 2D 40 x 15 mm";
+    v.push_back(thesis);
+    FidelityProfile standard = thesis;
+    standard.name = "standard";
+    standard.description = "grains x2 (3D) / x1.5 (2D), the study's blocks and cut lengths";
+    standard.radius_multiplier_3d = 2.0;
+    standard.radius_multiplier_2d = 1.5;
+    standard.sample_distance = 0.1e-3;
+    v.push_back(standard);
+    FidelityProfile quick = thesis;
+    quick.name = "quick";
+    quick.description = "grains x3 (3D) / x2 (2D), 3D block 16 mm long cut over 10 mm";
+    quick.radius_multiplier_3d = 3.0;
+    quick.radius_multiplier_2d = 2.0;
+    quick.block_length_3d = 16e-3;
+    quick.cut_length_3d = 10e-3;
+    quick.sample_distance = 0.1e-3;
+    v.push_back(quick);
+    FidelityProfile test = quick;
+    test.name = "test";
+    test.description = "for unit tests only: grains x4 (3D) / x3 (2D), short blocks";
+    test.radius_multiplier_3d = 4.0;
+    test.radius_multiplier_2d = 3.0;
+    test.block_length_3d = 12e-3;
+    test.cut_length_3d = 5e-3;
+    test.block_length_2d = 20e-3;
+    test.block_height_2d = 8e-3;
+    test.cut_length_2d = 10e-3;
+    test.sample_distance = 0.1e-3;
+    v.push_back(test);
+    return v;
+  }();
+  return p;
+}
+
+}  // namespace
+
+const FidelityProfile& fidelity_profile(const std::string& name) {
+  for (const FidelityProfile& p : profiles())
+    if (p.name == name) return p;
+  std::string known;
+  for (const FidelityProfile& p : profiles()) known += (known.empty() ? "" : ", ") + p.name;
+  throw std::invalid_argument(fmt::format("unknown fidelity '{}' (known: {})", name, known));
+}
+
+std::vector<std::string> fidelity_names() {
+  std::vector<std::string> n;
+  for (const FidelityProfile& p : profiles()) n.push_back(p.name);
+  return n;
+}
+
+void validate_job(const CutJob& job) {
+  const FidelityProfile& f = fidelity_profile(job.fidelity);
+  if (job.passes.empty()) throw std::invalid_argument("a cut needs at least one pass");
+  const double height = job.material.dim == 3 ? f.block_height_3d : f.block_height_2d;
+  for (const CutPass& p : job.passes) {
+    if (!(p.doc > 0.0)) throw std::invalid_argument("doc: the depth of cut must be positive");
+    if (p.doc >= 0.5 * height)
+      throw std::invalid_argument(fmt::format(
+          "doc: {:g} mm is not below half the block height ({:g} mm)", p.doc * 1e3, height * 1e3));
+    validate(job.cutter, p.doc);
+  }
+  if (!(job.velocity > 0.0)) throw std::invalid_argument("velocity must be positive");
+  if (job.confinement < 0.0) throw std::invalid_argument("confinement must not be negative");
+  if (job.cut_length < 0.0) throw std::invalid_argument("cut length must not be negative");
+  if ((job.material.dim == 2) != (job.cutter.shape == "polyline2d"))
+    throw std::invalid_argument(fmt::format("cutter '{}' does not fit a {}D job (2D takes polyline2d)",
+                                            job.cutter.shape, job.material.dim));
+}
+
+namespace {
+
+double nominal_ac(const CutterParams& c, double doc, int dim) {
+  if (dim == 2) return doc;  // per metre of thickness
+  if (c.shape == "circular") return ac_circular(c.diameter, doc, c.back_rake_deg, c.side_rake_deg);
+  return ac_rectangular(c.width, doc, c.side_rake_deg);
+}
+
+// Largest x of the cutter below the rock surface: what must stay behind the block's
+// entry face when the cutter starts.
+double front_below_surface(const CutterGeometry& g, double z_surface) {
+  double xmax = -1e30;
+  for (const CutterFace& f : g.faces) {
+    for (const auto& t : f.triangles)
+      for (const Vec3& v : t)
+        if (v.z() < z_surface) xmax = std::max(xmax, v.x());
+    for (const auto& s : f.segments)
+      for (const Vec3& v : s)
+        if (v.z() < z_surface) xmax = std::max(xmax, v.x());
+  }
+  return xmax;
+}
+
+double back_below_surface(const CutterGeometry& g, double z_surface) {
+  double xmin = 1e30;
+  for (const CutterFace& f : g.faces) {
+    for (const auto& t : f.triangles)
+      for (const Vec3& v : t)
+        if (v.z() < z_surface) xmin = std::min(xmin, v.x());
+    for (const auto& s : f.segments)
+      for (const Vec3& v : s)
+        if (v.z() < z_surface) xmin = std::min(xmin, v.x());
+  }
+  return xmin;
+}
+
+template <class Dim>
+class CutTest {
+ public:
+  explicit CutTest(const CutJob& job) : job_(job), f_(fidelity_profile(job.fidelity)) {}
+
+  CutResult run() {
+    const auto t0 = std::chrono::steady_clock::now();
+    validate_job(job_);
+    constexpr bool k3 = Dim::kDim == 3;
+    Material m = job_.material;
+    const double mult = k3 ? f_.radius_multiplier_3d : f_.radius_multiplier_2d;
+    m.radius_min *= mult;
+    m.radius_max *= mult;
+    length_ = k3 ? f_.block_length_3d : f_.block_length_2d;
+    height_ = k3 ? f_.block_height_3d : f_.block_height_2d;
+    cut_length_ = job_.cut_length > 0.0 ? job_.cut_length : (k3 ? f_.cut_length_3d : f_.cut_length_2d);
+    if (cut_length_ > length_ - 2.0 * m.radius_max * 2.0)
+      throw std::invalid_argument(fmt::format("cut length {:g} mm does not fit the {:g} mm block",
+                                              cut_length_ * 1e3, length_ * 1e3));
+    double doc_max = 0.0, span = 0.0;
+    for (const CutPass& p : job_.passes) {
+      doc_max = std::max(doc_max, p.doc);
+      if (k3) {
+        const CutterGeometry g = place_cutter(job_.cutter, p.doc, 0.0, 0.0, 0.0);
+        span = std::max(span, groove_width(g, RockProfile::flat(0.0)) + 2.0 * std::abs(p.y_offset));
+      }
+    }
+    width_ = k3 ? (job_.block_width > 0.0 ? job_.block_width : 2.5 * span) : 0.0;
+
+    SpecimenSpec spec;
+    spec.dim = Dim::kDim;
+    spec.box_hi = Vec3(length_, width_, height_);
+    spec.seed = job_.seed;
+    if (k3) {
+      // Coarser grains with depth (brief section 3); the top zone is deeper than any cut.
+      const double top = std::min(height_ * 0.6, std::max(3e-3, doc_max + 1.5e-3));
+      const double mid = 0.5 * (height_ - top);
+      spec.zones = {{0.0, mid, 2.0}, {mid, 2.0 * mid, 1.5}, {2.0 * mid, height_, 1.0}};
+    }
+    bool cached = false;
+    const Specimen s = cached_or_generated(
+        m, spec, job_.threads, job_.cache_dir.empty() ? default_specimen_cache_dir() : job_.cache_dir,
+        &cached);
+    SimulationParams params = simulation_params(m);
+    params.threads = job_.threads;
+    params.domain_lo = Vec3(-0.5 * length_, k3 ? -0.5 * width_ : -1.0, 0.0);
+    params.domain_hi = Vec3(1.5 * length_, k3 ? 1.5 * width_ : 1.0, 2.0 * height_);
+    Simulation<Dim> sim(params);
+    sim.load_specimen(s);
+    add_container(sim, m, doc_max);
+
+    CutResult r;
+    r.dim = Dim::kDim;
+    r.particles = sim.particles().size();
+    r.bonds = sim.bonds().size();
+    r.block_length = length_;
+    r.block_width = width_;
+    r.block_height = height_;
+    r.cut_length = cut_length_;
+    r.specimen_key = s.key;
+    r.fidelity = f_.name;
+    r.threads = sim.threads();
+
+    if (job_.confinement > 0.0) {
+      if constexpr (k3)
+        confinement_ = std::make_unique<ShiningLamp>(job_.confinement, 0.25 * m.radius_min);
+      else
+        confinement_ = std::make_unique<SpanningChain>(job_.confinement, 0.0, length_);
+    }
+    RockProfile rock = RockProfile::flat(height_);
+    for (std::size_t k = 0; k < job_.passes.size(); ++k) {
+      PassResult pr = run_pass(sim, m, static_cast<int>(k), rock, r);
+      r.passes.push_back(std::move(pr));
+    }
+    r.dt = sim.dt();
+    r.steps = sim.steps();
+    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  }
+
+ private:
+  void add_container(Simulation<Dim>& sim, const Material& m, double doc_max) {
+    WallSet& w = sim.walls();
+    const double kw = 10.0 * Dim::ball_normal_stiffness(m.contact_modulus, m.radius_max);
+    // The entry wall stays below the cutter's path; the far wall stands taller than the
+    // block to stop it rotating (brief section 5). All frictionless.
+    const double entry_top = height_ - doc_max - 2.0 * m.radius_max;
+    const double far_top = height_ + 5e-3;
+    const int bottom = w.add_wall("bottom", kw, 1.0, 0.0);
+    w.add_plane(bottom, "bottom", Vec3::Zero(), Vec3::UnitZ());
+    if constexpr (Dim::kDim == 3) {
+      const int entry = w.add_wall("entry", kw, 1.0, 0.0);
+      rectangle_x(w, entry, 0.0, entry_top);
+      const int far = w.add_wall("far", kw, 1.0, 0.0);
+      rectangle_x(w, far, length_, far_top);
+      const int ym = w.add_wall("y-", kw, 1.0, 0.0);
+      w.add_plane(ym, "y-", Vec3::Zero(), Vec3::UnitY());
+      const int yp = w.add_wall("y+", kw, 1.0, 0.0);
+      w.add_plane(yp, "y+", Vec3(0, width_, 0), -Vec3::UnitY());
+    } else {
+      const int entry = w.add_wall("entry", kw, 1.0, 0.0);
+      w.add_segment(entry, "entry", Vec3(0, 0, entry_top), Vec3(0, 0, 0));
+      const int far = w.add_wall("far", kw, 1.0, 0.0);
+      w.add_segment(far, "far", Vec3(length_, 0, 0), Vec3(length_, 0, far_top));
+    }
+  }
+
+  void rectangle_x(WallSet& w, int wall, double x, double top) {
+    const Vec3 a(x, 0, 0), b(x, width_, 0), c(x, width_, top), d(x, 0, top);
+    const std::string name = w.walls()[static_cast<std::size_t>(wall)].name;
+    w.add_triangle(wall, name, a, b, c);
+    w.add_triangle(wall, name, a, c, d);
+  }
+
+  Occluder occluder(const Simulation<Dim>& sim, int wall) const {
+    Occluder o;
+    for (int fi : sim.walls().walls()[static_cast<std::size_t>(wall)].faces) {
+      const WallFace& f = sim.walls().faces()[static_cast<std::size_t>(fi)];
+      if (f.kind == FaceKind::Triangle) o.triangles.push_back({f.a, f.b, f.c});
+      if (f.kind == FaceKind::Segment) o.segments.push_back({f.a, f.b});
+    }
+    return o;
+  }
+
+  void apply_confinement(Simulation<Dim>& sim, int cutter_wall) {
+    if (!confinement_) return;
+    ParticleArrays& p = sim.particles();
+    confinement_->compute(p.x, p.radius, cutter_wall >= 0 ? occluder(sim, cutter_wall) : Occluder{},
+                          pressure_);
+    p.external = pressure_;
+  }
+
+  // Cycles under the pressure until the block is at rest again.
+  std::int64_t equilibrate(Simulation<Dim>& sim, int cutter_wall) {
+    if (!confinement_) return 0;
+    std::int64_t steps = 0;
+    const int every = std::max(1, job_.confinement_interval);
+    for (; steps < 40000; steps += every) {
+      apply_confinement(sim, cutter_wall);
+      sim.run(every);
+      if (steps >= 2000 && sim.unbalanced_force_ratio() < 2e-3) break;
+    }
+    return steps;
+  }
+
+  PassResult run_pass(Simulation<Dim>& sim, const Material& m, int k, RockProfile& rock,
+                      CutResult& total) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const CutPass& pass = job_.passes[static_cast<std::size_t>(k)];
+    const double y_centre = Dim::kDim == 3 ? 0.5 * width_ + pass.y_offset : 0.0;
+    // Start with every part below the surface behind the entry face, a grain clear.
+    CutterGeometry g = place_cutter(job_.cutter, pass.doc, 0.0, y_centre, height_);
+    const double x0 = -(front_below_surface(g, height_) + 2.0 * m.radius_max);
+    g = place_cutter(job_.cutter, pass.doc, x0, y_centre, height_);
+    const double engagement = front_below_surface(g, height_) - back_below_surface(g, height_);
+
+    PassResult pr;
+    pr.pass = k + 1;
+    pr.doc = pass.doc;
+    pr.y_offset = pass.y_offset;
+    const ActiveSurface as = active_surface(g, rock);
+    pr.ac = as.total;
+    pr.ac_per_face = as.per_face;
+    pr.ac_nominal = nominal_ac(job_.cutter, pass.doc, Dim::kDim);
+    if (Dim::kDim == 3 && job_.cutter.shape == "circular" && job_.cutter.edge == "chamfered")
+      pr.ac_bookkeeping = ac_split_bookkeeping(job_.cutter.diameter, pass.doc,
+                                               job_.cutter.chamfer_length,
+                                               job_.cutter.back_rake_deg, job_.cutter.side_rake_deg);
+    pr.groove_width = groove_width(g, rock);
+    pr.mean_doc = mean_doc(g, rock);
+
+    const int wall = add_cutter_wall(sim.walls(), g, fmt::format("cutter-{}", k + 1),
+                                     m.cutter_normal_stiffness, m.cutter_kn_ks, m.cutter_friction);
+    sim.set_phase(fmt::format("confinement-{}", k + 1));
+    const std::size_t cracks_before_conf = sim.cracks().size();
+    total.confinement_steps += equilibrate(sim, wall);
+    total.cracks_confinement += sim.cracks().size() - cracks_before_conf;
+
+    sim.set_phase(fmt::format("cutting-{}", k + 1));
+    const std::size_t t_before = sim.cracks_of(BondMode::Tension);
+    const std::size_t s_before = sim.cracks_of(BondMode::Shear);
+    Wall& cutter = sim.walls().walls()[static_cast<std::size_t>(wall)];
+    cutter.velocity = Vec3(job_.velocity, 0, 0);
+    std::vector<std::string> names;
+    for (const CutterFace& f : g.faces)
+      if (std::find(names.begin(), names.end(), f.name) == names.end()) names.push_back(f.name);
+    std::vector<double> xs, ft, fn, fl, ct, cs;
+    std::map<std::string, std::vector<double>> face_f[3];
+    const double travel = cut_length_ - x0;  // lowest point from x0 to cut_length
+    double next_sample = 0.0;
+    const int every = std::max(1, job_.confinement_interval);
+    const std::int64_t steps0 = sim.steps();
+    for (std::int64_t s = 0;; ++s) {
+      if (confinement_ && s % every == 0) apply_confinement(sim, wall);
+      sim.step();
+      const double moved = sim.walls().walls()[static_cast<std::size_t>(wall)].displacement.x();
+      const double x = x0 + moved;  // lowest point, from the block's entry face
+      if (moved >= next_sample) {
+        next_sample += f_.sample_distance;
+        Vec3 sum = Vec3::Zero();
+        std::map<std::string, Vec3> per;
+        for (int fi : sim.walls().walls()[static_cast<std::size_t>(wall)].faces) {
+          const WallFace& face = sim.walls().faces()[static_cast<std::size_t>(fi)];
+          per[face.name] += face.force;
+          sum += face.force;
+        }
+        xs.push_back(x);
+        ft.push_back(-sum.x());
+        fn.push_back(sum.z());
+        fl.push_back(sum.y());
+        ct.push_back(static_cast<double>(sim.cracks_of(BondMode::Tension) - t_before));
+        cs.push_back(static_cast<double>(sim.cracks_of(BondMode::Shear) - s_before));
+        for (const std::string& n : names) {
+          const Vec3 v = per.count(n) ? per[n] : Vec3::Zero();
+          for (int a = 0; a < 3; ++a) face_f[a][n].push_back(v[a]);
+        }
+        if (job_.on_progress) job_.on_progress(k + 1, moved, travel);
+      }
+      if (moved >= travel) break;
+    }
+    cutter.velocity.setZero();
+    cutter.active = false;  // the next pass brings its own cutter
+    pr.steps = sim.steps() - steps0;
+    pr.cracks_tension = sim.cracks_of(BondMode::Tension) - t_before;
+    pr.cracks_shear = sim.cracks_of(BondMode::Shear) - s_before;
+
+    // Metrics over the steady part of the record inside the block.
+    std::vector<double> cracks(ct.size());
+    for (std::size_t i = 0; i < ct.size(); ++i) cracks[i] = ct[i] + cs[i];
+    std::vector<double> fts = ft, fns = fn, fls = fl;
+    if (Dim::kDim == 2) {
+      // 2D forces fluctuate grain by grain; the brief smooths them (window 0.5 mm).
+      const std::size_t n = 2 * static_cast<std::size_t>(0.25e-3 / f_.sample_distance) + 1;
+      fts = moving_average(ft, n);
+      fns = moving_average(fn, n);
+      fls = moving_average(fl, n);
+    }
+    std::vector<double> xin;
+    std::size_t first = 0;
+    while (first < xs.size() && xs[first] < 0.0) ++first;
+    auto tail = [first](const std::vector<double>& v) {
+      return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(first), v.end());
+    };
+    xin = tail(xs);
+    if (xin.size() >= 10) {
+      pr.window = steady_state_window(xin, tail(fts), engagement);
+      pr.metrics = cut_metrics(xin, tail(fts), tail(fns), tail(fls), tail(cracks), pr.window,
+                               pr.ac > 0.0 ? pr.ac : pr.ac_nominal);
+      pr.e_nominal = pr.metrics.ft_mean / pr.ac_nominal;
+      pr.s_nominal = pr.metrics.fn_mean / pr.ac_nominal;
+      pr.cracks_penetration = pr.metrics.cracks_penetration;
+      pr.cracks_per_mm = pr.metrics.cracks_per_mm;
+    } else {
+      pr.window.note = "record too short for a steady state";
+    }
+    std::vector<double> x_mm = xs;
+    for (double& v : x_mm) v *= 1e3;
+    pr.signals.columns = {{"x", "mm", x_mm}, {"ft", "N", ft}, {"fn", "N", fn}, {"fl", "N", fl},
+                          {"ft_smoothed", "N", fts}, {"fn_smoothed", "N", fns},
+                          {"cracks_tension", "-", ct}, {"cracks_shear", "-", cs}};
+    for (const std::string& n : names) {
+      pr.signals.columns.push_back({"fx_" + n, "N", face_f[0][n]});
+      pr.signals.columns.push_back({"fy_" + n, "N", face_f[1][n]});
+      pr.signals.columns.push_back({"fz_" + n, "N", face_f[2][n]});
+    }
+    pr.signals.attributes["force_convention"] =
+        "ft = -(force on cutter).x, fn = (force on cutter).z, fl = (force on cutter).y";
+    pr.signals.attributes["per_unit"] = Dim::kDim == 2 ? "1 m of thickness" : "cutter";
+    if (!job_.snapshot_dir.empty()) write_snapshot(sim, wall, k);
+    rock = rock.carved_by(g);
+    pr.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return pr;
+  }
+
+  void write_snapshot(const Simulation<Dim>& sim, int wall, int k) const {
+    std::filesystem::create_directories(job_.snapshot_dir);
+    const ParticleArrays& p = sim.particles();
+    ParticleSnapshot snap;
+    snap.x = p.x;
+    snap.v = p.v;
+    snap.radius = p.radius;
+    snap.zone = std::vector<int>(p.zone.begin(), p.zone.end());
+    snap.damage = damage_per_ball(sim);
+    write_particles_vtp(snap, fmt::format("{}/particles_pass{}.vtp", job_.snapshot_dir, k + 1));
+    std::vector<CrackLine> lines;
+    std::vector<std::uint32_t> slot(p.size());
+    for (std::uint32_t i = 0; i < p.size(); ++i) slot[p.id[i]] = i;
+    for (const Crack& c : sim.cracks()) {
+      const Vec3 d = 0.5 * (p.x[slot[c.j]] - p.x[slot[c.i]]).normalized() * c.radius;
+      lines.push_back({c.position - d, c.position + d, static_cast<int>(c.mode), c.time});
+    }
+    write_cracks_vtp(lines, fmt::format("{}/cracks_pass{}.vtp", job_.snapshot_dir, k + 1));
+    std::map<std::string, MeshFace> faces;
+    for (int fi : sim.walls().walls()[static_cast<std::size_t>(wall)].faces) {
+      const WallFace& f = sim.walls().faces()[static_cast<std::size_t>(fi)];
+      MeshFace& mf = faces[f.name];
+      if (mf.name.empty()) {
+        mf.name = f.name;
+        mf.force = Vec3::Zero();
+      }
+      if (f.kind == FaceKind::Triangle) mf.triangles.push_back({f.a, f.b, f.c});
+      if (f.kind == FaceKind::Segment) mf.segments.push_back({f.a, f.b});
+      mf.force += f.force;
+    }
+    std::vector<MeshFace> list;
+    for (auto& [n, f] : faces) list.push_back(f);
+    write_mesh_vtp(list, fmt::format("{}/cutter_pass{}.vtp", job_.snapshot_dir, k + 1));
+  }
+
+  CutJob job_;
+  const FidelityProfile& f_;
+  double length_ = 0, width_ = 0, height_ = 0, cut_length_ = 0;
+  std::unique_ptr<Confinement> confinement_;
+  std::vector<Vec3> pressure_;
+};
+
+}  // namespace
+
+CutResult run_cut(const CutJob& job) {
+  if (job.material.dim == 3) return CutTest<Space3D>(job).run();
+  if (job.material.dim == 2) return CutTest<Plane2D>(job).run();
+  throw std::invalid_argument("material dimension must be 2 or 3");
+}
+
+}  // namespace rockcut

@@ -1,0 +1,97 @@
+// The single-cutter cutting test (brief section 5): a rock block in frictionless
+// walls, optionally under mud pressure (shining lamp in 3D, spanning chain in 2D),
+// cut at constant depth and velocity by a rigid cutter whose faces are force sensors.
+// One job may hold several passes on the same block (grooves).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/active_surface.h"
+#include "core/cut_signal.h"
+#include "core/cutter.h"
+#include "core/material.h"
+#include "core/table_io.h"
+
+namespace rockcut {
+
+// Resolution and size of a cut. `thesis` is the reference study's (brief sections 2-5);
+// the others trade accuracy for time (docs/cutting.md measures how much).
+struct FidelityProfile {
+  std::string name;
+  std::string description;
+  double radius_multiplier_3d = 1.0;  // on the card's grain sizes
+  double radius_multiplier_2d = 1.0;
+  double block_length_3d = 25e-3, block_height_3d = 8e-3;
+  double block_length_2d = 40e-3, block_height_2d = 15e-3;
+  double cut_length_3d = 20e-3, cut_length_2d = 25e-3;
+  double sample_distance = 0.05e-3;  // m of cutter travel between samples
+};
+const FidelityProfile& fidelity_profile(const std::string& name);
+std::vector<std::string> fidelity_names();
+
+struct CutPass {
+  double doc = 1e-3;       // m
+  double y_offset = 0.0;   // lateral offset of the cutter from the block's centre line, m
+};
+
+struct CutJob {
+  Material material;
+  CutterParams cutter;
+  std::vector<CutPass> passes{CutPass{}};
+  double velocity = 1.0;        // m/s
+  double confinement = 0.0;     // mud pressure, Pa
+  std::string fidelity = "quick";
+  double cut_length = 0.0;      // m; 0 = the profile's
+  double block_width = 0.0;     // 3D, m; 0 = 2.5 x the widest groove
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::string cache_dir;        // specimens; empty = default
+  int confinement_interval = 200;  // steps between re-evaluations of the pressure
+  std::string snapshot_dir;     // VTK snapshots at the end of each pass when set
+  std::function<void(int pass, double done, double total)> on_progress;
+};
+
+// Refuses a job that cannot make sense, naming the parameter (std::invalid_argument).
+void validate_job(const CutJob& job);
+
+struct PassResult {
+  int pass = 0;
+  double doc = 0.0, y_offset = 0.0;
+  double ac = 0.0;              // geometric, against the rock left by earlier passes, m^2
+  double ac_nominal = 0.0;      // the sharp cutter's closed form (the study's E convention)
+  std::map<std::string, double> ac_per_face;  // exact projection per face
+  AcSplit ac_bookkeeping;       // the study's flat face/chamfer bookkeeping (circular)
+  double mean_doc = 0.0, groove_width = 0.0;
+  SteadyWindow window;
+  CutMetrics metrics{};         // E and S on the geometric Ac
+  double e_nominal = 0.0, s_nominal = 0.0;  // on ac_nominal
+  std::size_t cracks_tension = 0, cracks_shear = 0;  // during this pass
+  double cracks_penetration = 0.0, cracks_per_mm = 0.0;
+  Table signals;                // x_mm, ft_n, fn_n, fl_n, per-face forces, cracks
+  std::int64_t steps = 0;
+  double wall_s = 0.0;
+};
+
+struct CutResult {
+  int dim = 3;
+  std::vector<PassResult> passes;
+  std::size_t particles = 0, bonds = 0;
+  double block_length = 0, block_width = 0, block_height = 0;
+  double cut_length = 0.0;
+  double dt = 0.0;
+  std::int64_t steps = 0;
+  std::int64_t confinement_steps = 0;
+  std::size_t cracks_confinement = 0;
+  double wall_s = 0.0;
+  int threads = 0;
+  std::string specimen_key;
+  std::string fidelity;
+};
+
+CutResult run_cut(const CutJob& job);
+
+}  // namespace rockcut
