@@ -174,8 +174,10 @@ class CutTest {
         &cached);
     SimulationParams params = simulation_params(m);
     params.threads = job_.threads;
-    params.domain_lo = Vec3(-0.5 * length_, k3 ? -0.5 * width_ : -1.0, 0.0);
-    params.domain_hi = Vec3(1.5 * length_, k3 ? 1.5 * width_ : 1.0, 2.0 * height_);
+    // Chips fly off at tens of m/s in an atmospheric cut: only a ball far beyond any
+    // debris path (half a metre) counts as lost.
+    params.domain_lo = Vec3(-0.2, -0.2, -0.02);
+    params.domain_hi = Vec3(0.2, 0.2, 0.2);
     Simulation<Dim> sim(params);
     sim.load_specimen(s);
     add_container(sim, m, doc_max);

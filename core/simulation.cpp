@@ -669,9 +669,17 @@ void Simulation<Dim>::finish_step() {
             "blow-up at step {} (t = {:.6g} s): ball {} moves at {:.3g} m/s (limit {:.3g} m/s)",
             steps_, time_, i, p_.v[i].norm(), params_.max_speed));
     }
-    throw SimulationError(fmt::format(
-        "lost balls at step {} (t = {:.6g} s): a ball left the domain far behind the walls",
-        steps_, time_));
+    const Vec3 span = params_.domain_hi - params_.domain_lo;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      const Vec3& x = p_.x[i];
+      if ((x.array() < (params_.domain_lo - span).array()).any() ||
+          (x.array() > (params_.domain_hi + span).array()).any())
+        throw SimulationError(fmt::format(
+            "lost balls at step {} (t = {:.6g} s): ball {} at ({:.4g}, {:.4g}, {:.4g}) mm, moving "
+            "at {:.3g} m/s, left the domain far behind the walls",
+            steps_, time_, p_.id[i], x.x() * 1e3, x.y() * 1e3, x.z() * 1e3, p_.v[i].norm()));
+    }
+    throw SimulationError(fmt::format("lost balls at step {} (t = {:.6g} s)", steps_, time_));
   }
   if (flags & kFlagBondBroke) {
     for (std::size_t k = 0; k < bonds_.size(); ++k) {

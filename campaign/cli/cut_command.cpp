@@ -229,7 +229,8 @@ void run(CutArgs a) {
   j["cutter_normal_stiffness_n_per_m"] = job.material.cutter_normal_stiffness;
   j["cutter_friction"] = job.material.cutter_friction;
   // The first pass's results at the top level; every pass under "passes".
-  for (const auto& [k, v] : pass_json(r.passes.front(), r.dim).items()) j[k] = v;
+  const nlohmann::ordered_json first = pass_json(r.passes.front(), r.dim);
+  for (const auto& [k, v] : first.items()) j[k] = v;
   j["particles"] = r.particles;
   j["bonds"] = r.bonds;
   j["block_mm"] = {r.block_length * 1e3, r.block_width * 1e3, r.block_height * 1e3};
