@@ -174,10 +174,11 @@ class CutTest {
         &cached);
     SimulationParams params = simulation_params(m);
     params.threads = job_.threads;
-    // Chips fly off at tens of m/s in an atmospheric cut: only a ball far beyond any
-    // debris path (half a metre) counts as lost.
-    params.domain_lo = Vec3(-0.2, -0.2, -0.02);
-    params.domain_hi = Vec3(0.2, 0.2, 0.2);
+    // Chips fly off at tens of m/s in an atmospheric cut: debris that leaves the scene
+    // (the block grown by its own size on every side) is frozen there.
+    params.domain_lo = Vec3(0.0, k3 ? 0.0 : -0.5, 0.0);
+    params.domain_hi = Vec3(length_, k3 ? width_ : 0.5, height_);
+    params.freeze_escaped = true;
     Simulation<Dim> sim(params);
     sim.load_specimen(s);
     add_container(sim, m, doc_max);
@@ -207,6 +208,7 @@ class CutTest {
     }
     r.dt = sim.dt();
     r.steps = sim.steps();
+    r.balls_escaped = sim.escaped();
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
   }
@@ -334,7 +336,8 @@ class CutTest {
         std::map<std::string, Vec3> per;
         for (int fi : sim.walls().walls()[static_cast<std::size_t>(wall)].faces) {
           const WallFace& face = sim.walls().faces()[static_cast<std::size_t>(fi)];
-          per[face.name] += face.force;
+          // Eigen leaves a default-constructed vector uninitialised: start at zero.
+          per.try_emplace(face.name, Vec3::Zero()).first->second += face.force;
           sum += face.force;
         }
         xs.push_back(x);

@@ -81,6 +81,7 @@ std::uint32_t Simulation<Dim>::add_particle(const Vec3& x, double r, int zone) {
   p_.kn_ball.push_back(Dim::ball_normal_stiffness(params_.contact_modulus, r));
   p_.zone.push_back(zone);
   p_.id.push_back(static_cast<std::uint32_t>(p_.id.size()));
+  p_.frozen.push_back(0);
   rebuild_needed_ = true;
   return static_cast<std::uint32_t>(p_.size() - 1);
 }
@@ -246,6 +247,7 @@ void Simulation<Dim>::remove_particles(const std::vector<char>& remove) {
   keep(q.kn_ball, p_.kn_ball);
   keep(q.zone, p_.zone);
   keep(q.id, p_.id);
+  keep(q.frozen, p_.frozen);
   p_ = std::move(q);
   contacts_.clear();
   wall_contacts_.clear();
@@ -641,11 +643,13 @@ void Simulation<Dim>::integrate() {
     Dim::project_rotation(m);
     p_.force[i] = f;
     p_.moment[i] = m;
+    if (p_.frozen[i]) return;
     p_.v[i] += damped(f, p_.v[i], alpha) * (p_.inv_mass[i] * dt);
     p_.w[i] += damped(m, p_.w[i], alpha) * (p_.inv_inertia[i] * dt);
     p_.x[i] += p_.v[i] * dt;
     const Vec3& x = p_.x[i];
     const double v2 = p_.v[i].squaredNorm();
+    // (frozen balls returned above)
     if (!(v2 <= vmax2) || !std::isfinite(x.sum()) || (x.array() < dom_lo.array()).any() ||
         (x.array() > dom_hi.array()).any())
       step_flags_.fetch_or(kFlagBlowup, std::memory_order_relaxed);
@@ -656,7 +660,28 @@ void Simulation<Dim>::integrate() {
 
 template <class Dim>
 void Simulation<Dim>::finish_step() {
-  const unsigned flags = step_flags_.exchange(0);
+  unsigned flags = step_flags_.exchange(0);
+  if ((flags & kFlagBlowup) && params_.freeze_escaped) {
+    // Debris beyond the scene stops there; anything else is a real blow-up.
+    const Vec3 span = params_.domain_hi - params_.domain_lo;
+    bool other = false;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      if (p_.frozen[i]) continue;
+      const Vec3& x = p_.x[i];
+      const bool finite = std::isfinite(x.sum()) && std::isfinite(p_.v[i].sum());
+      const bool outside = (x.array() < (params_.domain_lo - span).array()).any() ||
+                           (x.array() > (params_.domain_hi + span).array()).any();
+      if (finite && outside && p_.v[i].norm() <= params_.max_speed) {
+        p_.frozen[i] = 1;
+        p_.v[i].setZero();
+        p_.w[i].setZero();
+        ++escaped_;
+      } else if (!finite || p_.v[i].norm() > params_.max_speed) {
+        other = true;
+      }
+    }
+    if (!other) flags &= ~kFlagBlowup;
+  }
   if (flags & kFlagBlowup) {
     for (std::size_t i = 0; i < p_.size(); ++i) {
       const Vec3& x = p_.x[i];

@@ -46,6 +46,9 @@ struct SimulationParams {
   // Balls outside this box (grown by its own size on each side) are lost.
   Vec3 domain_lo = Vec3::Constant(-1.0);
   Vec3 domain_hi = Vec3::Constant(1.0);
+  // What leaving that box means: a failed run (lab tests), or debris that has left the
+  // scene (cutting: chips fly off) and is frozen where it is, out of the dynamics.
+  bool freeze_escaped = false;
   int threads = 0;  // 0 = all cores
 };
 
@@ -95,6 +98,7 @@ struct ParticleArrays {
   std::vector<double> radius, mass, inv_mass, inv_inertia, kn_ball;
   std::vector<std::int32_t> zone;
   std::vector<std::uint32_t> id;  // index in the specimen as loaded (storage is sorted in space)
+  std::vector<char> frozen;       // escaped debris, no longer integrated
   std::size_t size() const { return radius.size(); }
 };
 
@@ -146,6 +150,7 @@ class Simulation {
   std::int64_t steps() const { return steps_; }
   std::int64_t rebuilds() const { return rebuilds_; }
   int threads() const { return threads_; }
+  std::size_t escaped() const { return escaped_; }
 
   std::size_t intact_bonds() const;
   std::size_t cracks_of(BondMode m) const;
@@ -203,6 +208,7 @@ class Simulation {
   double time_ = 0.0;
   std::int64_t steps_ = 0;
   std::int64_t rebuilds_ = 0;
+  std::size_t escaped_ = 0;
   bool rebuild_needed_ = true;
   // Raised by the parallel loops: 1 rebuild due, 2 a bond broke, 4 blow-up.
   std::atomic<unsigned> step_flags_{0};

@@ -5,15 +5,15 @@ grain:
   density_kg_m3: 2650
   radius_min_mm: 0.1
   radius_ratio: 3
-  contact_modulus_gpa: 7.68472910984955
+  contact_modulus_gpa: 7.868104026457697
   kn_ks: 3
   friction: 20
 cement:
   radius_multiplier: 1
-  modulus_gpa: 7.68472910984955
+  modulus_gpa: 7.868104026457697
   kn_ks: 3
-  tensile_strength_mpa: {mean: 71.06479920069689, std: 49.74535944048782}
-  shear_strength_mpa: {mean: 82.56551716397916, std: 57.79586201478541}
+  tensile_strength_mpa: {mean: 76.20862945046452, std: 53.34604061532516}
+  shear_strength_mpa: {mean: 76.20862945046452, std: 53.34604061532516}
   negative_draw: resample
 packing:
   porosity: 0.2
@@ -25,11 +25,11 @@ cutter_contact:
   kn_ks: 1
   friction: 0.4
 provenance:
-  achieved: "UCS 72.83 MPa, E 8.603 GPa, sigma1 147.28 MPa; brittle unconfined, ductile confined"
-  calibrated_by: "rockcut calibrate --target lab-vosges --dim 2d (rockcut 0.1.0, commit cb354f3b4cd6-dirty)"
-  iterations: "14"
+  achieved: "UCS 73.80 MPa, E 8.735 GPa, sigma1 144.90 MPa; brittle unconfined, ductile confined"
+  calibrated_by: "rockcut calibrate --target lab-vosges --dim 2d (rockcut 0.1.0, commit ad297fd502f8-dirty)"
+  iterations: "4"
   lab_protocol: "specimen 15 mm, seed 1, strain rate 20 /s"
-  multipliers: "moduli x1.18227, strengths x1.42130, shear x1.16183"
+  multipliers: "moduli x1.21048, strengths x1.52417, shear x1.00000"
   optimiser: "NLopt LN_SBPLX (Subplex) on ln a, ln b, ln c, after a proportional scaling step"
   start_card: "pfc-vosges-2d"
   target: "lab-vosges: UCS 71 MPa, E 8.668 GPa, sigma1 148 MPa at sigma3 20 MPa"

@@ -239,6 +239,7 @@ void run(CutArgs a) {
   j["steps"] = r.steps;
   j["confinement_steps"] = r.confinement_steps;
   j["cracks_confinement"] = r.cracks_confinement;
+  j["balls_escaped"] = r.balls_escaped;
   j["threads"] = r.threads;
   j["wall_s"] = r.wall_s;
   j["specimen_key"] = r.specimen_key;

@@ -1,0 +1,126 @@
+// Cutting tests on tiny 2D blocks (the `test` fidelity): bookkeeping of the forces,
+// the grooves and the refusals. The physics runs live in docs/validation.md.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/cutting.h"
+#include "core/material.h"
+#include "core/simulation.h"
+
+namespace rockcut {
+namespace {
+
+CutJob tiny_2d_job() {
+  CutJob job;
+  job.material = load_material("vosges-2d");
+  job.cutter.shape = "polyline2d";
+  job.fidelity = "test";
+  job.passes = {CutPass{1e-3, 0.0}};
+  job.threads = 2;
+  job.cache_dir = (std::filesystem::temp_directory_path() / "rockcut-cutting-tests").string();
+  return job;
+}
+
+const CutResult& tiny_2d_cut() {
+  static const CutResult r = run_cut(tiny_2d_job());
+  return r;
+}
+
+TEST(Cutting, PerFaceForcesSumToTheTotal) {
+  const PassResult& p = tiny_2d_cut().passes.at(0);
+  const Table& t = p.signals;
+  const auto& ft = t.col("ft").values;
+  const auto& fn = t.col("fn").values;
+  ASSERT_GT(ft.size(), 50u);
+  for (std::size_t i = 0; i < ft.size(); ++i) {
+    double fx = 0.0, fz = 0.0;
+    for (const Column& c : t.columns) {
+      if (c.name.rfind("fx_", 0) == 0) fx += c.values[i];
+      if (c.name.rfind("fz_", 0) == 0) fz += c.values[i];
+    }
+    EXPECT_NEAR(-fx, ft[i], 1e-9 * (1.0 + std::abs(ft[i])));
+    EXPECT_NEAR(fz, fn[i], 1e-9 * (1.0 + std::abs(fn[i])));
+  }
+}
+
+TEST(Cutting, TheCutterCutsRockAndBreaksBonds) {
+  const CutResult& r = tiny_2d_cut();
+  const PassResult& p = r.passes.at(0);
+  EXPECT_GT(p.metrics.ft_mean, 0.0);
+  EXPECT_GT(p.cracks_tension + p.cracks_shear, 0u);
+  // 2D: Ac is the depth times the 1 m thickness.
+  EXPECT_NEAR(p.ac, 1e-3, 1e-12);
+  EXPECT_NEAR(p.metrics.e, p.metrics.ft_mean / p.ac, 1e-9 * p.metrics.e);
+  EXPECT_GT(r.particles, 0u);
+}
+
+TEST(Cutting, ForcesBeforeTheBlockAreZero) {
+  // Until it reaches the block's entry face the cutter moves through empty space.
+  const Table& t = tiny_2d_cut().passes.at(0).signals;
+  const auto& x = t.col("x").values;  // mm, lowest point from the entry face
+  const auto& ft = t.col("ft").values;
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (x[i] < -1.0) {
+      EXPECT_EQ(ft[i], 0.0) << "at x = " << x[i] << " mm";
+      ++checked;
+    }
+  EXPECT_GT(checked, 0u);
+}
+
+TEST(Cutting, ACutterInEmptySpaceFeelsNothing) {
+  Simulation<Space3D> sim(SimulationParams{});
+  sim.add_particle(Vec3(0.0, 0.0, 0.05), 1e-3);  // far above the cutter's path
+  CutterParams c;
+  const CutterGeometry g = place_cutter(c, 1e-3, 0.0, 0.0, 0.0);
+  const int w = add_cutter_wall(sim.walls(), g, "cutter", 1e8, 1.0, 0.4);
+  sim.walls().walls()[static_cast<std::size_t>(w)].velocity = Vec3(1.0, 0.0, 0.0);
+  for (int s = 0; s < 200; ++s) {
+    sim.step();
+    EXPECT_EQ(sim.walls().wall_force(w), Vec3::Zero());
+  }
+}
+
+TEST(Cutting, SecondPassInTheSameGrooveMeetsLessRock) {
+  CutJob job = tiny_2d_job();
+  job.passes = {CutPass{1e-3, 0.0}, CutPass{1e-3, 0.0}, CutPass{2e-3, 0.0}};
+  const CutResult r = run_cut(job);
+  ASSERT_EQ(r.passes.size(), 3u);
+  EXPECT_NEAR(r.passes[0].ac, 1e-3, 1e-12);
+  EXPECT_NEAR(r.passes[1].ac, 0.0, 1e-12);  // same path, same depth: nothing left
+  EXPECT_NEAR(r.passes[2].ac, 1e-3, 1e-12);  // the deeper second millimetre
+  EXPECT_LT(r.passes[1].metrics.ft_mean, r.passes[0].metrics.ft_mean);
+}
+
+TEST(Cutting, RefusesJobsThatMakeNoSense) {
+  CutJob job = tiny_2d_job();
+  job.passes = {CutPass{5e-3, 0.0}};  // test block is 8 mm high
+  EXPECT_THROW(validate_job(job), std::invalid_argument);
+  job = tiny_2d_job();
+  job.fidelity = "extreme";
+  EXPECT_THROW(validate_job(job), std::invalid_argument);
+  job = tiny_2d_job();
+  job.cutter.shape = "hexagonal";
+  EXPECT_THROW(validate_job(job), std::invalid_argument);
+  CutJob job3 = tiny_2d_job();
+  job3.material = load_material("vosges-3d");
+  job3.cutter.shape = "circular";
+  job3.cutter.side_rake_deg = 90.0;
+  EXPECT_THROW(validate_job(job3), std::invalid_argument);
+  job3.cutter.side_rake_deg = 0.0;
+  job3.cutter.shape = "polyline2d";  // a 2D cutter on a 3D job
+  EXPECT_THROW(validate_job(job3), std::invalid_argument);
+  try {
+    job = tiny_2d_job();
+    job.passes = {CutPass{9e-3, 0.0}};
+    validate_job(job);
+    FAIL() << "a DOC above the block was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("doc"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace rockcut
