@@ -82,7 +82,8 @@ void validate_job(const CutJob& job) {
     if (!(p.doc > 0.0)) throw std::invalid_argument("doc: the depth of cut must be positive");
     if (p.doc >= 0.5 * height)
       throw std::invalid_argument(fmt::format(
-          "doc: {:g} mm is not below half the block height ({:g} mm)", p.doc * 1e3, height * 1e3));
+          "doc: {:g} mm must stay below half the {:g} mm block height ({:g} mm)", p.doc * 1e3,
+          height * 1e3, 0.5 * height * 1e3));
     validate(job.cutter, p.doc);
   }
   if (!(job.velocity > 0.0)) throw std::invalid_argument("velocity must be positive");
@@ -101,32 +102,25 @@ double nominal_ac(const CutterParams& c, double doc, int dim) {
   return ac_rectangular(c.width, doc, c.side_rake_deg);
 }
 
-// Largest x of the cutter below the rock surface: what must stay behind the block's
-// entry face when the cutter starts.
-double front_below_surface(const CutterGeometry& g, double z_surface) {
-  double xmax = -1e30;
+// Extent along x of the cutter below the rock surface: its front must stay behind the
+// block's entry face at the start, and front - back is the engagement distance.
+struct XExtent {
+  double back = 1e30, front = -1e30;
+};
+XExtent extent_below_surface(const CutterGeometry& g, double z_surface) {
+  XExtent e;
+  auto take = [&](const Vec3& v) {
+    if (v.z() >= z_surface) return;
+    e.back = std::min(e.back, v.x());
+    e.front = std::max(e.front, v.x());
+  };
   for (const CutterFace& f : g.faces) {
     for (const auto& t : f.triangles)
-      for (const Vec3& v : t)
-        if (v.z() < z_surface) xmax = std::max(xmax, v.x());
-    for (const auto& s : f.segments)
-      for (const Vec3& v : s)
-        if (v.z() < z_surface) xmax = std::max(xmax, v.x());
+      for (const Vec3& v : t) take(v);
+    for (const auto& sgm : f.segments)
+      for (const Vec3& v : sgm) take(v);
   }
-  return xmax;
-}
-
-double back_below_surface(const CutterGeometry& g, double z_surface) {
-  double xmin = 1e30;
-  for (const CutterFace& f : g.faces) {
-    for (const auto& t : f.triangles)
-      for (const Vec3& v : t)
-        if (v.z() < z_surface) xmin = std::min(xmin, v.x());
-    for (const auto& s : f.segments)
-      for (const Vec3& v : s)
-        if (v.z() < z_surface) xmin = std::min(xmin, v.x());
-  }
-  return xmin;
+  return e;
 }
 
 template <class Dim>
@@ -285,9 +279,10 @@ class CutTest {
     const double y_centre = Dim::kDim == 3 ? 0.5 * width_ + pass.y_offset : 0.0;
     // Start with every part below the surface behind the entry face, a grain clear.
     CutterGeometry g = place_cutter(job_.cutter, pass.doc, 0.0, y_centre, height_);
-    const double x0 = -(front_below_surface(g, height_) + 2.0 * m.radius_max);
+    const double x0 = -(extent_below_surface(g, height_).front + 2.0 * m.radius_max);
     g = place_cutter(job_.cutter, pass.doc, x0, y_centre, height_);
-    const double engagement = front_below_surface(g, height_) - back_below_surface(g, height_);
+    const XExtent placed = extent_below_surface(g, height_);
+    const double engagement = placed.front - placed.back;
 
     PassResult pr;
     pr.pass = k + 1;

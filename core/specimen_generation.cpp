@@ -19,7 +19,7 @@ namespace rockcut {
 // differ in stiffness or cement (calibration iterations, say) share one packing.
 std::string SpecimenSpec::fingerprint(const Material& m) const {
   std::string s = fmt::format(
-      "packing-v2 dim={} lo={},{},{} hi={},{},{} seed={} seat={} rmin={} rmax={} porosity={} "
+      "packing-v3 dim={} lo={},{},{} hi={},{},{} seed={} seat={} rmin={} rmax={} porosity={} "
       "gap={} density={} packing_modulus={}",
       dim, box_lo.x(), box_lo.y(), box_lo.z(), box_hi.x(), box_hi.y(), box_hi.z(), seed,
       seating_stress, m.radius_min, m.radius_max, m.porosity, m.bond_gap_tolerance, m.density,

@@ -3,6 +3,8 @@
 // failure, the crack record, and the negative-draw rule of the strength draws.
 #include <gtest/gtest.h>
 
+#include "tests/support.h"
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -26,28 +28,13 @@ constexpr double kBondKnKs = 4.0;
 constexpr double kHuge = 1e30;  // a strength that never fails
 
 SimulationParams clean_params() {
-  SimulationParams p;
-  p.contact_modulus = kEc;
-  p.contact_kn_ks = 3.0;
-  p.friction = 0.5;
+  SimulationParams p = testing_support::hand_check_params(kEc, 3.0, 0.5);
   p.bond_modulus = kEb;
   p.bond_kn_ks = kBondKnKs;
-  p.local_damping = 0.0;
-  p.threads = 1;
-  p.domain_lo = Vec3::Constant(-0.05);
-  p.domain_hi = Vec3::Constant(0.05);
   return p;
 }
 
-// The force-displacement laws read only x, v and w: overriding them before each step
-// prescribes the motion of a ball exactly.
-template <class Dim>
-void prescribe(Simulation<Dim>& sim, std::uint32_t k, const Vec3& x, const Vec3& v,
-               const Vec3& w = Vec3::Zero()) {
-  sim.particles().x[k] = x;
-  sim.particles().v[k] = v;
-  sim.particles().w[k] = w;
-}
+using testing_support::prescribe;
 
 // Bond cross-section area by hand: 3D pi Rb^2, 2D 2 Rb t (t = 1 m).
 template <class Dim>

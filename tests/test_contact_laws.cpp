@@ -2,6 +2,8 @@
 // objectivity of the shear history. Every expected number is derived by hand.
 #include <gtest/gtest.h>
 
+#include "tests/support.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -20,26 +22,10 @@ constexpr double kEc = 4.0e9;  // contact modulus, Pa
 constexpr double kKnKs = 3.0;
 
 SimulationParams clean_params(double friction) {
-  SimulationParams p;
-  p.contact_modulus = kEc;
-  p.contact_kn_ks = kKnKs;
-  p.friction = friction;
-  p.local_damping = 0.0;  // hand checks need the undamped law of motion
-  p.threads = 1;
-  p.domain_lo = Vec3::Constant(-0.05);
-  p.domain_hi = Vec3::Constant(0.05);
-  return p;
+  return testing_support::hand_check_params(kEc, kKnKs, friction);
 }
 
-// Prescribes the kinematics of ball k for the next step: the force-displacement law
-// reads only x, v and w, so overriding them before every step drives a contact exactly.
-template <class Dim>
-void prescribe(Simulation<Dim>& sim, std::uint32_t k, const Vec3& x, const Vec3& v,
-               const Vec3& w = Vec3::Zero()) {
-  sim.particles().x[k] = x;
-  sim.particles().v[k] = v;
-  sim.particles().w[k] = w;
-}
+using testing_support::prescribe;
 
 // --- normal stiffness in series ------------------------------------------------
 

@@ -1,5 +1,7 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
+
+#include "tests/support.h"
 #include <unistd.h>
 
 #include <atomic>
@@ -21,23 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class SpecimenIoTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("rockcut_specimen_io_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
-
-  fs::path dir_;
-};
+using SpecimenIoTest = testing_support::ScratchDirTest;
 
 Specimen random_specimen(std::size_t n, std::size_t m, std::uint64_t seed) {
   std::mt19937_64 rng(seed);

@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+
+#include "tests/support.h"
 #include <unistd.h>
 
 #include <bit>
@@ -21,27 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class TableIoTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("rockcut_table_io_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
-  std::size_t files_in_dir() const {
-    return static_cast<std::size_t>(
-        std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
-  }
-
-  fs::path dir_;
-};
+using TableIoTest = testing_support::ScratchDirTest;
 
 // Column names are deliberately not in alphabetical order, to check order is kept.
 Table sample_table() {

@@ -2,6 +2,8 @@
 // that read back exactly, empty inputs, atomic writes, the damage per ball of a run, and,
 // where Python's vtk module is installed, a read-back through VTK's own reader.
 #include <gtest/gtest.h>
+
+#include "tests/support.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -231,27 +233,7 @@ std::vector<double> point_coords(const XmlNode& piece) {
 
 // --- fixtures -----------------------------------------------------------------------------
 
-class VtkWriterTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("rockcut_vtk_writer_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-  std::string file(const std::string& name) const { return (dir_ / name).string(); }
-  std::size_t files_in_dir() const {
-    return static_cast<std::size_t>(
-        std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
-  }
-
-  fs::path dir_;
-};
+using VtkWriterTest = testing_support::ScratchDirTest;
 
 ParticleSnapshot three_balls() {
   ParticleSnapshot s;

@@ -3,6 +3,8 @@
 // force each face reports, friction (and its absence) on sliding balls.
 #include <gtest/gtest.h>
 
+#include "tests/support.h"
+
 #include <cmath>
 #include <string>
 
@@ -17,23 +19,10 @@ constexpr double kEc = 4.0e9;  // Pa: 3D ball kn = 4 R Ec, 2D ball kn = 2 t Ec
 constexpr double kR = 1e-3;    // ball radius, m
 
 SimulationParams clean_params(double friction = 0.5) {
-  SimulationParams p;
-  p.contact_modulus = kEc;
-  p.contact_kn_ks = 3.0;
-  p.friction = friction;
-  p.local_damping = 0.0;
-  p.threads = 1;
-  p.domain_lo = Vec3::Constant(-0.05);
-  p.domain_hi = Vec3::Constant(0.05);
-  return p;
+  return testing_support::hand_check_params(kEc, 3.0, friction);
 }
 
-template <class Dim>
-void prescribe(Simulation<Dim>& sim, std::uint32_t k, const Vec3& x, const Vec3& v) {
-  sim.particles().x[k] = x;
-  sim.particles().v[k] = v;
-  sim.particles().w[k] = Vec3::Zero();
-}
+using testing_support::prescribe;
 
 // --- planes ---------------------------------------------------------------------------
 

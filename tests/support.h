@@ -1,0 +1,62 @@
+// Shared pieces of the test suite: a scratch folder per test, and the engine set up
+// for hand-derived checks (no damping, one thread).
+#pragma once
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <iterator>
+#include <string>
+
+#include "core/simulation.h"
+
+namespace rockcut::testing_support {
+
+// A fresh folder for each test, removed afterwards.
+class ScratchDirTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    namespace fs = std::filesystem;
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("rockcut_" + std::string(info->test_suite_name()) + "_" +
+                                        std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
+  std::string file(const std::string& name) const { return (dir_ / name).string(); }
+  std::size_t files_in_dir() const {
+    return static_cast<std::size_t>(std::distance(std::filesystem::directory_iterator(dir_),
+                                                  std::filesystem::directory_iterator()));
+  }
+  std::filesystem::path dir_;
+};
+
+// Hand checks need the undamped law of motion and a single thread.
+inline SimulationParams hand_check_params(double contact_modulus, double kn_ks, double friction) {
+  SimulationParams p;
+  p.contact_modulus = contact_modulus;
+  p.contact_kn_ks = kn_ks;
+  p.friction = friction;
+  p.local_damping = 0.0;
+  p.threads = 1;
+  p.domain_lo = Vec3::Constant(-0.05);
+  p.domain_hi = Vec3::Constant(0.05);
+  return p;
+}
+
+// The force-displacement laws read only x, v and w: overriding them before each step
+// prescribes the motion of a ball exactly.
+template <class Dim>
+void prescribe(Simulation<Dim>& sim, std::uint32_t k, const Vec3& x, const Vec3& v,
+               const Vec3& w = Vec3::Zero()) {
+  sim.particles().x[k] = x;
+  sim.particles().v[k] = v;
+  sim.particles().w[k] = w;
+}
+
+}  // namespace rockcut::testing_support
