@@ -5,15 +5,15 @@ grain:
   density_kg_m3: 2650
   radius_min_mm: 0.1
   radius_ratio: 3
-  contact_modulus_gpa: 5.509963101525894
+  contact_modulus_gpa: 4.800385920466177
   kn_ks: 3
   friction: 4
 cement:
   radius_multiplier: 1
-  modulus_gpa: 22.039852406103577
+  modulus_gpa: 19.201543681864708
   kn_ks: 4
-  tensile_strength_mpa: {mean: 35.45492374510765, std: 99.2737864863014}
-  shear_strength_mpa: {mean: 184.36560347455975, std: 85.09181698825835}
+  tensile_strength_mpa: {mean: 28.140680752606396, std: 78.79390610729791}
+  shear_strength_mpa: {mean: 146.33153991355327, std: 67.53763380625536}
   negative_draw: resample
 packing:
   porosity: 0.2
@@ -25,11 +25,11 @@ cutter_contact:
   kn_ks: 1
   friction: 0.4
 provenance:
-  achieved: "UCS 71.23 MPa, E 8.656 GPa, sigma1 149.72 MPa; brittle unconfined, ductile confined"
-  calibrated_by: "rockcut calibrate --target lab-vosges --dim 3d (rockcut 0.1.0, commit cb354f3b4cd6-dirty)"
+  achieved: "UCS 70.89 MPa, E 8.661 GPa, sigma1 147.42 MPa; brittle unconfined, ductile confined"
+  calibrated_by: "rockcut calibrate --target lab-vosges --dim 3d (rockcut 0.1.0, commit ad297fd502f8-dirty)"
   iterations: "2"
-  lab_protocol: "specimen 6 mm, seed 1, strain rate 20 /s"
-  multipliers: "moduli x1.37749, strengths x1.41820, shear x1.00000"
+  lab_protocol: "specimen 10 mm, seed 1, strain rate 20 /s"
+  multipliers: "moduli x1.20010, strengths x1.12563, shear x1.00000"
   optimiser: "NLopt LN_SBPLX (Subplex) on ln a, ln b, ln c, after a proportional scaling step"
   start_card: "pfc-vosges-3d"
   target: "lab-vosges: UCS 71 MPa, E 8.668 GPa, sigma1 148 MPa at sigma3 20 MPa"
