@@ -302,9 +302,11 @@ void Simulation<Dim>::rebuild_lists() {
   for (std::size_t i = 0; i < n; ++i) {
     rmin = std::min(rmin, p_.radius[i]);
     rmax = std::max(rmax, p_.radius[i]);
+    if (p_.frozen[i]) continue;  // escaped debris takes no part in contacts
     lo = lo.cwiseMin(p_.x[i]);
     hi = hi.cwiseMax(p_.x[i]);
   }
+  if (!(lo.x() <= hi.x())) lo = hi = Vec3::Zero();
   if (n == 0) {
     contacts_.clear();
     wall_contacts_.clear();
@@ -331,7 +333,12 @@ void Simulation<Dim>::rebuild_lists() {
   };
   const std::size_t ncells = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
   std::vector<std::uint32_t> cell_start(ncells + 1, 0), cell_index(n), cell_balls(n);
+  constexpr std::uint32_t kNoCell = std::numeric_limits<std::uint32_t>::max();
   for (std::size_t i = 0; i < n; ++i) {
+    if (p_.frozen[i]) {
+      cell_index[i] = kNoCell;
+      continue;
+    }
     const std::size_t c = (static_cast<std::size_t>(cell_of(p_.x[i], 2)) * dims[1] +
                            cell_of(p_.x[i], 1)) * dims[0] + cell_of(p_.x[i], 0);
     cell_index[i] = static_cast<std::uint32_t>(c);
@@ -340,11 +347,13 @@ void Simulation<Dim>::rebuild_lists() {
   std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
   {
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_balls[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i)
+      if (cell_index[i] != kNoCell) cell_balls[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
   }
 
   // Scan the neighbour cells of ball i; j > i only, bonded pairs excluded.
   auto for_neighbours = [&](std::uint32_t i, auto&& emit) {
+    if (p_.frozen[i]) return;
     const int ci[3] = {cell_of(p_.x[i], 0), cell_of(p_.x[i], 1), cell_of(p_.x[i], 2)};
     for (int dz = -1; dz <= 1; ++dz) {
       const int z = ci[2] + dz;
@@ -417,6 +426,7 @@ void Simulation<Dim>::rebuild_lists() {
   const auto& faces = walls_.faces();
   std::size_t o = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
+    if (p_.frozen[i]) continue;
     for (std::size_t f = 0; f < faces.size(); ++f) {
       if (!walls_.walls()[static_cast<std::size_t>(faces[f].wall)].active) continue;
       const FaceDistance d = face_distance(faces[f], p_.x[i]);
@@ -676,6 +686,7 @@ void Simulation<Dim>::finish_step() {
         p_.v[i].setZero();
         p_.w[i].setZero();
         ++escaped_;
+        rebuild_needed_ = true;  // out of every contact list
       } else if (!finite || p_.v[i].norm() > params_.max_speed) {
         other = true;
       }

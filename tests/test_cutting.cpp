@@ -124,3 +124,35 @@ TEST(Cutting, RefusesJobsThatMakeNoSense) {
 
 }  // namespace
 }  // namespace rockcut
+
+namespace rockcut {
+namespace {
+
+// Debris that leaves the scene is frozen and drops out of every contact: a cutter or
+// ball passing there later must not meet an immovable obstacle.
+TEST(Cutting, EscapedDebrisIsFrozenAndTouchesNothing) {
+  SimulationParams p;
+  p.freeze_escaped = true;
+  p.domain_lo = Vec3::Zero();
+  p.domain_hi = Vec3::Constant(1e-2);
+  p.local_damping = 0.0;
+  Simulation<Space3D> sim(p);
+  sim.add_particle(Vec3(5e-3, 5e-3, 5e-3), 1e-3);
+  sim.particles().v[0] = Vec3(0.0, 0.0, 100.0);  // leaves the 3 cm scene in 0.3 ms
+  for (int s = 0; s < 200000 && sim.escaped() == 0; ++s) sim.step();
+  ASSERT_EQ(sim.escaped(), 1u);
+  const Vec3 parked = sim.particles().x[0];
+  EXPECT_EQ(sim.particles().v[0], Vec3::Zero());
+  // Widen the scene so that a second ball, overlapping the frozen one, is live there:
+  // it must pass through, the frozen ball being in no contact list.
+  sim.params().domain_hi = Vec3::Constant(1.0);
+  sim.add_particle(parked + Vec3(0.0, 0.0, 1.5e-3), 1e-3);
+  sim.run(20);
+  EXPECT_EQ(sim.escaped(), 1u);
+  EXPECT_TRUE(sim.contacts().empty());
+  EXPECT_EQ(sim.particles().x[1], parked + Vec3(0.0, 0.0, 1.5e-3));  // no push from it
+  EXPECT_EQ(sim.particles().x[0], parked);
+}
+
+}  // namespace
+}  // namespace rockcut
