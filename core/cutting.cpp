@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include "core/confinement.h"
 #include "core/simulation.h"
@@ -151,6 +152,12 @@ class CutTest {
       }
     }
     width_ = k3 ? (job_.block_width > 0.0 ? job_.block_width : 2.5 * span) : 0.0;
+    const double kn_grain = Dim::ball_normal_stiffness(m.contact_modulus, m.radius_max);
+    if (m.cutter_normal_stiffness < kn_grain)
+      spdlog::warn(
+          "cutter contact stiffness {:.3g} N/m is below a grain's own {:.3g} N/m (card '{}'): "
+          "grains can be pushed through the cutter's faces{}",
+          m.cutter_normal_stiffness, kn_grain, m.name, k3 ? "" : " (2D stiffnesses are per metre of thickness)");
 
     SpecimenSpec spec;
     spec.dim = Dim::kDim;

@@ -383,6 +383,8 @@ const char* to_string(NegativeDrawRule r) {
   return "resample";
 }
 
+double default_cutter_normal_stiffness(int dim) { return dim == 2 ? 2.0e11 : 1.0e8; }
+
 Material parse_material(const std::string& yaml_text, const std::string& source) {
   std::vector<YAML::Node> docs;
   try {
@@ -415,6 +417,7 @@ Material parse_material(const std::string& yaml_text, const std::string& source)
     const Number dim = root.number("dim", kUnit);
     root.check("dim", dim, dim.si == 2.0 || dim.si == 3.0, "must be 2 or 3");
     m.dim = static_cast<int>(dim.si);
+    m.cutter_normal_stiffness = default_cutter_normal_stiffness(m.dim);
 
     {
       const Section g = root.sub("grain", {"density_kg_m3", "radius_min_mm", "radius_ratio",

@@ -43,7 +43,9 @@ struct Material {
   double local_damping = 0.7;          // alpha
 
   // Cutter-rock contact (not given by the study: it sets the face friction angle)
-  double cutter_normal_stiffness = 1.0e8;  // N/m per contact
+  // N/m per contact; in 2D per metre of thickness, like the ball stiffness 2 t Ec,
+  // so a 2D card needs a value ~10^3 times the 3D one (default_cutter_normal_stiffness).
+  double cutter_normal_stiffness = 1.0e8;
   double cutter_kn_ks = 1.0;
   double cutter_friction = 0.4;
 
@@ -60,6 +62,10 @@ class MaterialError : public std::runtime_error {
 // Loads and validates a card. `name_or_path` is either a path to a YAML file or the
 // name of a card shipped in materials/ (e.g. "vosges-3d"), searched for in
 // `materials_dir` (defaults to the source tree's materials/ folder).
+// Several times the grains' own contact stiffness at the reference grain size, so the
+// cutter is effectively rigid and grains cannot be pushed through its faces.
+double default_cutter_normal_stiffness(int dim);
+
 Material load_material(const std::string& name_or_path, const std::string& materials_dir = "");
 
 // Same, from YAML text; `source` names it in error messages.

@@ -21,7 +21,7 @@ packing:
 damping:
   local: 0.7
 cutter_contact:
-  normal_stiffness_n_per_m: 1.0e8
+  normal_stiffness_n_per_m: 2.0e11  # per metre of thickness: ~10x a grain (2 t Ec)
   kn_ks: 1
   friction: 0.4
 provenance:

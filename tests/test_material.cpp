@@ -243,6 +243,21 @@ TEST(Material, OptionalKeysTakeTheStructDefaults) {
   EXPECT_EQ(no_damping.local_damping, 0.7);
 }
 
+// A cutter softer than the grains lets them be pushed through its faces (a 2D card
+// once carried the 3D value, 1e8 N/m, against grains of 2 t Ec ~ 1.9e10 N/m per metre).
+TEST(Material, ShippedCardsMakeTheCutterStifferThanAGrain) {
+  for (const char* name : {"vosges-3d", "vosges-2d", "pfc-vosges-3d", "pfc-vosges-2d"}) {
+    const Material m = shipped(name);
+    const double kn_grain = m.dim == 3 ? 4.0 * m.radius_max * m.contact_modulus
+                                       : 2.0 * 1.0 * m.contact_modulus;
+    EXPECT_GT(m.cutter_normal_stiffness, 5.0 * kn_grain) << name;
+    EXPECT_GT(default_cutter_normal_stiffness(m.dim), 5.0 * kn_grain) << name;
+  }
+  const Material no_cutter_2d = parse_material(
+      replaced(kCard, "dim: 3", "dim: 2"), "card.yaml");
+  EXPECT_EQ(no_cutter_2d.cutter_normal_stiffness, default_cutter_normal_stiffness(2));
+}
+
 TEST(Material, ShippedCardsRoundTripThroughYaml) {
   for (const char* name : {"pfc-vosges-3d", "pfc-vosges-2d", "vosges-3d", "vosges-2d"}) {
     SCOPED_TRACE(name);

@@ -257,6 +257,7 @@ void run(CutArgs a) {
       t.attributes["steady_window_mm"] = fmt::format("{} {}", p.window.x_begin * 1e3, p.window.x_end * 1e3);
       const std::string base = fmt::format("{}/pass{}", dir, p.pass);
       write_hdf5(t, base + "_signals.h5");
+      write_csv(t, base + "_signals.csv");
       PlotSpec plot;
       plot.title = fmt::format("pass {}: DOC {:g} mm, p {:g} MPa, E {:.0f} MPa", p.pass, p.doc * 1e3,
                                job.confinement * 1e-6, p.metrics.e * 1e-6);
@@ -268,6 +269,7 @@ void run(CutArgs a) {
       plot.series_y2 = {{"x", "cracks_tension", "tension cracks"}, {"x", "cracks_shear", "shear cracks"}};
       nlohmann::ordered_json pf;
       pf["signals"] = base + "_signals.h5";
+      pf["signals_csv"] = base + "_signals.csv";
       if (write_plot(t, plot, base + "_forces.png")) pf["plot"] = base + "_forces.png";
       files.push_back(pf);
     }
