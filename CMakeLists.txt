@@ -24,6 +24,10 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(fmt 9 REQUIRED)
 find_package(spdlog 1.10 REQUIRED)
 find_package(NLopt CONFIG REQUIRED NAMES nlopt_cxx CONFIGS NLoptConfig.cmake)
+find_package(SQLiteCpp REQUIRED)
+# Debian's libvalijson-dev, installed, or its headers unpacked by scripts/bootstrap.sh
+# (the installed package drags in Qt5, MariaDB and Poco through its Depends).
+find_package(valijson REQUIRED PATHS ${CMAKE_SOURCE_DIR}/.deps/valijson/usr/share/cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(ROCKCUT_NATIVE AND NOT ROCKCUT_SANITIZE)
@@ -57,9 +61,25 @@ target_compile_definitions(rockcut_core PUBLIC ROCKCUT_SOURCE_DIR="${CMAKE_SOURC
 target_link_libraries(rockcut_core PUBLIC Eigen3::Eigen TBB::tbb hdf5::hdf5_cpp hdf5::hdf5 yaml-cpp
   nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog NLopt::nlopt_cxx)
 
+# The study schema and the database migrations, compiled into the binary.
+file(READ ${CMAKE_SOURCE_DIR}/schemas/study.schema.json ROCKCUT_STUDY_SCHEMA)
+file(GLOB ROCKCUT_DB_MIGRATIONS ${CMAKE_SOURCE_DIR}/schemas/db/*.sql)
+list(SORT ROCKCUT_DB_MIGRATIONS)
+set(ROCKCUT_DB_MIGRATIONS_CODE "")
+foreach(f ${ROCKCUT_DB_MIGRATIONS})
+  file(READ ${f} _sql)
+  get_filename_component(_name ${f} NAME)
+  string(APPEND ROCKCUT_DB_MIGRATIONS_CODE "    {\"${_name}\", R\"rockcut_sql(${_sql})rockcut_sql\"},\n")
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/schemas/study.schema.json ${ROCKCUT_DB_MIGRATIONS} ${CMAKE_SOURCE_DIR}/schemas/db)
+configure_file(campaign/schemas.h.in ${CMAKE_BINARY_DIR}/generated/campaign/schemas.h @ONLY)
+
 file(GLOB ROCKCUT_CAMPAIGN_SOURCES CONFIGURE_DEPENDS campaign/*.cpp)
 add_library(rockcut_campaign STATIC ${ROCKCUT_CAMPAIGN_SOURCES})
-target_link_libraries(rockcut_campaign PUBLIC rockcut_core SQLite::SQLite3)
+target_link_libraries(rockcut_campaign PUBLIC rockcut_core SQLiteCpp SQLite::SQLite3 valijson)
+# GCC 12 raises a false -Wrestrict inside valijson's json_pointer.hpp (std::string::replace).
+set_source_files_properties(campaign/study_schema.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)
 
 file(GLOB ROCKCUT_CLI_SOURCES CONFIGURE_DEPENDS campaign/cli/*.cpp)
 add_executable(rockcut ${ROCKCUT_CLI_SOURCES})

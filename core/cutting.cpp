@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -13,6 +14,7 @@
 #include "core/confinement.h"
 #include "core/simulation.h"
 #include "core/specimen_generation.h"
+#include "core/specimen_io.h"
 #include "core/vtk_writer.h"
 
 namespace rockcut {
@@ -124,6 +126,81 @@ XExtent extent_below_surface(const CutterGeometry& g, double z_surface) {
   return e;
 }
 
+}  // namespace
+
+CutBlock plan_cut_block(const CutJob& job) {
+  validate_job(job);
+  const FidelityProfile& f = fidelity_profile(job.fidelity);
+  const bool k3 = job.material.dim == 3;
+  CutBlock b;
+  b.material = job.material;
+  const double mult = k3 ? f.radius_multiplier_3d : f.radius_multiplier_2d;
+  b.material.radius_min *= mult;
+  b.material.radius_max *= mult;
+  b.length = k3 ? f.block_length_3d : f.block_length_2d;
+  b.height = k3 ? f.block_height_3d : f.block_height_2d;
+  b.cut_length = job.cut_length > 0.0 ? job.cut_length : (k3 ? f.cut_length_3d : f.cut_length_2d);
+  if (b.cut_length > b.length - 2.0 * b.material.radius_max * 2.0)
+    throw std::invalid_argument(fmt::format("cut length {:g} mm does not fit the {:g} mm block",
+                                            b.cut_length * 1e3, b.length * 1e3));
+  double span = 0.0;
+  for (const CutPass& p : job.passes) {
+    b.doc_max = std::max(b.doc_max, p.doc);
+    if (k3) {
+      const CutterGeometry g = place_cutter(job.cutter, p.doc, 0.0, 0.0, 0.0);
+      span = std::max(span, groove_width(g, RockProfile::flat(0.0)) + 2.0 * std::abs(p.y_offset));
+    }
+  }
+  b.width = k3 ? (job.block_width > 0.0 ? job.block_width : 2.5 * span) : 0.0;
+  b.spec.dim = job.material.dim;
+  b.spec.box_hi = Vec3(b.length, b.width, b.height);
+  b.spec.seed = job.seed;
+  if (k3) {
+    // Coarser grains with depth (brief section 3); the top zone is deeper than any cut.
+    const double top = std::min(b.height * 0.6, std::max(3e-3, b.doc_max + 1.5e-3));
+    const double mid = 0.5 * (b.height - top);
+    b.spec.zones = {{0.0, mid, 2.0}, {mid, 2.0 * mid, 1.5}, {2.0 * mid, b.height, 1.0}};
+  }
+  return b;
+}
+
+std::string cut_specimen_key(const CutJob& job) {
+  const CutBlock b = plan_cut_block(job);
+  return hash_key(b.spec.fingerprint(b.material));
+}
+
+Specimen cut_specimen(const CutJob& job, bool* was_cached) {
+  const CutBlock b = plan_cut_block(job);
+  return cached_or_generated(b.material, b.spec, job.threads,
+                             job.cache_dir.empty() ? default_specimen_cache_dir() : job.cache_dir,
+                             was_cached);
+}
+
+CutCost estimate_cut_cost(const CutJob& job) {
+  const CutBlock b = plan_cut_block(job);
+  const Material& m = b.material;
+  const bool k3 = m.dim == 3;
+  const double lo = m.radius_min, hi = m.radius_max;
+  // Mean grain volume (area in 2D) for radii uniform in [lo, hi], zones ignored.
+  const double grain = k3 ? std::numbers::pi / 3.0 * (std::pow(hi, 4) - std::pow(lo, 4)) / (hi - lo)
+                          : std::numbers::pi / 3.0 * (std::pow(hi, 3) - std::pow(lo, 3)) / (hi - lo);
+  const double space = k3 ? b.length * b.width * b.height : b.length * b.height;
+  CutCost c;
+  c.particles = static_cast<std::size_t>(space * (1.0 - m.porosity) / grain);
+  // The automatic step is ~0.4 sqrt(m/k) of the smallest grain (measured on both profiles).
+  const double mass = m.density * (k3 ? 4.0 / 3.0 * std::numbers::pi * lo * lo * lo
+                                      : std::numbers::pi * lo * lo);
+  const double kn = k3 ? 4.0 * lo * m.contact_modulus : 2.0 * m.contact_modulus;
+  const double dt = 0.4 * std::sqrt(mass / kn);
+  double travel = 0.0;
+  for (std::size_t k = 0; k < job.passes.size(); ++k) travel += b.cut_length + 2.0 * hi;
+  c.steps = static_cast<std::int64_t>(travel / job.velocity / dt * (job.confinement > 0.0 ? 1.3 : 1.05));
+  c.particle_steps = static_cast<double>(c.particles) * static_cast<double>(c.steps);
+  return c;
+}
+
+namespace {
+
 template <class Dim>
 class CutTest {
  public:
@@ -133,46 +210,20 @@ class CutTest {
     const auto t0 = std::chrono::steady_clock::now();
     validate_job(job_);
     constexpr bool k3 = Dim::kDim == 3;
-    Material m = job_.material;
-    const double mult = k3 ? f_.radius_multiplier_3d : f_.radius_multiplier_2d;
-    m.radius_min *= mult;
-    m.radius_max *= mult;
-    length_ = k3 ? f_.block_length_3d : f_.block_length_2d;
-    height_ = k3 ? f_.block_height_3d : f_.block_height_2d;
-    cut_length_ = job_.cut_length > 0.0 ? job_.cut_length : (k3 ? f_.cut_length_3d : f_.cut_length_2d);
-    if (cut_length_ > length_ - 2.0 * m.radius_max * 2.0)
-      throw std::invalid_argument(fmt::format("cut length {:g} mm does not fit the {:g} mm block",
-                                              cut_length_ * 1e3, length_ * 1e3));
-    double doc_max = 0.0, span = 0.0;
-    for (const CutPass& p : job_.passes) {
-      doc_max = std::max(doc_max, p.doc);
-      if (k3) {
-        const CutterGeometry g = place_cutter(job_.cutter, p.doc, 0.0, 0.0, 0.0);
-        span = std::max(span, groove_width(g, RockProfile::flat(0.0)) + 2.0 * std::abs(p.y_offset));
-      }
-    }
-    width_ = k3 ? (job_.block_width > 0.0 ? job_.block_width : 2.5 * span) : 0.0;
+    const CutBlock block = plan_cut_block(job_);
+    const Material& m = block.material;
+    length_ = block.length;
+    width_ = block.width;
+    height_ = block.height;
+    cut_length_ = block.cut_length;
+    const double doc_max = block.doc_max;
     const double kn_grain = Dim::ball_normal_stiffness(m.contact_modulus, m.radius_max);
     if (m.cutter_normal_stiffness < kn_grain)
       spdlog::warn(
           "cutter contact stiffness {:.3g} N/m is below a grain's own {:.3g} N/m (card '{}'): "
           "grains can be pushed through the cutter's faces{}",
           m.cutter_normal_stiffness, kn_grain, m.name, k3 ? "" : " (2D stiffnesses are per metre of thickness)");
-
-    SpecimenSpec spec;
-    spec.dim = Dim::kDim;
-    spec.box_hi = Vec3(length_, width_, height_);
-    spec.seed = job_.seed;
-    if (k3) {
-      // Coarser grains with depth (brief section 3); the top zone is deeper than any cut.
-      const double top = std::min(height_ * 0.6, std::max(3e-3, doc_max + 1.5e-3));
-      const double mid = 0.5 * (height_ - top);
-      spec.zones = {{0.0, mid, 2.0}, {mid, 2.0 * mid, 1.5}, {2.0 * mid, height_, 1.0}};
-    }
-    bool cached = false;
-    const Specimen s = cached_or_generated(
-        m, spec, job_.threads, job_.cache_dir.empty() ? default_specimen_cache_dir() : job_.cache_dir,
-        &cached);
+    const Specimen s = cut_specimen(job_);
     SimulationParams params = simulation_params(m);
     params.threads = job_.threads;
     // Chips fly off at tens of m/s in an atmospheric cut: debris that leaves the scene

@@ -14,6 +14,7 @@
 #include "core/cut_signal.h"
 #include "core/cutter.h"
 #include "core/material.h"
+#include "core/specimen.h"
 #include "core/table_io.h"
 
 namespace rockcut {
@@ -94,5 +95,30 @@ struct CutResult {
 };
 
 CutResult run_cut(const CutJob& job);
+
+// The block a job cuts: the card's grains at the profile's size, the block's size and
+// the packing that fills it (three size zones in 3D).
+struct CutBlock {
+  Material material;  // radii scaled by the profile
+  SpecimenSpec spec;
+  double length = 0.0, width = 0.0, height = 0.0;
+  double cut_length = 0.0;
+  double doc_max = 0.0;
+};
+CutBlock plan_cut_block(const CutJob& job);
+
+// The specimen a job cuts, generated once and cached; jobs with the same key share it,
+// so a campaign builds each before the jobs that need it.
+std::string cut_specimen_key(const CutJob& job);
+Specimen cut_specimen(const CutJob& job, bool* was_cached = nullptr);
+
+// An estimate from the block size and the smallest grain's time step, good to a factor
+// of about two: enough to schedule the longest jobs first and to plan a study.
+struct CutCost {
+  std::size_t particles = 0;
+  std::int64_t steps = 0;
+  double particle_steps = 0.0;
+};
+CutCost estimate_cut_cost(const CutJob& job);
 
 }  // namespace rockcut

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -10,6 +11,8 @@
 #include "core/material.h"
 #include "core/simulation.h"
 #include "core/specimen_generation.h"
+#include "core/specimen_io.h"
+#include "core/specimen_io.h"
 
 namespace rockcut {
 
@@ -281,13 +284,42 @@ LabResult run_with(const Material& m, const LabOptions& o, const Specimen& s) {
 
 }  // namespace
 
-Specimen lab_specimen(const Material& m, const LabOptions& o, bool* was_cached) {
+namespace {
+
+SpecimenSpec lab_specimen_spec(const Material& m, const LabOptions& o) {
   const double size = o.size > 0.0 ? o.size : default_lab_size(m.dim);
   SpecimenSpec spec;
   spec.dim = m.dim;
   spec.box_lo = Vec3::Zero();
   spec.box_hi = Vec3(size, m.dim == 3 ? size : 0.0, size);
   spec.seed = o.seed;
+  return spec;
+}
+
+}  // namespace
+
+std::string lab_specimen_key(const Material& m, const LabOptions& o) {
+  return hash_key(lab_specimen_spec(m, o).fingerprint(m));
+}
+
+double estimate_lab_particle_steps(const Material& m, const LabOptions& o) {
+  const double size = o.size > 0.0 ? o.size : default_lab_size(m.dim);
+  const double rate = o.strain_rate > 0.0 ? o.strain_rate : default_strain_rate();
+  const double lo = m.radius_min, hi = m.radius_max;
+  const bool k3 = m.dim == 3;
+  const double grain = k3 ? std::numbers::pi / 3.0 * (std::pow(hi, 4) - std::pow(lo, 4)) / (hi - lo)
+                          : std::numbers::pi / 3.0 * (std::pow(hi, 3) - std::pow(lo, 3)) / (hi - lo);
+  const double particles = (k3 ? size * size * size : size * size) * (1.0 - m.porosity) / grain;
+  const double mass = m.density * (k3 ? 4.0 / 3.0 * std::numbers::pi * lo * lo * lo
+                                      : std::numbers::pi * lo * lo);
+  const double dt = 0.4 * std::sqrt(mass / (k3 ? 4.0 * lo * m.contact_modulus : 2.0 * m.contact_modulus));
+  // A brittle test stops after the peak (~1 % strain); a ductile one runs to max_strain.
+  const double strain = o.sigma3 > 0.0 ? o.max_strain : 0.5 * o.max_strain;
+  return particles * strain / rate / dt;
+}
+
+Specimen lab_specimen(const Material& m, const LabOptions& o, bool* was_cached) {
+  const SpecimenSpec spec = lab_specimen_spec(m, o);
   return cached_or_generated(m, spec, o.threads,
                              o.cache_dir.empty() ? default_specimen_cache_dir() : o.cache_dir,
                              was_cached);

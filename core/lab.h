@@ -63,5 +63,8 @@ LabResult run_lab_test(const Material& m, const LabOptions& o);
 // The cube (square) specimen a lab test of these options uses, built once and cached.
 struct Specimen;
 Specimen lab_specimen(const Material& m, const LabOptions& o, bool* was_cached = nullptr);
+std::string lab_specimen_key(const Material& m, const LabOptions& o);
+// Rough cost of a test in particle-steps (for scheduling and planning).
+double estimate_lab_particle_steps(const Material& m, const LabOptions& o);
 
 }  // namespace rockcut

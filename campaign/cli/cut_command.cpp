@@ -8,6 +8,7 @@
 #include "campaign/cli/commands.h"
 #include "campaign/output.h"
 #include "campaign/progress.h"
+#include "campaign/records.h"
 #include "core/cutting.h"
 #include "core/material.h"
 
@@ -148,54 +149,6 @@ CutJob job_from(const CutArgs& a) {
   return job;
 }
 
-nlohmann::ordered_json pass_json(const PassResult& p, int dim) {
-  nlohmann::ordered_json j;
-  j["pass"] = p.pass;
-  j["doc_mm"] = p.doc * 1e3;
-  j["offset_mm"] = p.y_offset * 1e3;
-  // 2D: the area of the 1 m thick slice the forces act on (doc x 1000 mm).
-  j["ac_mm2"] = p.ac * 1e6;
-  j["ac_nominal_mm2"] = p.ac_nominal * 1e6;
-  j["ac_convention"] = "ac_mm2: exact projection of the cutter below the rock left by earlier passes; "
-                       "e_mpa, s_mpa on it; e_nominal_mpa on the sharp cutter's closed form (the study's convention)";
-  nlohmann::ordered_json faces;
-  for (const auto& [n, v] : p.ac_per_face) faces[n] = v * 1e6;
-  j["ac_per_face_mm2"] = faces;
-  if (p.ac_bookkeeping.face + p.ac_bookkeeping.chamfer > 0.0) {
-    j["ac_bookkeeping_face_mm2"] = p.ac_bookkeeping.face * 1e6;
-    j["ac_bookkeeping_chamfer_mm2"] = p.ac_bookkeeping.chamfer * 1e6;
-  }
-  j["mean_doc_mm"] = p.mean_doc * 1e3;
-  j["e_mpa"] = p.metrics.e * 1e-6;
-  j["s_mpa"] = p.metrics.s * 1e-6;
-  j["m"] = p.metrics.m;
-  j["e_nominal_mpa"] = p.e_nominal * 1e-6;
-  j["s_nominal_mpa"] = p.s_nominal * 1e-6;
-  j["ft_mean_n"] = p.metrics.ft_mean;
-  j["ft_std_n"] = p.metrics.ft_std;
-  j["ft_max_n"] = p.metrics.ft_max;
-  j["fn_mean_n"] = p.metrics.fn_mean;
-  j["fn_std_n"] = p.metrics.fn_std;
-  j["fn_max_n"] = p.metrics.fn_max;
-  j["fl_mean_n"] = p.metrics.fl_mean;
-  j["fl_std_n"] = p.metrics.fl_std;
-  if (dim == 2) {
-    j["ft_mean_n_per_cm"] = p.metrics.ft_mean / 100.0;
-    j["fn_mean_n_per_cm"] = p.metrics.fn_mean / 100.0;
-  }
-  j["cracks_tension"] = p.cracks_tension;
-  j["cracks_shear"] = p.cracks_shear;
-  j["cracks_penetration"] = p.cracks_penetration;
-  j["cracks_per_mm"] = p.cracks_per_mm;
-  j["steady_window_mm"] = {p.window.x_begin * 1e3, p.window.x_end * 1e3};
-  j["steady_window_found"] = p.window.found;
-  j["steady_window_method"] = p.window.method;
-  if (!p.window.note.empty()) j["steady_window_note"] = p.window.note;
-  j["steps"] = p.steps;
-  j["wall_s"] = p.wall_s;
-  return j;
-}
-
 void run(CutArgs a) {
   if (!a.job_file.empty()) read_job_file(a);
   const OutputFormat f = parse_format(a.format);
@@ -216,65 +169,10 @@ void run(CutArgs a) {
   }
   const CutResult r = run_cut(job);
   if (progress) progress->finish();
-  nlohmann::ordered_json j;
-  j["dim"] = r.dim;
-  j["material"] = job.material.name;
-  j["cutter"] = job.cutter.shape;
-  j["edge"] = job.cutter.edge;
-  j["back_rake_deg"] = job.cutter.back_rake_deg;
-  j["side_rake_deg"] = job.cutter.side_rake_deg;
-  j["velocity_m_s"] = job.velocity;
-  j["confinement_mpa"] = job.confinement * 1e-6;
-  j["fidelity"] = r.fidelity;
-  j["cutter_normal_stiffness_n_per_m"] = job.material.cutter_normal_stiffness;
-  j["cutter_friction"] = job.material.cutter_friction;
-  // The first pass's results at the top level; every pass under "passes".
-  const nlohmann::ordered_json first = pass_json(r.passes.front(), r.dim);
-  for (const auto& [k, v] : first.items()) j[k] = v;
-  j["particles"] = r.particles;
-  j["bonds"] = r.bonds;
-  j["block_mm"] = {r.block_length * 1e3, r.block_width * 1e3, r.block_height * 1e3};
-  j["cut_length_mm"] = r.cut_length * 1e3;
-  j["dt_s"] = r.dt;
-  j["steps"] = r.steps;
-  j["confinement_steps"] = r.confinement_steps;
-  j["cracks_confinement"] = r.cracks_confinement;
-  j["balls_escaped"] = r.balls_escaped;
-  j["threads"] = r.threads;
-  j["wall_s"] = r.wall_s;
-  j["specimen_key"] = r.specimen_key;
-  nlohmann::ordered_json passes = nlohmann::ordered_json::array();
-  for (const PassResult& p : r.passes) passes.push_back(pass_json(p, r.dim));
-  j["passes"] = passes;
+  nlohmann::ordered_json j = cut_record(job, r);
   if (!a.no_files) {
-    std::filesystem::create_directories(dir);
-    nlohmann::ordered_json files = nlohmann::ordered_json::array();
-    for (const PassResult& p : r.passes) {
-      Table t = p.signals;
-      t.attributes["material"] = job.material.name;
-      t.attributes["confinement_mpa"] = fmt::format("{}", job.confinement * 1e-6);
-      t.attributes["doc_mm"] = fmt::format("{}", p.doc * 1e3);
-      t.attributes["steady_window_mm"] = fmt::format("{} {}", p.window.x_begin * 1e3, p.window.x_end * 1e3);
-      const std::string base = fmt::format("{}/pass{}", dir, p.pass);
-      write_hdf5(t, base + "_signals.h5");
-      write_csv(t, base + "_signals.csv");
-      PlotSpec plot;
-      plot.title = fmt::format("pass {}: DOC {:g} mm, p {:g} MPa, E {:.0f} MPa", p.pass, p.doc * 1e3,
-                               job.confinement * 1e-6, p.metrics.e * 1e-6);
-      plot.x_label = "cutter position (mm)";
-      plot.y_label = r.dim == 2 ? "force per m of thickness (N)" : "force (N)";
-      plot.series = {{"x", r.dim == 2 ? "ft_smoothed" : "ft", "Ft (tangential)"},
-                     {"x", r.dim == 2 ? "fn_smoothed" : "fn", "Fn (normal)"}};
-      plot.y2_label = "cracks";
-      plot.series_y2 = {{"x", "cracks_tension", "tension cracks"}, {"x", "cracks_shear", "shear cracks"}};
-      nlohmann::ordered_json pf;
-      pf["signals"] = base + "_signals.h5";
-      pf["signals_csv"] = base + "_signals.csv";
-      if (write_plot(t, plot, base + "_forces.png")) pf["plot"] = base + "_forces.png";
-      files.push_back(pf);
-    }
+    j["files"] = write_cut_files(job, r, dir);
     if (a.snapshots) j["snapshots"] = job.snapshot_dir;
-    j["files"] = files;
   }
   print_records(j, f);
 }

@@ -10,6 +10,7 @@
 #include "campaign/cli/commands.h"
 #include "campaign/output.h"
 #include "campaign/progress.h"
+#include "campaign/records.h"
 #include "core/lab.h"
 #include "core/material.h"
 #include "core/mohr_coulomb.h"
@@ -66,65 +67,12 @@ LabOptions options_for(const LabArgs& a, const Material& m) {
   return o;
 }
 
-nlohmann::ordered_json to_json(const LabResult& r, const Material& m) {
-  nlohmann::ordered_json j;
-  j["test"] = r.test;
-  j["material"] = m.name;
-  j["dim"] = m.dim;
-  j["sigma3_mpa"] = r.sigma3 * 1e-6;
-  j["peak_stress_mpa"] = r.peak_stress * 1e-6;
-  j["peak_deviatoric_mpa"] = r.peak_deviatoric * 1e-6;
-  j["strain_at_peak"] = r.strain_at_peak;
-  j["young_modulus_gpa"] = r.young_modulus * 1e-9;
-  j["poisson_ratio"] = r.poisson_ratio;
-  j["behaviour"] = r.behaviour;
-  j["termination"] = r.termination;
-  j["cracks_tension"] = r.cracks_tension;
-  j["cracks_shear"] = r.cracks_shear;
-  j["cracks_seating"] = r.cracks_tension_seating + r.cracks_shear_seating;
-  j["particles"] = r.particles;
-  j["bonds"] = r.bonds;
-  j["porosity"] = r.porosity;
-  j["size_mm"] = r.size * 1e3;
-  j["strain_rate_per_s"] = r.strain_rate;
-  j["dt_s"] = r.dt;
-  j["steps"] = r.steps;
-  j["threads"] = r.threads;
-  j["wall_s"] = r.wall_s;
-  j["specimen_key"] = r.specimen_key;
-  return j;
-}
-
 std::string run_folder(const LabArgs& a, const Material& m, const LabResult& r) {
   if (!a.out.empty()) return a.out;
   std::string name = fmt::format("{}-{}", m.name, r.test);
   if (r.sigma3 > 0.0) name += fmt::format("-s3-{:g}", r.sigma3 * 1e-6);
   name += fmt::format("-{:g}mm-seed{}", r.size * 1e3, a.seed);
   return std::string(ROCKCUT_SOURCE_DIR) + "/results/lab/" + name;
-}
-
-void write_outputs(const LabResult& r, const std::string& dir, nlohmann::ordered_json& j) {
-  std::filesystem::create_directories(dir);
-  Table t = r.curve;
-  t.attributes["test"] = r.test;
-  t.attributes["sigma3_mpa"] = fmt::format("{}", r.sigma3 * 1e-6);
-  t.attributes["specimen_key"] = r.specimen_key;
-  write_csv(t, dir + "/curve.csv");
-  write_hdf5(t, dir + "/curve.h5");
-  PlotSpec p;
-  p.title = fmt::format("{} sigma3 = {:g} MPa: peak {:.1f} MPa, E {:.2f} GPa", r.test,
-                        r.sigma3 * 1e-6, r.peak_stress * 1e-6, r.young_modulus * 1e-9);
-  p.x_label = "axial strain (-)";
-  p.y_label = "stress (MPa)";
-  p.series = {{"axial_strain", "axial_stress", "axial stress sigma1"},
-              {"axial_strain", "deviatoric_stress", "deviatoric stress"}};
-  p.y2_label = "volumetric strain (-), compression positive";
-  p.series_y2 = {{"axial_strain", "volumetric_strain", "volumetric strain"}};
-  nlohmann::ordered_json files;
-  files["csv"] = dir + "/curve.csv";
-  files["hdf5"] = dir + "/curve.h5";
-  if (write_plot(t, p, dir + "/stress_strain.png")) files["plot"] = dir + "/stress_strain.png";
-  j["files"] = files;
 }
 
 LabResult run_one(const LabArgs& a, const Material& m, double sigma3_mpa) {
@@ -149,8 +97,8 @@ void run_single(const LabArgs& a, bool triaxial) {
   if (triaxial && !(a.sigma3_mpa > 0.0)) throw UsageError("--sigma3 must be > 0 MPa for a triaxial test");
   const OutputFormat f = parse_format(a.format);
   const LabResult r = run_one(a, m, triaxial ? a.sigma3_mpa : 0.0);
-  nlohmann::ordered_json j = to_json(r, m);
-  if (!a.no_files) write_outputs(r, run_folder(a, m, r), j);
+  nlohmann::ordered_json j = lab_record(r, m);
+  if (!a.no_files) j["files"] = write_lab_files(r, run_folder(a, m, r));
   print_records(j, f);
 }
 
@@ -201,8 +149,8 @@ void run_envelope(const LabArgs& a) {
   for (std::size_t k = 0; k < s3.size(); ++k) {
     x.push_back(results[k].sigma3);
     y.push_back(results[k].peak_stress);
-    nlohmann::ordered_json j = to_json(results[k], m);
-    if (!a.no_files) write_outputs(results[k], run_folder(each, m, results[k]), j);
+    nlohmann::ordered_json j = lab_record(results[k], m);
+    if (!a.no_files) j["files"] = write_lab_files(results[k], run_folder(each, m, results[k]));
     tests.push_back(j);
   }
   const auto segments = fit_mohr_coulomb(x, y, {0.0, 5e6, 30e6, 70e6});

@@ -1,0 +1,386 @@
+#include "campaign/job.h"
+
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <numbers>
+#include <set>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "campaign/records.h"
+#include "core/active_surface.h"
+#include "core/material.h"
+#include "core/simulation.h"
+#include "core/specimen_generation.h"
+#include "core/specimen_io.h"
+#include "core/version.h"
+
+namespace rockcut {
+
+namespace {
+
+[[noreturn]] void bad(const std::string& key, const std::string& why) {
+  throw std::invalid_argument(fmt::format("{}: {}", key, why));
+}
+
+void refuse_unknown(const Params& given, const std::set<std::string>& known, const char* kind) {
+  if (!given.is_object()) throw std::invalid_argument(fmt::format("a {} job is a map of parameters", kind));
+  for (const auto& [k, v] : given.items()) {
+    if (!known.count(k)) {
+      std::string list;
+      for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
+      bad(k, fmt::format("unknown {} parameter (known: {})", kind, list));
+    }
+  }
+}
+
+double number(const Params& given, const std::string& key, double fallback) {
+  if (!given.contains(key) || given.at(key).is_null()) return fallback;
+  const auto& v = given.at(key);
+  if (!v.is_number()) bad(key, fmt::format("expected a number, got {}", v.dump()));
+  return v.get<double>();
+}
+
+std::string text(const Params& given, const std::string& key, const std::string& fallback) {
+  if (!given.contains(key) || given.at(key).is_null()) return fallback;
+  const auto& v = given.at(key);
+  if (!v.is_string()) bad(key, fmt::format("expected a name, got {}", v.dump()));
+  return v.get<std::string>();
+}
+
+std::uint64_t seed_of(const Params& given) {
+  if (!given.contains("seed")) return 1;
+  const auto& v = given.at("seed");
+  if (!v.is_number_integer() || v.get<long long>() < 0) bad("seed", "expected an integer >= 0");
+  return v.get<std::uint64_t>();
+}
+
+Material card(const std::string& name, const std::string& dir) { return load_material(name, dir); }
+
+std::string card_key(const Material& m) { return hash_key(material_fingerprint(m)); }
+
+const std::set<std::string> kCutKeys = {
+    "kind", "dim", "material", "material_key", "cutter", "cutter_name", "edge", "diameter_mm",
+    "chamfer_angle_deg", "chamfer_length_mm", "wearflat_mm", "doc_mm", "back_rake_deg",
+    "side_rake_deg", "velocity_m_s", "confinement_mpa", "cut_length_mm", "block_width_mm",
+    "fidelity", "seed", "passes"};
+const std::set<std::string> kLabKeys = {"kind", "dim", "material", "material_key", "test",
+                                        "sigma3_mpa", "size_mm", "strain_rate_per_s", "seed"};
+
+// The cutter part of a CutJob from resolved (or partly resolved) parameters.
+CutterParams cutter_of(const Params& p) {
+  CutterParams c;
+  c.shape = p.at("cutter").get<std::string>();
+  c.edge = p.at("edge").get<std::string>();
+  c.diameter = p.at("diameter_mm").get<double>() * 1e-3;
+  if (c.shape == "rectangular") c.thickness = 10e-3;  // the study's 10 x 10 mm cutter
+  if (!p.at("chamfer_angle_deg").is_null()) c.chamfer_angle_deg = p.at("chamfer_angle_deg").get<double>();
+  if (!p.at("chamfer_length_mm").is_null()) c.chamfer_length = p.at("chamfer_length_mm").get<double>() * 1e-3;
+  if (!p.at("wearflat_mm").is_null()) c.wearflat_length = p.at("wearflat_mm").get<double>() * 1e-3;
+  c.back_rake_deg = p.at("back_rake_deg").get<double>();
+  c.side_rake_deg = p.at("side_rake_deg").get<double>();
+  return c;
+}
+
+Params resolve_passes(const Params& given, const CutterParams& cutter, bool three_d) {
+  std::vector<std::pair<double, Params>> plan;  // doc, pass spec
+  if (given.contains("passes") && !given.at("passes").is_null()) {
+    const Params& ps = given.at("passes");
+    if (!ps.is_array() || ps.empty()) bad("passes", "expected a non-empty list of passes");
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const Params& e = ps[i];
+      const std::string where = fmt::format("passes[{}]", i);
+      if (!e.is_object()) bad(where, "each pass is a map (doc_mm, offset_mm or overlap_pct)");
+      for (const auto& [k, v] : e.items())
+        if (k != "doc_mm" && k != "offset_mm" && k != "overlap_pct")
+          bad(where + "." + k, "unknown pass key (doc_mm, offset_mm, overlap_pct)");
+      if (!e.contains("doc_mm")) bad(where + ".doc_mm", "each pass needs its depth of cut");
+      if (e.contains("offset_mm") && e.contains("overlap_pct"))
+        bad(where, "give offset_mm or overlap_pct, not both");
+      plan.emplace_back(number(e, "doc_mm", 0.0), e);
+    }
+    if (given.contains("doc_mm") && std::abs(number(given, "doc_mm", 0.0) - plan.front().first) > 1e-12)
+      bad("doc_mm", "differs from the first pass's doc_mm; give one or the other");
+  } else {
+    plan.emplace_back(number(given, "doc_mm", 1.0), Params::object());
+  }
+  Params out = Params::array();
+  double first_width = 0.0;
+  for (std::size_t i = 0; i < plan.size(); ++i) {
+    const auto& [doc, e] = plan[i];
+    if (!(doc > 0.0)) bad(fmt::format("passes[{}].doc_mm", i), "the depth of cut must be positive");
+    Params r;
+    r["doc_mm"] = doc;
+    double offset = number(e, "offset_mm", 0.0);
+    if (e.contains("overlap_pct")) {
+      const double pct = number(e, "overlap_pct", 100.0);
+      if (pct < 0.0 || pct > 100.0) bad(fmt::format("passes[{}].overlap_pct", i), "must be in 0..100");
+      if (!three_d && pct != 100.0) bad(fmt::format("passes[{}].overlap_pct", i), "a 2D cut has no lateral offset");
+      if (i == 0) first_width = 0.0;
+      // Overlap is a fraction of the first pass's groove width: 0 % = side by side.
+      if (first_width == 0.0) {
+        const double d0 = plan.front().first * 1e-3;
+        first_width = groove_width(place_cutter(cutter, d0, 0.0, 0.0, 0.0), RockProfile::flat(0.0));
+      }
+      offset = (1.0 - pct / 100.0) * first_width * 1e3;
+      r["overlap_pct"] = pct;
+    }
+    if (!three_d && offset != 0.0) bad(fmt::format("passes[{}].offset_mm", i), "a 2D cut has no lateral offset");
+    r["offset_mm"] = offset;
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace
+
+Params resolve_cut_params(const Params& given, const std::string& materials_dir) {
+  refuse_unknown(given, kCutKeys, "cut");
+  Params p;
+  p["kind"] = "cut";
+  const std::string dim = text(given, "dim", "3d");
+  if (dim != "2d" && dim != "3d") bad("dim", "must be 2d or 3d");
+  p["dim"] = dim;
+  const std::string material = text(given, "material", "vosges-" + dim);
+  const Material m = card(material, materials_dir);
+  if ((m.dim == 3) != (dim == "3d"))
+    bad("material", fmt::format("card '{}' is {}D but the job is {}", material, m.dim, dim));
+  p["material"] = material;
+  p["material_key"] = card_key(m);
+  std::string shape = text(given, "cutter", dim == "2d" ? "polyline2d" : "circular");
+  if (dim == "2d" && shape == "circular") shape = "polyline2d";  // the 2D section of a cutter
+  p["cutter"] = shape;
+  if (given.contains("cutter_name")) p["cutter_name"] = text(given, "cutter_name", "");
+  const std::string edge = text(given, "edge", "sharp");
+  if (edge != "sharp" && edge != "chamfered" && edge != "blunt")
+    bad("edge", "must be sharp, chamfered or blunt");
+  p["edge"] = edge;
+  p["diameter_mm"] = number(given, "diameter_mm", 13.0);
+  // What does not apply to this edge is null, so equal jobs get equal identities.
+  const bool chamfered = edge == "chamfered", blunt = edge == "blunt";
+  p["chamfer_angle_deg"] = chamfered ? Params(number(given, "chamfer_angle_deg", 45.0)) : Params();
+  p["chamfer_length_mm"] = chamfered ? Params(number(given, "chamfer_length_mm", 0.5)) : Params();
+  if (blunt && !(number(given, "wearflat_mm", 0.0) > 0.0))
+    bad("wearflat_mm", "a blunt cutter needs a wear flat > 0 mm");
+  p["wearflat_mm"] = blunt ? Params(number(given, "wearflat_mm", 0.0)) : Params();
+  p["back_rake_deg"] = number(given, "back_rake_deg", 15.0);
+  p["side_rake_deg"] = number(given, "side_rake_deg", 0.0);
+  const CutterParams cutter = cutter_of(p);
+  const Params passes = resolve_passes(given, cutter, dim == "3d");
+  p["doc_mm"] = passes.front().at("doc_mm");
+  p["passes"] = passes;
+  p["velocity_m_s"] = number(given, "velocity_m_s", 1.0);
+  p["confinement_mpa"] = number(given, "confinement_mpa", 0.0);
+  p["cut_length_mm"] = number(given, "cut_length_mm", 0.0);
+  p["block_width_mm"] = number(given, "block_width_mm", 0.0);
+  const std::string fidelity = text(given, "fidelity", "quick");
+  fidelity_profile(fidelity);  // throws for an unknown profile, naming the known ones
+  p["fidelity"] = fidelity;
+  p["seed"] = seed_of(given);
+  // The profile's defaults made explicit, so the stored row says what ran.
+  CutJob job;
+  job.material = m;
+  job.cutter = cutter;
+  job.passes.clear();
+  for (const auto& e : passes) job.passes.push_back({e.at("doc_mm").get<double>() * 1e-3, e.at("offset_mm").get<double>() * 1e-3});
+  job.velocity = p["velocity_m_s"].get<double>();
+  job.confinement = p["confinement_mpa"].get<double>() * 1e6;
+  job.fidelity = fidelity;
+  job.cut_length = p["cut_length_mm"].get<double>() * 1e-3;
+  job.block_width = p["block_width_mm"].get<double>() * 1e-3;
+  validate_job(job);
+  const CutBlock b = plan_cut_block(job);
+  p["cut_length_mm"] = b.cut_length * 1e3;
+  p["block_width_mm"] = b.width * 1e3;
+  return p;
+}
+
+Params resolve_lab_params(const Params& given, const std::string& materials_dir) {
+  refuse_unknown(given, kLabKeys, "lab");
+  Params p;
+  p["kind"] = "lab";
+  const std::string dim = text(given, "dim", "3d");
+  if (dim != "2d" && dim != "3d") bad("dim", "must be 2d or 3d");
+  p["dim"] = dim;
+  const std::string material = text(given, "material", "vosges-" + dim);
+  const Material m = card(material, materials_dir);
+  if ((m.dim == 3) != (dim == "3d"))
+    bad("material", fmt::format("card '{}' is {}D but the job is {}", material, m.dim, dim));
+  p["material"] = material;
+  p["material_key"] = card_key(m);
+  const double sigma3 = number(given, "sigma3_mpa", 0.0);
+  if (sigma3 < 0.0) bad("sigma3_mpa", "must not be negative");
+  const std::string test = text(given, "test", sigma3 > 0.0 ? "triaxial" : "ucs");
+  if (test != "ucs" && test != "triaxial") bad("test", "must be ucs or triaxial");
+  if (test == "ucs" && sigma3 > 0.0) bad("sigma3_mpa", "a UCS test has no confinement");
+  if (test == "triaxial" && !(sigma3 > 0.0)) bad("sigma3_mpa", "a triaxial test needs sigma3 > 0");
+  p["test"] = test;
+  p["sigma3_mpa"] = sigma3;
+  const double size = number(given, "size_mm", 0.0);
+  p["size_mm"] = size > 0.0 ? size : default_lab_size(m.dim) * 1e3;
+  const double rate = number(given, "strain_rate_per_s", 0.0);
+  p["strain_rate_per_s"] = rate > 0.0 ? rate : default_strain_rate();
+  p["seed"] = seed_of(given);
+  return p;
+}
+
+Params resolve_params(const std::string& kind, const Params& given, const std::string& materials_dir) {
+  if (kind == "cut") return resolve_cut_params(given, materials_dir);
+  if (kind == "lab") return resolve_lab_params(given, materials_dir);
+  throw std::invalid_argument("kind: must be cut or lab");
+}
+
+std::string job_id(const Params& resolved) {
+  return hash_key(resolved.dump() + "|physics " + kPhysicsVersion);
+}
+
+CutJob cut_job_from(const Params& p, const std::string& materials_dir) {
+  CutJob job;
+  job.material = card(p.at("material").get<std::string>(), materials_dir);
+  if (card_key(job.material) != p.at("material_key").get<std::string>())
+    bad("material", fmt::format("card '{}' has changed since this job was planned",
+                                job.material.name));
+  job.cutter = cutter_of(p);
+  job.passes.clear();
+  for (const auto& e : p.at("passes"))
+    job.passes.push_back({e.at("doc_mm").get<double>() * 1e-3, e.at("offset_mm").get<double>() * 1e-3});
+  job.velocity = p.at("velocity_m_s").get<double>();
+  job.confinement = p.at("confinement_mpa").get<double>() * 1e6;
+  job.fidelity = p.at("fidelity").get<std::string>();
+  job.cut_length = p.at("cut_length_mm").get<double>() * 1e-3;
+  job.block_width = p.at("block_width_mm").get<double>() * 1e-3;
+  job.seed = p.at("seed").get<std::uint64_t>();
+  return job;
+}
+
+LabOptions lab_options_from(const Params& p) {
+  LabOptions o;
+  o.sigma3 = p.at("sigma3_mpa").get<double>() * 1e6;
+  o.size = p.at("size_mm").get<double>() * 1e-3;
+  o.strain_rate = p.at("strain_rate_per_s").get<double>();
+  o.seed = p.at("seed").get<std::uint64_t>();
+  return o;
+}
+
+std::string job_specimen_key(const Params& p, const std::string& materials_dir) {
+  if (p.at("kind") == "cut") return cut_specimen_key(cut_job_from(p, materials_dir));
+  const Material m = card(p.at("material").get<std::string>(), materials_dir);
+  return lab_specimen_key(m, lab_options_from(p));
+}
+
+void prepare_job_specimen(const Params& p, int threads, const std::string& cache_dir,
+                          const std::string& materials_dir) {
+  if (p.at("kind") == "cut") {
+    CutJob job = cut_job_from(p, materials_dir);
+    job.threads = threads;
+    job.cache_dir = cache_dir;
+    cut_specimen(job);
+    return;
+  }
+  const Material m = card(p.at("material").get<std::string>(), materials_dir);
+  LabOptions o = lab_options_from(p);
+  o.threads = threads;
+  o.cache_dir = cache_dir;
+  lab_specimen(m, o);
+}
+
+double estimate_job_cost(const Params& p, const std::string& materials_dir) {
+  if (p.at("kind") == "cut") return estimate_cut_cost(cut_job_from(p, materials_dir)).particle_steps;
+  const Material m = card(p.at("material").get<std::string>(), materials_dir);
+  return estimate_lab_particle_steps(m, lab_options_from(p));
+}
+
+double estimate_job_seconds(const Params& p, const std::string& materials_dir) {
+  // Measured on the 2-core dev box: ~5 M particle-steps/s per thread in 3D, ~8 M in 2D.
+  const double rate = p.at("dim") == "3d" ? 5e6 : 8e6;
+  return estimate_job_cost(p, materials_dir) / rate;
+}
+
+std::string file_checksum(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot read the file to checksum it");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return "fnv1a64:" + hash_key(bytes);
+}
+
+namespace {
+
+void add_file(JobOutcome& o, const std::string& kind, int pass, const Params& path) {
+  if (!path.is_string()) return;
+  const std::string f = path.get<std::string>();
+  o.files.push_back({kind, pass, f, file_checksum(f)});
+}
+
+void run_cut_job(const Params& p, const JobContext& ctx, JobOutcome& o) {
+  CutJob job = cut_job_from(p, ctx.materials_dir);
+  job.threads = ctx.threads;
+  job.cache_dir = ctx.cache_dir;
+  const double n = static_cast<double>(job.passes.size());
+  if (ctx.on_progress)
+    job.on_progress = [&ctx, n](int pass, double done, double total) {
+      ctx.on_progress(((pass - 1) + (total > 0.0 ? done / total : 1.0)) / n);
+    };
+  const CutResult r = run_cut(job);
+  const Params rec = cut_record(job, r);
+  for (const auto& pass : rec.at("passes")) o.pass_rows.push_back(pass);
+  for (const char* k : {"particles", "bonds", "block_mm", "cut_length_mm", "dt_s", "steps",
+                        "confinement_steps", "cracks_confinement", "balls_escaped", "threads",
+                        "wall_s", "specimen_key", "fidelity", "cutter_normal_stiffness_n_per_m",
+                        "cutter_friction"})
+    o.run[k] = rec.at(k);
+  if (!ctx.out_dir.empty()) {
+    const Params files = write_cut_files(job, r, ctx.out_dir);
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const int pass = static_cast<int>(i) + 1;
+      add_file(o, "signals_h5", pass, files[i].value("signals", Params()));
+      add_file(o, "signals_csv", pass, files[i].value("signals_csv", Params()));
+      add_file(o, "plot", pass, files[i].value("plot", Params()));
+    }
+  }
+}
+
+void run_lab_job(const Params& p, const JobContext& ctx, JobOutcome& o) {
+  const Material m = card(p.at("material").get<std::string>(), ctx.materials_dir);
+  LabOptions opt = lab_options_from(p);
+  opt.threads = ctx.threads;
+  opt.cache_dir = ctx.cache_dir;
+  if (ctx.on_progress)
+    opt.on_progress = [&ctx, &opt](double strain, double) {
+      ctx.on_progress(std::min(1.0, strain / opt.max_strain));
+    };
+  const LabResult r = run_lab_test(m, opt);
+  o.lab_row = lab_record(r, m);
+  for (const char* k : {"particles", "bonds", "dt_s", "steps", "threads", "wall_s", "specimen_key"})
+    o.run[k] = o.lab_row.at(k);
+  if (!ctx.out_dir.empty()) {
+    const Params files = write_lab_files(r, ctx.out_dir);
+    add_file(o, "curve_csv", 0, files.value("csv", Params()));
+    add_file(o, "curve_h5", 0, files.value("hdf5", Params()));
+    add_file(o, "plot", 0, files.value("plot", Params()));
+  }
+}
+
+}  // namespace
+
+JobOutcome execute_job(const Params& p, const JobContext& ctx) {
+  JobOutcome o;
+  try {
+    if (p.at("kind") == "cut") run_cut_job(p, ctx, o);
+    else run_lab_job(p, ctx, o);
+    o.ok = true;
+  } catch (const SimulationError& e) {
+    o.error = e.what(), o.error_kind = "simulation";
+  } catch (const std::invalid_argument& e) {
+    o.error = e.what(), o.error_kind = "input";
+  } catch (const MaterialError& e) {
+    o.error = e.what(), o.error_kind = "input";
+  } catch (const std::exception& e) {
+    o.error = e.what(), o.error_kind = "exception";
+  }
+  if (!o.ok) o.pass_rows.clear(), o.lab_row = Params(), o.files.clear();
+  return o;
+}
+
+}  // namespace rockcut

@@ -1,0 +1,38 @@
+// Study files: a campaign's defaults, factors and design, validated against
+// schemas/study.schema.json before anything runs, and expanded into jobs.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "campaign/job.h"
+#include "campaign/yaml_json.h"
+
+namespace rockcut {
+
+struct JobSpec {
+  std::string id;   // job_id(params)
+  Params params;    // fully resolved
+  Params levels;    // the factor values (and point keys) that made it: its label
+  std::string label() const;
+};
+
+struct Study {
+  std::string name;
+  std::string kind;  // cut | lab
+  std::string file;
+  std::string description;
+  Params source;                          // the validated document
+  std::vector<std::string> factor_names;  // in the file's order, zip groups included
+  std::vector<JobSpec> jobs;              // full design, exclusions applied, extra points last
+};
+
+// Every error names the file, line, column and key; nothing is half-expanded.
+Study load_study(const std::string& path, const std::string& materials_dir = "");
+Study parse_study(const std::string& yaml_text, const std::string& file,
+                  const std::string& materials_dir = "");
+
+// Schema errors of a document (file:line:col: key: message), empty when valid.
+std::vector<std::string> schema_errors(const YamlDocument& doc);
+
+}  // namespace rockcut
