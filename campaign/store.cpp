@@ -38,6 +38,8 @@ std::string host_name() {
 
 WriterLock::WriterLock(const std::string& db_path) {
   const std::string lock = db_path + ".lock";
+  const std::filesystem::path dir = std::filesystem::path(db_path).parent_path();
+  if (!dir.empty()) std::filesystem::create_directories(dir);
   fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw std::runtime_error(fmt::format("{}: cannot open: {}", lock, std::strerror(errno)));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
@@ -238,7 +240,7 @@ void CampaignStore::record(const JobSpec& job, const JobOutcome& o, const std::s
     q.bind(1, job.id);
     q.exec();
   }
-  const double wall = o.run.value("wall_s", 0.0);
+  const double wall = o.run.is_object() ? o.run.value("wall_s", 0.0) : 0.0;
   if (o.ok) {
     for (const Params& p : o.pass_rows) {
       Params row = p;

@@ -1,6 +1,7 @@
 // Validation of a study document against schemas/study.schema.json (valijson,
 // through its nlohmann-json adapter), with each error mapped back to its YAML position.
 // Alone in its file: GCC 12 raises a false -Wrestrict inside valijson's json_pointer.
+#include <algorithm>
 #include <regex>
 #include <set>
 
@@ -31,7 +32,7 @@ const valijson::Schema& study_schema() {
 }
 
 bool is_wrapper(const std::string& d) {
-  return d.rfind("Failed to validate", 0) == 0 || d.rfind("Failed to match", 0) == 0;
+  return d.rfind("Failed to validate", 0) == 0;
 }
 
 }  // namespace
@@ -55,19 +56,22 @@ std::vector<std::string> schema_errors(const YamlDocument& doc) {
     }
     all.emplace_back(ptr, e.description);
   }
+  const bool only_wrappers =
+      std::all_of(all.begin(), all.end(), [](const auto& e) { return is_wrapper(e.second); });
   std::set<std::string> said;
   for (const auto& [ptr0, d] : all) {
-    if (is_wrapper(d) && all.size() > 1) continue;
+    if (is_wrapper(d) && !only_wrappers) continue;
     std::string ptr = ptr0;
     // required / additionalProperties point at the parent; the key is in the text.
     static const std::regex quoted("'([^']+)'\\.?$");
     std::smatch m;
     if (d.find("could not be validated") != std::string::npos && std::regex_search(d, m, quoted))
       ptr += "/" + pointer_token(m[1].str());
-    std::string why = d;
-    if (d.find("could not be validated") != std::string::npos) why = "unknown key";
-    // A key's own position when it has one (an unknown key), else its value's.
-    const bool keyed = doc.positions.count(ptr + "#key") > 0;
+    const bool unknown_key = d.find("could not be validated") != std::string::npos;
+    std::string why = unknown_key ? "unknown key" : d;
+    if (d.rfind("Failed to match against any enum values", 0) == 0) why = "not one of the allowed values";
+    // An unknown key is pointed at itself, anything else at its value.
+    const bool keyed = unknown_key && doc.positions.count(ptr + "#key") > 0;
     const std::string line =
         fmt::format("{}: {}: {}", doc.where(keyed ? ptr + "#key" : ptr), key_path(ptr), why);
     if (said.insert(line).second) out.push_back(line);

@@ -6,3 +6,6 @@ target_link_libraries(rockcut_tests PRIVATE rockcut_campaign GTest::gtest_main)
 target_include_directories(rockcut_tests PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(rockcut_tests PRIVATE ROCKCUT_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")
 gtest_discover_tests(rockcut_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# The campaign tests start the real executable (resume after SIGKILL, concurrent runs).
+add_dependencies(rockcut_tests rockcut)
+target_compile_definitions(rockcut_tests PRIVATE ROCKCUT_EXE="$<TARGET_FILE:rockcut>")

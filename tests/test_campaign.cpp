@@ -1,0 +1,261 @@
+// Campaigns end to end on tiny 2D jobs: storage and migrations, resume, failure
+// isolation, one writer at a time, kill -9 in the middle, query filters, and results
+// that do not depend on how the cores are split between and inside jobs.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iterator>
+#include <fstream>
+#include <thread>
+
+#include <SQLiteCpp/Database.h>
+#include <SQLiteCpp/Statement.h>
+
+#include "campaign/query.h"
+#include "campaign/runner.h"
+#include "campaign/store.h"
+#include "support.h"
+
+namespace rockcut {
+namespace {
+
+using testing_support::ScratchDirTest;
+
+// Six 2D jobs of the test profile, ~1 s each.
+std::string tiny_study(const std::string& extra = "") {
+  return std::string(R"(study: tiny
+kind: cut
+defaults: {dim: 2d, fidelity: test, cut_length_mm: 3}
+factors:
+  confinement_mpa: [0, 5]
+  doc_mm: [0.5, 1.0, 1.5]
+)") + extra;
+}
+
+class Campaign : public ScratchDirTest {
+ protected:
+  RunOptions options() const {
+    RunOptions o;
+    o.quiet = true;
+    o.cache_dir = file("specimens");
+    return o;
+  }
+  long long count(const std::string& db, const std::string& sql) const {
+    SQLite::Database d(db, SQLite::OPEN_READONLY);
+    return d.execAndGet(sql).getInt64();
+  }
+};
+
+TEST_F(Campaign, SchemaIsMigratedToTheLatestVersion) {
+  CampaignStore s(file("a.db"));
+  EXPECT_EQ(s.schema_version(), CampaignStore::latest_schema_version());
+  EXPECT_EQ(s.db().execAndGet("PRAGMA journal_mode").getString(), "wal");
+  CampaignStore again(file("a.db"));  // reopening migrates nothing twice
+  EXPECT_EQ(again.schema_version(), CampaignStore::latest_schema_version());
+}
+
+TEST_F(Campaign, RunsStoresAndSkipsFinishedJobs) {
+  const Study st = parse_study(tiny_study(), "tiny.yaml");
+  const std::string db = file("tiny.db");
+  const RunSummary first = run_study(st, db, options());
+  EXPECT_EQ(first.planned, 6u);
+  EXPECT_EQ(first.succeeded, 6u);
+  EXPECT_EQ(first.failed, 0u);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM cut_results"), 6);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM job_runs"), 6);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM job_files WHERE kind = 'signals_h5'"), 6);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM jobs WHERE status = 'done'"), 6);
+  const RunSummary second = run_study(st, db, options());
+  EXPECT_EQ(second.ran, 0u);
+  EXPECT_EQ(second.already_done, 6u);
+  RunOptions force = options();
+  force.force = true;
+  force.write_files = false;
+  const RunSummary third = run_study(st, db, force);
+  EXPECT_EQ(third.ran, 6u);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM cut_results"), 6);  // replaced, not duplicated
+  // Each stored file's checksum is the file's.
+  SQLite::Database d(db, SQLite::OPEN_READONLY);
+  SQLite::Statement q(d, "SELECT path, checksum FROM job_files");
+  while (q.executeStep()) EXPECT_EQ(file_checksum(q.getColumn(0).getString()), q.getColumn(1).getString());
+}
+
+TEST_F(Campaign, AFailingJobIsRecordedAndTheOthersFinish) {
+  // One of two cards is edited between planning and running: its jobs are no longer
+  // the ones planned, so they fail when they run, with the reason; the others finish.
+  namespace fs = std::filesystem;
+  const std::string cards = file("materials");
+  fs::create_directories(cards);
+  fs::copy_file(ROCKCUT_SOURCE_DIR "/materials/vosges-2d.yaml", cards + "/stable.yaml");
+  fs::copy_file(ROCKCUT_SOURCE_DIR "/materials/vosges-2d.yaml", cards + "/edited.yaml");
+  const Study st = parse_study(R"(study: two-cards
+kind: cut
+defaults: {dim: 2d, fidelity: test, cut_length_mm: 3}
+factors:
+  material: [stable, edited]
+  doc_mm: [0.5, 1.0]
+)", "two-cards.yaml", cards);
+  ASSERT_EQ(st.jobs.size(), 4u);
+  {
+    std::ofstream edit(cards + "/edited.yaml", std::ios::app);
+    edit << "# edited\n";
+  }
+  std::string text;
+  {
+    std::ifstream in(cards + "/edited.yaml");
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const auto at = text.find("friction: 0.4");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 13, "friction: 0.5");
+  std::ofstream(cards + "/edited.yaml") << text;
+  RunOptions o = options();
+  o.materials_dir = cards;
+  const std::string db = file("two.db");
+  const RunSummary r = run_study(st, db, o);
+  EXPECT_EQ(r.succeeded, 2u);
+  EXPECT_EQ(r.failed, 2u);
+  EXPECT_EQ(r.failed_total, 2u);
+  const nlohmann::ordered_json status = database_status(db);
+  ASSERT_EQ(status.size(), 1u);
+  EXPECT_EQ(status[0]["failed"], 2);
+  ASSERT_EQ(status[0]["failed_jobs"].size(), 2u);
+  EXPECT_NE(status[0]["failed_jobs"][0]["error"].get<std::string>().find("has changed since"), std::string::npos)
+      << status[0]["failed_jobs"][0].dump();
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM cut_results"), 2);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM job_runs"), 2);
+  // Failed jobs are skipped unless asked for.
+  EXPECT_EQ(run_study(st, db, o).ran, 0u);
+  RunOptions retry = o;
+  retry.retry_failed = true;
+  EXPECT_EQ(run_study(st, db, retry).ran, 2u);
+}
+
+TEST_F(Campaign, ImpossibleJobsAreRefusedBeforeAnythingRuns) {
+  try {
+    parse_study(tiny_study("points:\n  - {doc_mm: 1.0, cut_length_mm: 90}\n"), "tiny.yaml");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("tiny.yaml:8:5: points[0]: job 7"), std::string::npos) << m;
+    EXPECT_NE(m.find("does not fit"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(std::filesystem::exists(file("tiny.db")));
+}
+
+TEST_F(Campaign, ASecondWriterIsRefusedWithAClearMessage) {
+  const std::string db = file("tiny.db");
+  WriterLock first(db);
+  try {
+    WriterLock second(db);
+    FAIL() << "second writer accepted";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("is being written by another rockcut run"), std::string::npos) << m;
+    EXPECT_NE(m.find("pid"), std::string::npos) << m;
+  }
+  const Study st = parse_study(tiny_study(), "tiny.yaml");
+  EXPECT_THROW(run_study(st, db, options()), std::runtime_error);
+}
+
+TEST_F(Campaign, ResultsDoNotDependOnTheSplitOfCores) {
+  const Study st = parse_study(tiny_study(), "tiny.yaml");
+  RunOptions wide = options(), deep = options();
+  wide.jobs = 2, wide.threads_per_job = 1, wide.write_files = false;
+  deep.jobs = 1, deep.threads_per_job = 2, deep.write_files = false;
+  run_study(st, file("wide.db"), wide);
+  run_study(st, file("deep.db"), deep);
+  QueryOptions q;
+  q.columns = {"job_id", "e_mpa", "s_mpa", "ft_mean_n", "cracks_tension", "cracks_shear"};
+  EXPECT_EQ(query_database(file("wide.db"), q).dump(), query_database(file("deep.db"), q).dump());
+}
+
+TEST_F(Campaign, QueryFiltersColumnsAndRefusesUnknownColumns) {
+  const Study st = parse_study(tiny_study(), "tiny.yaml");
+  const std::string db = file("tiny.db");
+  RunOptions o = options();
+  o.write_files = false;
+  run_study(st, db, o);
+  QueryOptions all;
+  const auto rows = query_database(db, all);
+  ASSERT_EQ(rows.size(), 6u);
+  EXPECT_TRUE(rows[0].contains("e_mpa"));
+  EXPECT_TRUE(rows[0].contains("confinement_mpa"));
+  EXPECT_DOUBLE_EQ(rows[0]["doc_mm"].get<double>(), 0.5);  // design order
+  QueryOptions f;
+  f.where = {"confinement_mpa=5", "doc_mm>=1"};
+  f.columns = {"doc_mm", "confinement_mpa", "e_mpa"};
+  const auto some = query_database(db, f);
+  ASSERT_EQ(some.size(), 2u);
+  EXPECT_EQ(some[0].size(), 3u);
+  for (const auto& r : some) {
+    EXPECT_DOUBLE_EQ(r["confinement_mpa"].get<double>(), 5.0);
+    EXPECT_GE(r["doc_mm"].get<double>(), 1.0);
+  }
+  QueryOptions bad;
+  bad.where = {"colour=red"};
+  EXPECT_THROW(query_database(db, bad), std::invalid_argument);
+  QueryOptions sql;
+  sql.sql = "SELECT COUNT(*) AS n FROM v_cut_results WHERE e_mpa > 0";
+  EXPECT_EQ(query_database(db, sql)[0]["n"], 6);
+  sql.sql = "DELETE FROM jobs";
+  EXPECT_ANY_THROW(query_database(db, sql));
+}
+
+// SIGKILL in the middle, then again: it finishes with every job exactly once.
+TEST_F(Campaign, ResumesAfterKillWithoutDuplicateOrPartialRows) {
+  const std::string study = file("tiny.yaml");
+  std::ofstream(study) << tiny_study();
+  const std::string db = file("tiny.db");
+  const std::string cache = file("specimens");
+  auto start = [&] {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      setenv("ROCKCUT_CACHE_DIR", cache.c_str(), 1);
+      const int devnull = ::open("/dev/null", O_WRONLY);
+      dup2(devnull, 1), dup2(devnull, 2);
+      execl(ROCKCUT_EXE, ROCKCUT_EXE, "run", study.c_str(), "--db", db.c_str(), "--jobs", "1",
+            "--quiet", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    return pid;
+  };
+  const pid_t pid = start();
+  // Kill once at least one job is stored and the campaign is not finished.
+  bool killed = false;
+  for (int i = 0; i < 600 && !killed; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    try {
+      const long long done = count(db, "SELECT COUNT(*) FROM jobs WHERE status = 'done'");
+      if (done >= 2 && done < 6) kill(pid, SIGKILL), killed = true;
+      if (done == 6) break;
+    } catch (const std::exception&) {
+      // not created yet
+    }
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(killed) << "the campaign finished before it could be killed";
+  EXPECT_TRUE(WIFSIGNALED(status));
+  const long long before = count(db, "SELECT COUNT(*) FROM cut_results");
+  EXPECT_GE(before, 2);
+  EXPECT_LT(before, 6);
+  const pid_t again = start();
+  waitpid(again, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM cut_results"), 6);
+  EXPECT_EQ(count(db, "SELECT COUNT(DISTINCT job_id) FROM cut_results"), 6);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM jobs WHERE status = 'done'"), 6);
+  EXPECT_EQ(count(db, "SELECT COUNT(*) FROM job_runs"), 6);
+  SQLite::Database d(db, SQLite::OPEN_READONLY);
+  EXPECT_EQ(d.execAndGet("PRAGMA integrity_check").getString(), "ok");
+}
+
+}  // namespace
+}  // namespace rockcut

@@ -1,0 +1,212 @@
+// Study files: schema validation with positions, expansion (full factorial, zip,
+// exclude, extra points, replicates, named cutters), job identity.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+#include "campaign/study.h"
+
+namespace rockcut {
+namespace {
+
+const char* kStudy = R"(study: s
+kind: cut
+defaults:
+  dim: 2d
+  fidelity: test
+  cut_length_mm: 4
+cutters:
+  sharp: {cutter: polyline2d, edge: sharp}
+  worn: {cutter: polyline2d, edge: blunt, wearflat_mm: 1.0}
+factors:
+  confinement_mpa: [0, 10, 20]
+  doc_mm: [0.5, 1.0]
+  cutter: [sharp, worn]
+)";
+
+Study parse(const std::string& text) { return parse_study(text, "s.yaml"); }
+
+std::string error_of(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replaced(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+TEST(StudyExpansion, FullFactorialInFileOrderFirstFactorSlowest) {
+  const Study s = parse(kStudy);
+  ASSERT_EQ(s.jobs.size(), 3u * 2u * 2u);
+  EXPECT_EQ(s.factor_names, (std::vector<std::string>{"confinement_mpa", "doc_mm", "cutter"}));
+  EXPECT_EQ(s.jobs[0].label(), "confinement_mpa=0, doc_mm=0.5, cutter=sharp");
+  EXPECT_EQ(s.jobs[1].label(), "confinement_mpa=0, doc_mm=0.5, cutter=worn");
+  EXPECT_EQ(s.jobs[2].label(), "confinement_mpa=0, doc_mm=1.0, cutter=sharp");
+  EXPECT_EQ(s.jobs[11].label(), "confinement_mpa=20, doc_mm=1.0, cutter=worn");
+  std::set<std::string> ids;
+  for (const auto& j : s.jobs) ids.insert(j.id);
+  EXPECT_EQ(ids.size(), s.jobs.size());
+  // Named cutters are resolved into the job's parameters, and named.
+  const Params& worn = s.jobs[1].params;
+  EXPECT_EQ(worn["cutter"], "polyline2d");
+  EXPECT_EQ(worn["cutter_name"], "worn");
+  EXPECT_EQ(worn["edge"], "blunt");
+  EXPECT_DOUBLE_EQ(worn["wearflat_mm"].get<double>(), 1.0);
+  EXPECT_TRUE(s.jobs[0].params["wearflat_mm"].is_null());
+  EXPECT_DOUBLE_EQ(s.jobs[11].params["confinement_mpa"].get<double>(), 20.0);
+  EXPECT_DOUBLE_EQ(s.jobs[11].params["cut_length_mm"].get<double>(), 4.0);
+}
+
+TEST(StudyExpansion, ZipOfUnequalListsIsRefusedWithPosition) {
+  const std::string e = error_of(std::string(kStudy) + "zip:\n  - [confinement_mpa, doc_mm]\n");
+  EXPECT_NE(e.find("s.yaml:15:23: zip[0][1]"), std::string::npos) << e;
+  EXPECT_NE(e.find("one length"), std::string::npos) << e;
+}
+
+TEST(StudyExpansion, ZipCountsAndPairs) {
+  const std::string text = replaced(kStudy, "doc_mm: [0.5, 1.0]", "doc_mm: [0.5, 1.0, 1.5]") +
+                           "zip:\n  - [confinement_mpa, doc_mm]\n";
+  const Study s = parse(text);
+  ASSERT_EQ(s.jobs.size(), 3u * 2u);
+  EXPECT_EQ(s.jobs[0].label(), "confinement_mpa=0, doc_mm=0.5, cutter=sharp");
+  EXPECT_EQ(s.jobs[2].label(), "confinement_mpa=10, doc_mm=1.0, cutter=sharp");
+  EXPECT_EQ(s.jobs[5].label(), "confinement_mpa=20, doc_mm=1.5, cutter=worn");
+}
+
+TEST(StudyExpansion, ExcludeRulesDropMatchingPoints) {
+  const Study one = parse(std::string(kStudy) + "exclude:\n  - {cutter: worn, doc_mm: 0.5}\n");
+  EXPECT_EQ(one.jobs.size(), 12u - 3u);
+  for (const auto& j : one.jobs)
+    EXPECT_FALSE(j.levels["cutter"] == "worn" && j.levels["doc_mm"].get<double>() == 0.5) << j.label();
+  const Study lists = parse(std::string(kStudy) + "exclude:\n  - {confinement_mpa: [10, 20], cutter: worn}\n");
+  EXPECT_EQ(lists.jobs.size(), 12u - 4u);
+}
+
+TEST(StudyExpansion, ExtraPointsAndReplicates) {
+  const Study s = parse(std::string(kStudy) + "points:\n  - {doc_mm: 2.0, confinement_mpa: 40}\nreplicates: 2\n");
+  ASSERT_EQ(s.jobs.size(), (12u + 1u) * 2u);
+  EXPECT_EQ(s.jobs[0].params["seed"], 1);
+  EXPECT_EQ(s.jobs[1].params["seed"], 2);
+  EXPECT_NE(s.jobs[0].id, s.jobs[1].id);
+  const JobSpec& last = s.jobs.back();
+  EXPECT_DOUBLE_EQ(last.params["doc_mm"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(last.params["confinement_mpa"].get<double>(), 40.0);
+  EXPECT_EQ(last.params["seed"], 2);
+}
+
+TEST(StudyExpansion, RepeatedPointsAreOneJob) {
+  const Study s = parse(std::string(kStudy) + "points:\n  - {doc_mm: 0.5, confinement_mpa: 0, cutter: sharp}\n");
+  EXPECT_EQ(s.jobs.size(), 12u);
+}
+
+TEST(StudyExpansion, PassPlansAndOverlap) {
+  const Study s = parse(R"(study: grooves
+kind: cut
+defaults: {dim: 3d, fidelity: test, doc_mm: 1}
+factors:
+  passes:
+    - [{doc_mm: 1}, {doc_mm: 2}]
+    - [{doc_mm: 1}, {doc_mm: 1, overlap_pct: 50}]
+)");
+  ASSERT_EQ(s.jobs.size(), 2u);
+  const Params& deeper = s.jobs[0].params["passes"];
+  EXPECT_DOUBLE_EQ(deeper[1]["doc_mm"].get<double>(), 2.0);
+  EXPECT_DOUBLE_EQ(deeper[1]["offset_mm"].get<double>(), 0.0);
+  const Params& half = s.jobs[1].params["passes"];
+  // 13 mm cutter at 1 mm DOC, back rake 15: groove width 2 sqrt(R^2 - (R - h)^2) ~ 6.9 mm.
+  EXPECT_NEAR(half[1]["offset_mm"].get<double>(), 0.5 * 6.9, 0.15);
+}
+
+TEST(StudyExpansion, LabSeries) {
+  const Study s = parse(R"(study: envelope
+kind: lab
+defaults: {dim: 2d, size_mm: 6}
+factors:
+  sigma3_mpa: [0, 5, 20]
+)");
+  ASSERT_EQ(s.jobs.size(), 3u);
+  EXPECT_EQ(s.jobs[0].params["test"], "ucs");
+  EXPECT_EQ(s.jobs[1].params["test"], "triaxial");
+  EXPECT_DOUBLE_EQ(s.jobs[2].params["sigma3_mpa"].get<double>(), 20.0);
+}
+
+TEST(StudySchema, UnknownFactorNamedWithLineAndColumn) {
+  const std::string e = error_of(replaced(kStudy, "  cutter: [sharp, worn]", "  colour: [red]"));
+  EXPECT_NE(e.find("s.yaml:13:3: factors.colour: unknown key"), std::string::npos) << e;
+}
+
+TEST(StudySchema, WrongTypeAndBoundsPointAtTheValue) {
+  const std::string t = error_of(replaced(kStudy, "doc_mm: [0.5, 1.0]", "doc_mm: [0.5, deep]"));
+  EXPECT_NE(t.find("s.yaml:12:17: factors.doc_mm[1]: Value type not permitted"), std::string::npos) << t;
+  const std::string b = error_of(replaced(kStudy, "doc_mm: [0.5, 1.0]", "doc_mm: [-1, 1.0]"));
+  EXPECT_NE(b.find("s.yaml:12:12: factors.doc_mm[0]: Expected number greater than"), std::string::npos) << b;
+  // Quoted numbers are strings: the schema refuses them rather than guessing.
+  const std::string q = error_of(replaced(kStudy, "cut_length_mm: 4", "cut_length_mm: \"4\""));
+  EXPECT_NE(q.find("s.yaml:6:18: defaults.cut_length_mm"), std::string::npos) << q;
+}
+
+TEST(StudySchema, MissingRequiredKeyAndBadEnum) {
+  const std::string m = error_of(replaced(kStudy, "kind: cut\n", ""));
+  EXPECT_NE(m.find("kind"), std::string::npos) << m;
+  const std::string k = error_of(replaced(kStudy, "kind: cut", "kind: drill"));
+  EXPECT_NE(k.find("s.yaml:2:7: kind: not one of the allowed values"), std::string::npos) << k;
+}
+
+TEST(StudySchema, DuplicateKeysAndSyntaxErrorsAreRefused) {
+  const std::string d = error_of(replaced(kStudy, "  fidelity: test\n", "  fidelity: test\n  fidelity: quick\n"));
+  EXPECT_NE(d.find("s.yaml:6:3: key 'fidelity' is given twice (first at s.yaml:5:3)"), std::string::npos) << d;
+  const std::string y = error_of("study: [unclosed\n");
+  EXPECT_NE(y.find("YAML syntax error"), std::string::npos) << y;
+}
+
+TEST(StudySchema, UnknownCutterAndImpossibleJobNamed) {
+  const std::string c = error_of(replaced(kStudy, "cutter: [sharp, worn]", "cutter: [sharp, hexagonal]"));
+  EXPECT_NE(c.find("s.yaml:13:19: factors.cutter[1]: unknown cutter 'hexagonal'"), std::string::npos) << c;
+  // DOC at or above half the 8 mm test block is refused before anything runs.
+  const std::string d = error_of(replaced(kStudy, "doc_mm: [0.5, 1.0]", "doc_mm: [0.5, 5.0]"));
+  EXPECT_NE(d.find("doc_mm"), std::string::npos) << d;
+  EXPECT_NE(d.find("doc_mm=5.0"), std::string::npos) << d;
+}
+
+TEST(JobIdentity, StableAcrossKeyOrderAndNumberSpelling) {
+  const Params a = resolve_cut_params({{"dim", "2d"}, {"doc_mm", 1}, {"fidelity", "test"}});
+  const Params b = resolve_cut_params({{"fidelity", "test"}, {"doc_mm", 1.0}, {"dim", "2d"}});
+  EXPECT_EQ(job_id(a), job_id(b));
+  // Parameters that do not apply to the edge do not split identities.
+  const Params c = resolve_cut_params({{"dim", "2d"}, {"doc_mm", 1}, {"fidelity", "test"}, {"chamfer_angle_deg", 30}});
+  EXPECT_EQ(job_id(a), job_id(c));
+}
+
+TEST(JobIdentity, PinnedForFixedParameters) {
+  // The hash of the canonical text and the physics version: changes only on purpose
+  // (bump kPhysicsVersion and update this number).
+  const Params p = {{"kind", "cut"}, {"doc_mm", 1.0}, {"seed", 1}};
+  EXPECT_EQ(job_id(p), job_id(Params::parse(p.dump())));
+  EXPECT_EQ(job_id(p).size(), 16u);
+  EXPECT_EQ(job_id(p), "9572c0d1a24238b4");
+}
+
+TEST(JobIdentity, EveryParameterMovesIt) {
+  const Params base = resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}});
+  const std::string id = job_id(base);
+  const std::vector<std::pair<std::string, Params>> changes = {
+      {"doc_mm", 1.5}, {"back_rake_deg", 20}, {"side_rake_deg", 10}, {"velocity_m_s", 2},
+      {"confinement_mpa", 5}, {"seed", 2}, {"fidelity", "quick"}, {"cutter", "rectangular"},
+      {"edge", "chamfered"}, {"diameter_mm", 16}, {"cut_length_mm", 3}};
+  for (const auto& [k, v] : changes) {
+    Params given = {{"dim", "3d"}, {"fidelity", "test"}};
+    given[k] = v;
+    EXPECT_NE(job_id(resolve_cut_params(given)), id) << k;
+  }
+}
+
+}  // namespace
+}  // namespace rockcut
