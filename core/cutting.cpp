@@ -151,7 +151,9 @@ CutBlock plan_cut_block(const CutJob& job) {
       span = std::max(span, groove_width(g, RockProfile::flat(0.0)) + 2.0 * std::abs(p.y_offset));
     }
   }
-  b.width = k3 ? (job.block_width > 0.0 ? job.block_width : 2.5 * span) : 0.0;
+  // Whole micrometres: the width travels through job files and databases in mm, and a
+  // last-digit difference would be another packing.
+  b.width = k3 ? std::round((job.block_width > 0.0 ? job.block_width : 2.5 * span) * 1e6) / 1e6 : 0.0;
   b.spec.dim = job.material.dim;
   b.spec.box_hi = Vec3(b.length, b.width, b.height);
   b.spec.seed = job.seed;

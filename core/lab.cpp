@@ -287,7 +287,8 @@ LabResult run_with(const Material& m, const LabOptions& o, const Specimen& s) {
 namespace {
 
 SpecimenSpec lab_specimen_spec(const Material& m, const LabOptions& o) {
-  const double size = o.size > 0.0 ? o.size : default_lab_size(m.dim);
+  // Whole micrometres, so a size given in mm (10 mm = 10 * 1e-3) is the same packing.
+  const double size = std::round((o.size > 0.0 ? o.size : default_lab_size(m.dim)) * 1e6) / 1e6;
   SpecimenSpec spec;
   spec.dim = m.dim;
   spec.box_lo = Vec3::Zero();

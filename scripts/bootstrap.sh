@@ -27,6 +27,22 @@ install_missing() {
   fi
 }
 
+# valijson (JSON-Schema validation of study files) is Debian's libvalijson-dev; its
+# Depends pull in Qt5, MariaDB and Poco (~150 packages) for headers we do not use, so
+# unless it is installed we unpack the package's headers and CMake config into .deps/.
+fetch_valijson() {
+  dpkg-query -W -f='${Status}' libvalijson-dev 2>/dev/null | grep -q "install ok installed" && return
+  [ -f "$here/.deps/valijson/usr/share/cmake/valijson/valijsonConfig.cmake" ] && return
+  local tmp
+  tmp=$(mktemp -d)
+  echo "bootstrap: unpacking Debian's libvalijson-dev into .deps/valijson"
+  (cd "$tmp" && { apt-get download -q libvalijson-dev 2>/dev/null ||
+    { apt-get update -q && apt-get download -q libvalijson-dev; }; })
+  mkdir -p "$here/.deps"
+  dpkg-deb -x "$tmp"/libvalijson-dev_*.deb "$here/.deps/valijson"
+  rm -rf "$tmp"
+}
+
 build() {  # build DIR [cmake args...]
   local dir=$1
   shift
@@ -35,11 +51,13 @@ build() {  # build DIR [cmake args...]
 }
 
 install_missing
+fetch_valijson
 case "$mode" in
   run)
     build build -DROCKCUT_BUILD_TESTS=OFF
-    # The main job on its defaults: a UCS test of the calibrated 3D sandstone.
-    "$here/build/rockcut" lab ucs --material vosges-3d
+    # The main job on its defaults: the quickstart study into results/quickstart.db.
+    "$here/build/rockcut" run "$here/studies/quickstart.yaml"
+    "$here/build/rockcut" status "$here/results/quickstart.db"
     ;;
   test)
     build build

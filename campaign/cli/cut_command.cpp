@@ -1,165 +1,76 @@
+// `rockcut cut`: one linear cutting test from flags or a job file. A job file holds the
+// same parameters as a study's jobs (the flag names with '_'), resolved by the same code.
 #include <filesystem>
 #include <memory>
-#include <set>
 
 #include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 #include "campaign/cli/commands.h"
+#include "campaign/job.h"
 #include "campaign/output.h"
 #include "campaign/progress.h"
 #include "campaign/records.h"
+#include "campaign/yaml_json.h"
 #include "core/cutting.h"
-#include "core/material.h"
 
 namespace rockcut::cli {
 
 namespace {
 
-// Every job parameter, as flags and as job-file keys (the same names with '_').
 struct CutArgs {
   std::string job_file;
-  std::string dim = "3d";
-  std::string material;
-  std::string cutter = "circular";
-  std::string edge = "sharp";
-  double chamfer_angle_deg = 45.0;
-  double chamfer_length_mm = 0.5;
-  double wearflat_mm = 0.0;
-  double doc_mm = 1.0;
-  double back_rake_deg = 15.0;
-  double side_rake_deg = 0.0;
-  double velocity_m_s = 1.0;
-  double confinement_mpa = 0.0;
-  double cut_length_mm = 0.0;
-  double block_width_mm = 0.0;
-  std::string fidelity = "quick";
-  std::uint64_t seed = 1;
+  Params flags = Params::object();  // only the parameters given on the command line
   int threads = 0;
-  std::vector<CutPass> passes;
   std::string out;
-  bool snapshots = false;
-  bool no_files = false;
-  bool quiet = false;
+  bool snapshots = false, no_files = false, quiet = false;
   std::string format = "table";
 };
 
-std::string where(const std::string& file, const YAML::Node& n, const std::string& key) {
-  return fmt::format("{}:{}:{}: key '{}'", file, n.Mark().line + 1, n.Mark().column + 1, key);
-}
-
-template <class T>
-T scalar(const std::string& file, const YAML::Node& n, const std::string& key) {
-  if (!n.IsScalar()) throw UsageError(where(file, n, key) + ": expected a single value");
-  try {
-    return n.as<T>();
-  } catch (const YAML::Exception&) {
-    throw UsageError(where(file, n, key) + ": '" + n.Scalar() + "' is not a valid value");
-  }
-}
-
-// A job file names the same parameters as the flags; unknown keys are refused so a
-// typo cannot silently fall back to a default.
-void read_job_file(CutArgs& a) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(a.job_file);
-  } catch (const YAML::BadFile&) {
-    throw UsageError(a.job_file + ": cannot read the job file");
-  } catch (const YAML::Exception& e) {
-    throw UsageError(fmt::format("{}:{}:{}: YAML syntax error: {}", a.job_file, e.mark.line + 1,
-                                 e.mark.column + 1, e.msg));
-  }
-  if (!root.IsMap()) throw UsageError(a.job_file + ": a job file is a map of parameters");
-  const std::string& f = a.job_file;
-  std::set<std::string> seen;
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    const YAML::Node v = kv.second;
-    if (!seen.insert(key).second) throw UsageError(where(f, kv.first, key) + ": given twice");
-    if (key == "dim") a.dim = scalar<std::string>(f, v, key);
-    else if (key == "material") a.material = scalar<std::string>(f, v, key);
-    else if (key == "cutter") a.cutter = scalar<std::string>(f, v, key);
-    else if (key == "edge") a.edge = scalar<std::string>(f, v, key);
-    else if (key == "chamfer_angle_deg") a.chamfer_angle_deg = scalar<double>(f, v, key);
-    else if (key == "chamfer_length_mm") a.chamfer_length_mm = scalar<double>(f, v, key);
-    else if (key == "wearflat_mm") a.wearflat_mm = scalar<double>(f, v, key);
-    else if (key == "doc_mm") a.doc_mm = scalar<double>(f, v, key);
-    else if (key == "back_rake_deg") a.back_rake_deg = scalar<double>(f, v, key);
-    else if (key == "side_rake_deg") a.side_rake_deg = scalar<double>(f, v, key);
-    else if (key == "velocity_m_s") a.velocity_m_s = scalar<double>(f, v, key);
-    else if (key == "confinement_mpa") a.confinement_mpa = scalar<double>(f, v, key);
-    else if (key == "cut_length_mm") a.cut_length_mm = scalar<double>(f, v, key);
-    else if (key == "block_width_mm") a.block_width_mm = scalar<double>(f, v, key);
-    else if (key == "fidelity") a.fidelity = scalar<std::string>(f, v, key);
-    else if (key == "seed") a.seed = scalar<std::uint64_t>(f, v, key);
-    else if (key == "snapshots") a.snapshots = scalar<bool>(f, v, key);
-    else if (key == "out") a.out = scalar<std::string>(f, v, key);
-    else if (key == "passes") {
-      if (!v.IsSequence()) throw UsageError(where(f, v, key) + ": expected a list of passes");
-      for (std::size_t i = 0; i < v.size(); ++i) {
-        CutPass p;
-        const YAML::Node e = v[i];
-        if (!e.IsMap()) throw UsageError(where(f, e, key) + ": each pass is a map (doc_mm, offset_mm)");
-        for (const auto& pk : e) {
-          const std::string k2 = pk.first.as<std::string>();
-          const std::string full = fmt::format("passes[{}].{}", i, k2);
-          if (k2 == "doc_mm") p.doc = scalar<double>(f, pk.second, full) * 1e-3;
-          else if (k2 == "offset_mm") p.y_offset = scalar<double>(f, pk.second, full) * 1e-3;
-          else throw UsageError(where(f, pk.first, full) + ": unknown key (doc_mm, offset_mm)");
-        }
-        a.passes.push_back(p);
-      }
-    } else {
-      throw UsageError(where(f, kv.first, key) + ": unknown job parameter");
+// Job file first, flags over it; every parameter is checked by resolve_cut_params.
+Params job_params(const CutArgs& a, YamlDocument* doc) {
+  Params p = Params::object();
+  if (!a.job_file.empty()) {
+    try {
+      *doc = load_yaml_document(a.job_file);
+    } catch (const InputError& e) {
+      throw UsageError(e.what());
+    }
+    if (!doc->json.is_object()) throw UsageError(a.job_file + ": a job file is a map of parameters");
+    for (const auto& [k, v] : doc->json.items()) {
+      if (k == "snapshots" || k == "out") continue;  // outputs, not parameters
+      p[k] = v;
     }
   }
+  for (const auto& [k, v] : a.flags.items()) p[k] = v;
+  return p;
 }
 
-CutJob job_from(const CutArgs& a) {
-  if (a.dim != "2d" && a.dim != "3d") throw UsageError("--dim must be 2d or 3d");
-  CutJob job;
-  const std::string card = a.material.empty() ? "vosges-" + a.dim : a.material;
-  job.material = load_material(card);
-  if ((job.material.dim == 3) != (a.dim == "3d"))
-    throw UsageError(fmt::format("material '{}' is {}D but the job is {}", card, job.material.dim, a.dim));
-  job.cutter.shape = a.dim == "2d" && a.cutter == "circular" ? "polyline2d" : a.cutter;
-  job.cutter.edge = a.edge;
-  if (job.cutter.shape == "rectangular") job.cutter.thickness = 10e-3;  // the study's 10 x 10 mm
-  job.cutter.chamfer_angle_deg = a.chamfer_angle_deg;
-  job.cutter.chamfer_length = a.chamfer_length_mm * 1e-3;
-  job.cutter.wearflat_length = a.wearflat_mm * 1e-3;
-  if (a.edge == "blunt" && a.wearflat_mm <= 0.0)
-    throw UsageError("a blunt cutter needs --wearflat-mm > 0");
-  job.cutter.back_rake_deg = a.back_rake_deg;
-  job.cutter.side_rake_deg = a.side_rake_deg;
-  job.passes = a.passes.empty() ? std::vector<CutPass>{CutPass{a.doc_mm * 1e-3, 0.0}} : a.passes;
-  job.velocity = a.velocity_m_s;
-  job.confinement = a.confinement_mpa * 1e6;
-  job.fidelity = a.fidelity;
-  job.cut_length = a.cut_length_mm * 1e-3;
-  job.block_width = a.block_width_mm * 1e-3;
-  job.seed = a.seed;
-  job.threads = a.threads;
-  try {
-    validate_job(job);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(a.job_file.empty() ? e.what() : a.job_file + ": " + e.what());
-  }
-  return job;
-}
-
-void run(CutArgs a) {
-  if (!a.job_file.empty()) read_job_file(a);
+void run(const CutArgs& a) {
   const OutputFormat f = parse_format(a.format);
-  CutJob job = job_from(a);
-  std::string dir = a.out;
+  YamlDocument doc;
+  const Params given = job_params(a, &doc);
+  Params resolved;
+  CutJob job;
+  try {
+    resolved = resolve_cut_params(given);
+    job = cut_job_from(resolved);
+  } catch (const std::invalid_argument& e) {
+    // "key: why" -> the job file's line for that key when it came from the file.
+    const std::string what = e.what();
+    const std::string key = what.substr(0, what.find_first_of(":.["));
+    const bool from_file = doc.json.is_object() && !a.flags.contains(key) && doc.json.contains(key);
+    throw UsageError(from_file ? doc.where("/" + pointer_token(key) + "#key") + ": " + what : what);
+  }
+  const bool file = doc.json.is_object();
+  const bool snapshots = a.snapshots || (file && doc.json.value("snapshots", false));
+  std::string dir = !a.out.empty() ? a.out : (file ? doc.json.value("out", "") : "");
   if (dir.empty())
     dir = std::string(ROCKCUT_SOURCE_DIR) +
           fmt::format("/results/cut/{}-{}-{}-doc{:g}-p{:g}-{}-seed{}", job.material.name,
                       job.cutter.shape, job.cutter.edge, job.passes[0].doc * 1e3,
-                      a.confinement_mpa, job.fidelity, job.seed);
-  if (a.snapshots) job.snapshot_dir = dir + "/snapshots";
+                      job.confinement * 1e-6, job.fidelity, job.seed);
+  job.threads = a.threads;
+  if (snapshots) job.snapshot_dir = dir + "/snapshots";
   std::shared_ptr<Progress> progress;
   if (!a.quiet) {
     progress = std::make_shared<Progress>("cut", 1.0, "of the cut");
@@ -170,11 +81,21 @@ void run(CutArgs a) {
   const CutResult r = run_cut(job);
   if (progress) progress->finish();
   nlohmann::ordered_json j = cut_record(job, r);
+  j["job_id"] = job_id(resolved);
   if (!a.no_files) {
     j["files"] = write_cut_files(job, r, dir);
-    if (a.snapshots) j["snapshots"] = job.snapshot_dir;
+    if (snapshots) j["snapshots"] = job.snapshot_dir;
   }
   print_records(j, f);
+}
+
+// A flag that, when given, sets the job parameter of the same name (with '_').
+template <class T>
+void param_flag(CLI::App* c, const std::shared_ptr<CutArgs>& a, const std::string& name,
+                const std::string& help) {
+  std::string key = name;
+  for (char& ch : key) ch = ch == '-' ? '_' : ch;
+  c->add_option_function<T>("--" + name, [a, key](const T& v) { a->flags[key] = v; }, help);
 }
 
 }  // namespace
@@ -184,23 +105,23 @@ void add_cut_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand("cut", "one linear cutting test (flags or a job file)");
   c->add_option("job", a->job_file, "job file (YAML) with the same parameters as the flags")
       ->check(CLI::ExistingFile);
-  c->add_option("--dim", a->dim, "2d or 3d")->capture_default_str();
-  c->add_option("--material", a->material, "material card (default vosges-<dim>)");
-  c->add_option("--cutter", a->cutter, "circular | rectangular (3D); 2D uses polyline2d")
-      ->capture_default_str();
-  c->add_option("--edge", a->edge, "sharp | chamfered | blunt")->capture_default_str();
-  c->add_option("--chamfer-angle-deg", a->chamfer_angle_deg, "chamfer angle")->capture_default_str();
-  c->add_option("--chamfer-length-mm", a->chamfer_length_mm, "chamfer length")->capture_default_str();
-  c->add_option("--wearflat-mm", a->wearflat_mm, "wear flat length (blunt)");
-  c->add_option("--doc-mm", a->doc_mm, "depth of cut")->capture_default_str();
-  c->add_option("--back-rake-deg", a->back_rake_deg, "back rake")->capture_default_str();
-  c->add_option("--side-rake-deg", a->side_rake_deg, "side rake")->capture_default_str();
-  c->add_option("--velocity-m-s", a->velocity_m_s, "cutting velocity")->capture_default_str();
-  c->add_option("--confinement-mpa", a->confinement_mpa, "mud pressure")->capture_default_str();
-  c->add_option("--cut-length-mm", a->cut_length_mm, "cut length (default: the profile's)");
-  c->add_option("--block-width-mm", a->block_width_mm, "3D block width (default 2.5 x groove)");
-  c->add_option("--fidelity", a->fidelity, "thesis | standard | quick | test")->capture_default_str();
-  c->add_option("--seed", a->seed, "specimen seed")->capture_default_str();
+  param_flag<std::string>(c, a, "dim", "2d or 3d (default 3d)");
+  param_flag<std::string>(c, a, "material", "material card (default vosges-<dim>)");
+  param_flag<std::string>(c, a, "cutter", "circular | rectangular (3D); 2D uses polyline2d");
+  param_flag<std::string>(c, a, "edge", "sharp | chamfered | blunt (default sharp)");
+  param_flag<double>(c, a, "diameter-mm", "cutter diameter (2D: segment length), default 13");
+  param_flag<double>(c, a, "chamfer-angle-deg", "chamfer angle (default 45)");
+  param_flag<double>(c, a, "chamfer-length-mm", "chamfer length (default 0.5)");
+  param_flag<double>(c, a, "wearflat-mm", "wear flat length (blunt)");
+  param_flag<double>(c, a, "doc-mm", "depth of cut (default 1)");
+  param_flag<double>(c, a, "back-rake-deg", "back rake (default 15)");
+  param_flag<double>(c, a, "side-rake-deg", "side rake (default 0)");
+  param_flag<double>(c, a, "velocity-m-s", "cutting velocity (default 1)");
+  param_flag<double>(c, a, "confinement-mpa", "mud pressure (default 0)");
+  param_flag<double>(c, a, "cut-length-mm", "cut length (default: the profile's)");
+  param_flag<double>(c, a, "block-width-mm", "3D block width (default 2.5 x groove)");
+  param_flag<std::string>(c, a, "fidelity", "thesis | standard | quick | test (default quick)");
+  param_flag<std::uint64_t>(c, a, "seed", "specimen seed (default 1)");
   c->add_option("--threads", a->threads, "threads (default: all cores)");
   c->add_option("--out", a->out, "folder for signals, plots, snapshots");
   c->add_flag("--snapshots", a->snapshots, "write VTK snapshots (ParaView) at the end of each pass");
