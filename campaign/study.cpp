@@ -237,9 +237,19 @@ std::string JobSpec::label() const {
 }
 
 Study parse_study(const std::string& yaml_text, const std::string& file,
-                  const std::string& materials_dir) {
-  const YamlDocument doc = parse_yaml_document(yaml_text, file);
+                  const std::string& materials_dir, const std::vector<std::string>& set) {
+  YamlDocument doc = parse_yaml_document(yaml_text, file);
   if (!doc.json.is_object()) throw InputError(file + ": a study file is a map (study, kind, factors, ...)");
+  for (const std::string& kv : set) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError(fmt::format("--set '{}': expected KEY=VALUE", kv));
+    const std::string key = kv.substr(0, eq);
+    if (doc.json.contains("factors") && doc.json["factors"].contains(key))
+      throw InputError(fmt::format("--set {}: '{}' is a factor of {}; edit the study instead", kv, key, file));
+    const YamlDocument value = parse_yaml_document(kv.substr(eq + 1), "--set " + key);
+    doc.json["defaults"][key] = value.json;
+  }
   const std::vector<std::string> errors = schema_errors(doc);
   if (!errors.empty()) {
     std::string msg = fmt::format("{} does not follow schemas/study.schema.json:", file);
@@ -249,12 +259,13 @@ Study parse_study(const std::string& yaml_text, const std::string& file,
   return Expander(doc, materials_dir).run();
 }
 
-Study load_study(const std::string& path, const std::string& materials_dir) {
+Study load_study(const std::string& path, const std::string& materials_dir,
+                 const std::vector<std::string>& set) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot read the study file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_study(ss.str(), path, materials_dir);
+  return parse_study(ss.str(), path, materials_dir, set);
 }
 
 }  // namespace rockcut

@@ -28,9 +28,12 @@ struct Study {
 };
 
 // Every error names the file, line, column and key; nothing is half-expanded.
-Study load_study(const std::string& path, const std::string& materials_dir = "");
+// `set` holds KEY=VALUE overrides of the study's defaults (values read as YAML scalars),
+// e.g. "fidelity=quick" to try a thesis-resolution protocol cheaply.
+Study load_study(const std::string& path, const std::string& materials_dir = "",
+                 const std::vector<std::string>& set = {});
 Study parse_study(const std::string& yaml_text, const std::string& file,
-                  const std::string& materials_dir = "");
+                  const std::string& materials_dir = "", const std::vector<std::string>& set = {});
 
 // Schema errors of a document (file:line:col: key: message), empty when valid.
 std::vector<std::string> schema_errors(const YamlDocument& doc);

@@ -15,9 +15,9 @@ namespace rockcut::cli {
 
 namespace {
 
-Study load(const std::string& file) {
+Study load(const std::string& file, const std::vector<std::string>& set) {
   try {
-    return load_study(file);
+    return load_study(file, "", set);
   } catch (const InputError& e) {
     throw UsageError(e.what());
   }
@@ -25,12 +25,13 @@ Study load(const std::string& file) {
 
 struct PlanArgs {
   std::string study;
+  std::vector<std::string> set;
   std::string format = "table";
 };
 
 void plan(const PlanArgs& a) {
   const OutputFormat f = parse_format(a.format);
-  const Study s = load(a.study);
+  const Study s = load(a.study, a.set);
   nlohmann::ordered_json jobs = nlohmann::ordered_json::array();
   double total_cost = 0.0, total_s = 0.0;
   for (std::size_t i = 0; i < s.jobs.size(); ++i) {
@@ -74,6 +75,7 @@ void plan(const PlanArgs& a) {
 
 struct RunArgs {
   std::string study;
+  std::vector<std::string> set;
   std::string db;
   int jobs = 0, threads_per_job = 0;
   bool retry_failed = false, force = false, quiet = false, no_files = false;
@@ -83,7 +85,7 @@ struct RunArgs {
 
 void run(const RunArgs& a) {
   const OutputFormat f = parse_format(a.format);
-  const Study s = load(a.study);
+  const Study s = load(a.study, a.set);
   RunOptions o;
   o.jobs = a.jobs;
   o.threads_per_job = a.threads_per_job;
@@ -186,12 +188,14 @@ void add_campaign_commands(CLI::App& app) {
   auto p = std::make_shared<PlanArgs>();
   CLI::App* plan_cmd = app.add_subcommand("plan", "expand a study into its jobs, with their estimated cost");
   plan_cmd->add_option("study", p->study, "study file (YAML)")->required()->check(CLI::ExistingFile);
+  plan_cmd->add_option("--set", p->set, "KEY=VALUE: override a default of the study (repeatable)");
   plan_cmd->add_option("--format", p->format, "table | json | csv")->capture_default_str();
   plan_cmd->callback([p] { plan(*p); });
 
   auto r = std::make_shared<RunArgs>();
   CLI::App* run_cmd = app.add_subcommand("run", "run a study's jobs into a database (resumes; skips finished jobs)");
   run_cmd->add_option("study", r->study, "study file (YAML)")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("--set", r->set, "KEY=VALUE: override a default of the study (repeatable)");
   run_cmd->add_option("--db", r->db, "database (default results/<study>.db)");
   run_cmd->add_option("--jobs", r->jobs, "jobs side by side (default: min(cores, jobs))");
   run_cmd->add_option("--threads-per-job", r->threads_per_job, "threads in each job (default: cores / jobs)");
