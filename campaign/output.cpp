@@ -35,10 +35,10 @@ std::string csv_cell(const nlohmann::ordered_json& v) {
 
 }  // namespace
 
-void print_records(const nlohmann::ordered_json& j, OutputFormat f) {
+std::string format_records(const nlohmann::ordered_json& j, OutputFormat f) {
+  std::string out;
   if (f == OutputFormat::Json) {
-    fmt::print("{}\n", j.dump(2));
-    return;
+    return j.dump(2) + "\n";
   }
   const nlohmann::ordered_json rows = j.is_array() ? j : nlohmann::ordered_json::array({j});
   std::vector<std::string> keys;
@@ -51,28 +51,28 @@ void print_records(const nlohmann::ordered_json& j, OutputFormat f) {
       if (!header.empty()) header += ',';
       header += k;
     }
-    fmt::print("{}\n", header);
+    out += header + "\n";
     for (const auto& r : rows) {
       std::string line;
       for (std::size_t c = 0; c < keys.size(); ++c) {
         if (c) line += ',';
         if (r.contains(keys[c])) line += csv_cell(r[keys[c]]);
       }
-      fmt::print("{}\n", line);
+      out += line + "\n";
     }
-    return;
+    return out;
   }
   if (rows.size() == 1) {
     std::size_t w = 0;
     for (const auto& k : keys) w = std::max(w, k.size());
     for (const auto& [k, v] : rows[0].items()) {
       if (v.is_object()) {
-        for (const auto& [k2, v2] : v.items()) fmt::print("{:<{}}  {}\n", k + "." + k2, w, cell(v2));
+        for (const auto& [k2, v2] : v.items()) out += fmt::format("{:<{}}  {}\n", k + "." + k2, w, cell(v2));
       } else {
-        fmt::print("{:<{}}  {}\n", k, w, cell(v));
+        out += fmt::format("{:<{}}  {}\n", k, w, cell(v));
       }
     }
-    return;
+    return out;
   }
   std::vector<std::size_t> width(keys.size());
   for (std::size_t c = 0; c < keys.size(); ++c) {
@@ -82,13 +82,16 @@ void print_records(const nlohmann::ordered_json& j, OutputFormat f) {
   }
   std::string line;
   for (std::size_t c = 0; c < keys.size(); ++c) line += fmt::format("{:<{}}  ", keys[c], width[c]);
-  fmt::print("{}\n", line);
+  out += line + "\n";
   for (const auto& r : rows) {
     line.clear();
     for (std::size_t c = 0; c < keys.size(); ++c)
       line += fmt::format("{:<{}}  ", r.contains(keys[c]) ? cell(r[keys[c]]) : "", width[c]);
-    fmt::print("{}\n", line);
+    out += line + "\n";
   }
+  return out;
 }
+
+void print_records(const nlohmann::ordered_json& j, OutputFormat f) { fmt::print("{}", format_records(j, f)); }
 
 }  // namespace rockcut

@@ -13,5 +13,6 @@ OutputFormat parse_format(const std::string& s);
 
 // One record (a JSON object) or a list of records (a JSON array of objects).
 void print_records(const nlohmann::ordered_json& j, OutputFormat f);
+std::string format_records(const nlohmann::ordered_json& j, OutputFormat f);
 
 }  // namespace rockcut

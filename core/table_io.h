@@ -47,6 +47,7 @@ struct PlotSeries {
   std::string x_column;
   std::string y_column;
   std::string title;  // legend entry; empty = the y column's name
+  bool points = false;  // markers (measurements) instead of a line (curves, fits)
 };
 
 struct PlotSpec {

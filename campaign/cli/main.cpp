@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   rockcut::cli::add_specimen_command(app);
   rockcut::cli::add_cut_command(app);
   rockcut::cli::add_campaign_commands(app);
+  rockcut::cli::add_summary_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,217 @@
+// `rockcut summary DB --es|--optimal-doc|--eopt-model|--envelope|--x F|--surface X,Y`
+// and `rockcut report DB --out DIR`: what a campaign's results mean, as tables and plots.
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "campaign/cli/commands.h"
+#include "campaign/output.h"
+#include "campaign/query.h"
+#include "campaign/summary.h"
+
+namespace rockcut::cli {
+
+namespace {
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string t; std::getline(ss, t, ',');)
+    if (!t.empty()) out.push_back(t);
+  return out;
+}
+
+struct SummaryArgs {
+  std::string db;
+  bool es = false, optimal_doc = false, eopt = false, envelope = false;
+  std::string x, surface, vary, phi, plots;
+  std::string format = "table";
+};
+
+std::string default_plots_dir(const std::string& db) {
+  const std::filesystem::path p(db);
+  return (p.parent_path() / (p.stem().string() + "-summary")).string();
+}
+
+SummaryOptions options_of(const SummaryArgs& a) {
+  SummaryOptions o;
+  o.vary = split(a.vary);
+  for (const auto& v : split(a.phi)) {
+    try {
+      o.phi_deg.push_back(std::stod(v));
+    } catch (const std::exception&) {
+      throw UsageError("--phi takes three angles in degrees, e.g. 46.2,31.6,24.1");
+    }
+  }
+  if (!o.phi_deg.empty() && o.phi_deg.size() != 3) throw UsageError("--phi takes three angles (0-5, 5-30, 30-70 MPa)");
+  o.plots_dir = a.plots.empty() ? default_plots_dir(a.db) : a.plots;
+  o.x = a.x;
+  if (!a.surface.empty()) {
+    const auto xy = split(a.surface);
+    if (xy.size() != 2) throw UsageError("--surface takes two factors, e.g. doc_mm,side_rake_deg");
+    o.surface_x = xy[0], o.surface_y = xy[1];
+  }
+  return o;
+}
+
+// The rows a person reads first: the groups, segments or table of a summary.
+const Records& main_table(const Records& s) {
+  for (const char* k : {"groups", "segments", "table"})
+    if (s.contains(k)) return s.at(k);
+  return s;
+}
+
+void print_summary(const Records& s, OutputFormat f) {
+  if (f == OutputFormat::Json) return print_records(s, f);
+  const Records& t = main_table(s);
+  if (t.empty()) fmt::print("{}: nothing to summarise{}\n", s.value("summary", ""),
+                            s.contains("note") ? ": " + s["note"].get<std::string>() : "");
+  else print_records(t, f);
+  if (f == OutputFormat::Table) {
+    for (const char* k : {"e0_mpa", "theta_f_deg", "m_mean"})
+      if (s.contains(k)) fmt::print("{} = {}\n", k, s[k].dump());
+    for (const auto& p : s.value("plots", Records::array())) fmt::print("plot: {}\n", p.get<std::string>());
+  }
+}
+
+void summary(const SummaryArgs& a) {
+  const OutputFormat f = parse_format(a.format);
+  const SummaryOptions o = options_of(a);
+  Records cut, lab;
+  try {
+    cut = load_cut_rows(a.db);
+    lab = load_lab_rows(a.db);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  Records out = Records::object();
+  try {
+    if (a.es) out["es"] = summarize_es(cut, o);
+    if (a.optimal_doc) out["optimal_doc"] = summarize_optimal_doc(cut, o);
+    if (a.eopt) out["eopt_model"] = summarize_eopt_model(cut, lab, o);
+    if (a.envelope) out["envelope"] = summarize_envelope(lab, o);
+    if (!a.x.empty()) out["factor"] = summarize_factor(cut, o);
+    if (!a.surface.empty()) out["surface"] = summarize_surface(cut, o);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  if (out.empty()) throw UsageError("say which summary: --es, --optimal-doc, --eopt-model, --envelope, --x F or --surface X,Y");
+  if (out.size() == 1) return print_summary(out.begin().value(), f);
+  if (f == OutputFormat::Json) return print_records(out, f);
+  for (const auto& [k, s] : out.items()) {
+    fmt::print("== {}\n", k);
+    print_summary(s, f);
+    fmt::print("\n");
+  }
+}
+
+struct ReportArgs {
+  std::string db, out;
+  std::string format = "table";
+};
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream o(path);
+  o << text;
+  if (!o) throw std::runtime_error(path + ": cannot write");
+}
+
+// A self-contained folder: report.md with the plots, every table as CSV, and the commands.
+void report(const ReportArgs& a) {
+  const OutputFormat f = parse_format(a.format);
+  namespace fs = std::filesystem;
+  const std::string dir = a.out;
+  fs::create_directories(dir + "/tables");
+  SummaryOptions o;
+  o.plots_dir = dir + "/plots";
+  Records cut, lab, status;
+  try {
+    cut = load_cut_rows(a.db);
+    lab = load_lab_rows(a.db);
+    status = database_status(a.db);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  std::vector<std::pair<std::string, Records>> parts;
+  std::vector<std::pair<std::string, std::string>> commands;
+  if (!cut.empty()) {
+    parts.emplace_back("E-S diagram (groups differing only in wear)", summarize_es(cut, o));
+    commands.emplace_back("es", fmt::format("rockcut summary {} --es", a.db));
+    parts.emplace_back("Optimal depth of cut", summarize_optimal_doc(cut, o));
+    commands.emplace_back("optimal_doc", fmt::format("rockcut summary {} --optimal-doc", a.db));
+    for (const char* x : {"doc_mm", "confinement_mpa", "back_rake_deg", "side_rake_deg", "wearflat_mm"}) {
+      std::set<std::string> seen;
+      for (const auto& r : cut) seen.insert(r.value(x, Records()).dump());
+      if (seen.size() < 2) continue;
+      SummaryOptions fx = o;
+      fx.x = x;
+      parts.emplace_back(fmt::format("E and M against {}", x), summarize_factor(cut, fx));
+      commands.emplace_back(fmt::format("factor_{}", x), fmt::format("rockcut summary {} --x {}", a.db, x));
+    }
+    parts.emplace_back("Optimal-specific-energy model", summarize_eopt_model(cut, lab, o));
+    commands.emplace_back("eopt_model", fmt::format("rockcut summary {} --eopt-model", a.db));
+  }
+  if (!lab.empty()) {
+    parts.emplace_back("Mohr-Coulomb envelope of the synthetic rock", summarize_envelope(lab, o));
+    commands.emplace_back("envelope", fmt::format("rockcut summary {} --envelope", a.db));
+  }
+  std::string md = fmt::format("# Campaign report: {}\n\n", a.db);
+  md += "## Jobs\n\n```\n" + format_records(status, OutputFormat::Table) + "```\n\n";
+  write_text(dir + "/tables/results.csv", format_records(cut.empty() ? lab : cut, OutputFormat::Csv));
+  md += "All result rows: [tables/results.csv](tables/results.csv) (`rockcut query " + a.db + " --format csv`).\n\n";
+  Records index = Records::array();
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const auto& [title, s] = parts[i];
+    const std::string name = commands[i].first;
+    const std::string csv = "tables/" + name + ".csv";
+    const Records& t = main_table(s);
+    write_text(dir + "/" + csv, t.empty() ? "" : format_records(t, OutputFormat::Csv));
+    md += fmt::format("## {}\n\n`{}`\n\n", title, commands[i].second);
+    if (s.contains("note")) md += "Note: " + s["note"].get<std::string>() + "\n\n";
+    md += t.empty() ? "Nothing to summarise.\n\n" : "```\n" + format_records(t, OutputFormat::Table) + "```\n\n";
+    md += fmt::format("Table: [{}]({})\n\n", csv, csv);
+    for (const auto& p : s.value("plots", Records::array())) {
+      const std::string rel = fs::relative(p.get<std::string>(), dir).string();
+      if (rel.ends_with(".png")) md += fmt::format("![{}]({})\n\n", title, rel);
+    }
+    index.push_back({{"section", title}, {"table", dir + "/" + csv}, {"plots", s.value("plots", Records::array())}});
+  }
+  write_text(dir + "/report.md", md);
+  Records out;
+  out["report"] = dir + "/report.md";
+  out["sections"] = index;
+  if (f == OutputFormat::Json) print_records(out, f);
+  else fmt::print("report: {}/report.md ({} sections)\n", dir, parts.size());
+}
+
+}  // namespace
+
+void add_summary_commands(CLI::App& app) {
+  auto a = std::make_shared<SummaryArgs>();
+  CLI::App* c = app.add_subcommand("summary", "what a campaign's results mean: E-S, optimal DOC, E_opt model, envelope");
+  c->add_option("db", a->db, "campaign database")->required();
+  c->add_flag("--es", a->es, "E-S diagram: E = E0 + mu S per group differing only in wear (or --vary)");
+  c->add_flag("--optimal-doc", a->optimal_doc, "fit E(DOC) per group: DOC_opt and E_opt");
+  c->add_flag("--eopt-model", a->eopt, "the piecewise optimal-specific-energy model beside the fitted E_opt");
+  c->add_flag("--envelope", a->envelope, "Mohr-Coulomb envelope of the lab series in the database");
+  c->add_option("--x", a->x, "E, S, M against this factor, one line per group of the others");
+  c->add_option("--surface", a->surface, "X,Y: quadratic response surface of E and its minimum");
+  c->add_option("--vary", a->vary, "factors that change inside an E-S group (default: the cutter's wear)");
+  c->add_option("--phi", a->phi, "E_opt model angles phi(0-5),phi(5-30),phi(30-70) when the db has no lab series");
+  c->add_option("--plots", a->plots, "folder for plots (default <db>-summary/ beside the database)");
+  c->add_option("--format", a->format, "table | json | csv")->capture_default_str();
+  c->callback([a] { summary(*a); });
+
+  auto r = std::make_shared<ReportArgs>();
+  CLI::App* rc = app.add_subcommand("report", "a report folder: Markdown with plots, tables as CSV, commands");
+  rc->add_option("db", r->db, "campaign database")->required();
+  rc->add_option("--out", r->out, "report folder")->required();
+  rc->add_option("--format", r->format, "table | json")->capture_default_str();
+  rc->callback([r] { report(*r); });
+}
+
+}  // namespace rockcut::cli

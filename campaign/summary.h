@@ -1,0 +1,40 @@
+// What a campaign's results mean (brief section 6): E-S lines per wear group, the
+// optimal depth of cut per pressure, the optimal-specific-energy model beside the
+// fitted E_opt and the analytical predictors, the Mohr-Coulomb envelope of the lab
+// series, E/S/M against any factor, and a two-factor response surface. Each summary
+// returns JSON records and, given a folder, writes its plots there (PNG and SVG).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace rockcut {
+
+using Records = nlohmann::ordered_json;
+
+struct SummaryOptions {
+  std::vector<std::string> vary;  // factors that change inside a group (E-S default: wear)
+  std::string plots_dir;          // empty: no plots
+  std::vector<double> phi_deg;    // E_opt model: Mohr-Coulomb angles 0-5/5-30/30-70 MPa
+                                  // when the database has no lab series
+  std::string x;                  // factor summary: the x axis
+  std::string surface_x, surface_y;
+};
+
+// Result rows of the first pass of every finished cut (v_cut_results), lab rows.
+Records load_cut_rows(const std::string& db_path);
+Records load_lab_rows(const std::string& db_path);
+
+Records summarize_es(const Records& cut_rows, const SummaryOptions& o);
+Records summarize_optimal_doc(const Records& cut_rows, const SummaryOptions& o);
+Records summarize_envelope(const Records& lab_rows, const SummaryOptions& o);
+Records summarize_eopt_model(const Records& cut_rows, const Records& lab_rows, const SummaryOptions& o);
+Records summarize_factor(const Records& cut_rows, const SummaryOptions& o);
+Records summarize_surface(const Records& cut_rows, const SummaryOptions& o);
+
+// The job-parameter columns of a cut row (what groups are made of).
+const std::vector<std::string>& cut_parameter_columns();
+
+}  // namespace rockcut

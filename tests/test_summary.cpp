@@ -1,0 +1,141 @@
+// Summaries on synthetic result rows with known answers: grouping, E-S lines, optimal
+// DOC, the E_opt model of the brief, the envelope, and groups too small to fit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "campaign/summary.h"
+
+namespace rockcut {
+namespace {
+
+Records row(double p, double doc, const std::string& cutter, double wear, double e, double s, double m) {
+  Records r;
+  r["dim"] = "3d";
+  r["material"] = "vosges-3d";
+  r["fidelity"] = "quick";
+  r["seed"] = 1;
+  r["cutter"] = "rectangular";
+  r["cutter_name"] = cutter;
+  r["edge"] = wear > 0 ? "blunt" : "sharp";
+  r["wearflat_mm"] = wear > 0 ? Records(wear) : Records();
+  r["back_rake_deg"] = 15.0;
+  r["side_rake_deg"] = 0.0;
+  r["doc_mm"] = doc;
+  r["confinement_mpa"] = p;
+  r["e_mpa"] = e;
+  r["s_mpa"] = s;
+  r["m"] = m;
+  return r;
+}
+
+TEST(Summary, EsLinePerWearGroupGivesBackFrictionAndIntrinsicEnergy) {
+  // E = (1 - mu zeta) eps + mu S with eps = 100, zeta = 0.8, mu = 0.6, two groups.
+  Records rows = Records::array();
+  for (double doc : {1.0, 2.0})
+    for (double wear : {0.0, 0.5, 1.0, 2.0}) {
+      const double eps = 100.0 * doc, zeta = 0.8, mu = 0.6;
+      const double s = zeta * eps + 150.0 * wear;  // the wear flat adds drag
+      rows.push_back(row(0, doc, wear > 0 ? "worn" : "sharp", wear, (1 - mu * zeta) * eps + mu * s, s, 1.0));
+    }
+  const Records out = summarize_es(rows, {});
+  ASSERT_EQ(out["groups"].size(), 2u);
+  for (const auto& g : out["groups"]) {
+    EXPECT_EQ(g["points"], 4);
+    EXPECT_NEAR(g["mu"].get<double>(), 0.6, 1e-9);
+    EXPECT_NEAR(g["zeta"].get<double>(), 0.8, 1e-9);
+    EXPECT_NEAR(g["eps_line_mpa"].get<double>(), g["eps_mpa"].get<double>(), 1e-6);
+  }
+  EXPECT_EQ(out["groups"][0]["group"], "doc_mm=1");
+}
+
+TEST(Summary, OptimalDocPerPressureFindsTheKnownMinimum) {
+  Records rows = Records::array();
+  for (double p : {0.0, 20.0})
+    for (double d : {0.5, 1.0, 1.5, 2.0, 2.5}) {
+      const double a = 30 + p, b = 10, c = 20;  // minimum at sqrt(a / c)
+      rows.push_back(row(p, d, "sharp", 0, a / d + b + c * d, 50, 1.5));
+    }
+  const Records out = summarize_optimal_doc(rows, {});
+  ASSERT_EQ(out["groups"].size(), 2u);
+  EXPECT_EQ(out["groups"][0]["status"], "minimum");
+  EXPECT_NEAR(out["groups"][0]["doc_opt_mm"].get<double>(), std::sqrt(30.0 / 20.0), 1e-6);
+  EXPECT_NEAR(out["groups"][1]["doc_opt_mm"].get<double>(), std::sqrt(50.0 / 20.0), 1e-6);
+  EXPECT_NEAR(out["groups"][1]["e_opt_mpa"].get<double>(), 10 + 2 * std::sqrt(50.0 * 20.0), 1e-6);
+}
+
+TEST(Summary, SmallAndEmptyGroupsSaySoInsteadOfFailing) {
+  const Records none = summarize_optimal_doc(Records::array(), {});
+  EXPECT_TRUE(none["groups"].empty());
+  Records one = Records::array();
+  one.push_back(row(0, 1.0, "sharp", 0, 80, 60, 1.3));
+  const Records es = summarize_es(one, {});
+  ASSERT_EQ(es["groups"].size(), 1u);
+  EXPECT_FALSE(es["groups"][0]["ok"].get<bool>());
+  EXPECT_FALSE(es["groups"][0]["note"].get<std::string>().empty());
+  EXPECT_DOUBLE_EQ(es["groups"][0]["eps_mpa"].get<double>(), 80.0);  // the sharp point still tells eps
+  const Records doc = summarize_optimal_doc(one, {});
+  EXPECT_EQ(doc["groups"][0]["status"], "no fit");
+  EXPECT_TRUE(doc["groups"][0]["doc_opt_mm"].is_null());
+  const Records env = summarize_envelope(Records::array(), {});
+  EXPECT_NE(env["note"].get<std::string>().find("no lab results"), std::string::npos);
+  const Records model = summarize_eopt_model(one, Records::array(), {});
+  EXPECT_NE(model["note"].get<std::string>().find("needs E_opt at 0 MPa"), std::string::npos);
+}
+
+// The brief's test case: E0 68 MPa, phi 46.2/31.6/24.1 deg, M = 1.8 near the optimum,
+// back rake 15 deg: 68/139/169/229/289/331 MPa at 0/5/10/20/30/40 MPa.
+TEST(Summary, EoptModelReproducesTheBriefFromFittedOptima) {
+  Records rows = Records::array();
+  const double a = 17, c = 17 / (1.39 * 1.39), b = 68 - 2 * std::sqrt(a * c);  // E* = 68 at 1.39 mm
+  for (double d : {0.5, 1.0, 1.5, 2.0, 2.5}) rows.push_back(row(0, d, "sharp", 0, a / d + b + c * d, 60, 1.8));
+  SummaryOptions o;
+  o.phi_deg = {46.2, 31.6, 24.1};
+  const Records out = summarize_eopt_model(rows, Records::array(), o);
+  ASSERT_FALSE(out.contains("note")) << out.dump();
+  EXPECT_NEAR(out["e0_mpa"].get<double>(), 68.0, 1e-6);
+  EXPECT_NEAR(out["theta_f_deg"].get<double>(), 14.05, 0.01);
+  const std::map<double, double> brief = {{0, 68}, {5, 139}, {10, 169}, {20, 229}, {30, 289}, {40, 331}};
+  int checked = 0;
+  for (const auto& r : out["table"]) {
+    const double p = r["confinement_mpa"].get<double>();
+    if (!brief.count(p)) continue;
+    EXPECT_NEAR(r["e_opt_model_mpa"].get<double>(), brief.at(p), 1.0) << p;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 6);
+}
+
+TEST(Summary, EnvelopeRecoversCohesionAndFriction) {
+  // Exact sigma1 = q + k sigma3 on one segment: c = 20 MPa, phi = 40 deg.
+  const double k = std::pow(std::tan(M_PI / 4 + 20.0 * M_PI / 180), 2), q = 2 * 20 * std::sqrt(k);
+  Records lab = Records::array();
+  for (double s3 : {5.0, 10.0, 20.0, 30.0}) lab.push_back({{"sigma3_mpa", s3}, {"peak_stress_mpa", q + k * s3}});
+  const Records out = summarize_envelope(lab, {});
+  ASSERT_EQ(out["segments"].size(), 3u);
+  EXPECT_NEAR(out["segments"][1]["cohesion_mpa"].get<double>(), 20.0, 1e-6);
+  EXPECT_NEAR(out["segments"][1]["friction_angle_deg"].get<double>(), 40.0, 1e-6);
+  EXPECT_TRUE(out["segments"][0]["cohesion_mpa"].is_null());  // one test below 5 MPa: no line
+}
+
+TEST(Summary, FactorSummaryAveragesReplicatesPerGroup) {
+  Records rows = Records::array();
+  for (int seed : {1, 2})
+    for (double d : {1.0, 2.0}) {
+      Records r = row(10, d, "sharp", 0, 100 * d + seed, 50, 1.0 + seed);
+      r["seed"] = seed;
+      rows.push_back(r);
+    }
+  SummaryOptions o;
+  o.x = "doc_mm";
+  const Records out = summarize_factor(rows, o);
+  ASSERT_EQ(out["table"].size(), 2u);
+  EXPECT_EQ(out["table"][0]["replicates"], 2);
+  EXPECT_DOUBLE_EQ(out["table"][0]["e_mpa"].get<double>(), 101.5);
+  EXPECT_DOUBLE_EQ(out["table"][1]["m"].get<double>(), 2.5);
+  o.x = "colour";
+  EXPECT_THROW(summarize_factor(rows, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rockcut
