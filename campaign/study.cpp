@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -236,6 +237,45 @@ std::string JobSpec::label() const {
   return s.empty() ? "defaults" : s;
 }
 
+namespace {
+
+// A suite runs several studies as one campaign (the nightly regression: cuts and lab
+// tests together); each job's label starts with the member study it comes from.
+Study expand_suite(const YamlDocument& doc, const std::string& materials_dir,
+                   const std::vector<std::string>& set) {
+  Study st;
+  st.file = doc.file;
+  st.source = doc.json;
+  st.name = doc.json.at("study").get<std::string>();
+  st.kind = "suite";
+  st.description = doc.json.value("description", "");
+  const std::filesystem::path here = std::filesystem::path(doc.file).parent_path();
+  std::set<std::string> seen;
+  const Params& members = doc.json.at("studies");
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    const std::filesystem::path member = here / members[i].get<std::string>();
+    if (!std::filesystem::exists(member))
+      throw InputError(fmt::format("{}: studies[{}]: no such study file '{}'",
+                                   doc.where(fmt::format("/studies/{}", i)), i, member.string()));
+    const Study m = load_study(member.string(), materials_dir, set);
+    if (m.kind == "suite")
+      throw InputError(fmt::format("{}: studies[{}]: a suite cannot hold another suite",
+                                   doc.where(fmt::format("/studies/{}", i)), i));
+    for (const std::string& f : m.factor_names)
+      if (std::find(st.factor_names.begin(), st.factor_names.end(), f) == st.factor_names.end())
+        st.factor_names.push_back(f);
+    for (JobSpec job : m.jobs) {
+      Params levels = {{"study", m.name}};
+      for (const auto& [k, v] : job.levels.items()) levels[k] = v;
+      job.levels = levels;
+      if (seen.insert(job.id).second) st.jobs.push_back(std::move(job));
+    }
+  }
+  return st;
+}
+
+}  // namespace
+
 Study parse_study(const std::string& yaml_text, const std::string& file,
                   const std::string& materials_dir, const std::vector<std::string>& set) {
   YamlDocument doc = parse_yaml_document(yaml_text, file);
@@ -256,6 +296,7 @@ Study parse_study(const std::string& yaml_text, const std::string& file,
     for (const auto& e : errors) msg += "\n  " + e;
     throw InputError(msg);
   }
+  if (doc.json.at("kind") == "suite") return expand_suite(doc, materials_dir, set);
   return Expander(doc, materials_dir).run();
 }
 

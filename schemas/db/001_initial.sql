@@ -7,7 +7,7 @@
 CREATE TABLE campaigns (
   id INTEGER PRIMARY KEY,
   name TEXT NOT NULL UNIQUE,
-  kind TEXT NOT NULL CHECK (kind IN ('cut', 'lab')),
+  kind TEXT NOT NULL CHECK (kind IN ('cut', 'lab', 'suite')),
   study_file TEXT,
   study_json TEXT NOT NULL,
   created_at TEXT NOT NULL,

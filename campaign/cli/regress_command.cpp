@@ -1,0 +1,113 @@
+// `rockcut regress SUITE.yaml --baseline FILE [--update-baseline]`: runs the cases afresh
+// (new database, new specimens) and compares every stored quantity with the baseline.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "campaign/cli/commands.h"
+#include "campaign/output.h"
+#include "campaign/regress.h"
+#include "campaign/runner.h"
+#include "campaign/study.h"
+
+namespace rockcut::cli {
+
+namespace {
+
+struct RegressArgs {
+  std::string study, baseline, junit, work;
+  bool update = false, quiet = false;
+  int jobs = 0;
+  std::string format = "table";
+};
+
+void regress(const RegressArgs& a) {
+  namespace fs = std::filesystem;
+  const OutputFormat f = parse_format(a.format);
+  Study s;
+  try {
+    s = load_study(a.study);
+  } catch (const InputError& e) {
+    throw UsageError(e.what());
+  }
+  nlohmann::ordered_json baseline;
+  if (!a.update) {
+    std::ifstream in(a.baseline);
+    if (!in) throw UsageError(a.baseline + ": no baseline; make one with --update-baseline");
+    try {
+      baseline = nlohmann::ordered_json::parse(in);
+    } catch (const std::exception& e) {
+      throw UsageError(fmt::format("{}: not a baseline file: {}", a.baseline, e.what()));
+    }
+  }
+  // A fresh database and specimen cache: a regression run recomputes everything.
+  const std::string work = a.work.empty() ? std::string(ROCKCUT_SOURCE_DIR) + "/results/regress/" + s.name : a.work;
+  fs::remove_all(work);
+  fs::create_directories(work);
+  RunOptions o;
+  o.jobs = a.jobs;
+  o.quiet = a.quiet;
+  o.write_files = false;
+  o.cache_dir = work + "/specimens";
+  const std::string db = work + "/" + s.name + ".db";
+  run_study(s, db, o);
+  const nlohmann::ordered_json values = collect_regress_values(db);
+  if (a.update) {
+    fs::path dir = fs::path(a.baseline).parent_path();
+    if (!dir.empty()) fs::create_directories(dir);
+    std::ofstream(a.baseline) << make_baseline(values, s.name).dump(2) << "\n";
+    print_records({{"baseline", a.baseline}, {"cases", values.size()}, {"platform", platform_signature()}}, f);
+    return;
+  }
+  const RegressReport r = compare_with_baseline(baseline, values, platform_signature());
+  const std::string junit = a.junit.empty() ? work + "/junit.xml" : a.junit;
+  write_junit(r, s.name, junit);
+  nlohmann::ordered_json moved = nlohmann::ordered_json::array();
+  for (const auto& c : r.changes) {
+    const double rel = c.baseline != 0.0 ? (c.now - c.baseline) / std::abs(c.baseline) : NAN;
+    moved.push_back({{"case", c.case_label}, {"where", c.where}, {"quantity", c.quantity}, {"baseline", c.baseline},
+                     {"now", c.now}, {"change_pct", 100.0 * rel}, {"allowed", r.exact ? "exact" : fmt::format("{:.4g}", c.allowed)},
+                     {"status", c.regression ? "REGRESSION" : "within tolerance"}});
+  }
+  nlohmann::ordered_json summary = {{"study", s.name}, {"baseline", a.baseline}, {"exact", r.exact},
+                                    {"cases", r.cases}, {"quantities", r.compared}, {"moved", r.changes.size()},
+                                    {"regressions", r.regressions()}, {"missing", r.missing},
+                                    {"unexpected", r.unexpected}, {"junit", junit}, {"passed", r.passed()}};
+  if (f == OutputFormat::Json) {
+    summary["changes"] = moved;
+    print_records(summary, f);
+  } else {
+    if (!moved.empty()) {
+      print_records(moved, f);
+      fmt::print("\n");
+    }
+    fmt::print("{}: {} cases, {} quantities compared {} ({}), {} moved, {} regressions, {} missing, {} unexpected: {}\n",
+               s.name, r.cases, r.compared, r.exact ? "exactly" : "within tolerances",
+               r.exact ? "same platform as the baseline" : "baseline made on: " + r.baseline_platform,
+               r.changes.size(), r.regressions(), r.missing.size(), r.unexpected.size(),
+               r.passed() ? "PASSED" : "FAILED");
+  }
+  if (!r.passed()) std::exit(1);
+}
+
+}  // namespace
+
+void add_regress_command(CLI::App& app) {
+  auto a = std::make_shared<RegressArgs>();
+  CLI::App* c = app.add_subcommand("regress", "run a regression suite afresh and compare it with its baseline");
+  c->add_option("study", a->study, "suite or study file")->required()->check(CLI::ExistingFile);
+  c->add_option("--baseline", a->baseline, "baseline JSON")->required();
+  c->add_flag("--update-baseline", a->update, "write the baseline from this run (with provenance) instead");
+  c->add_option("--junit", a->junit, "JUnit XML report (default results/regress/<study>/junit.xml)");
+  c->add_option("--work", a->work, "scratch folder (default results/regress/<study>)");
+  c->add_option("--jobs", a->jobs, "cases side by side (default: cores)");
+  c->add_flag("--quiet", a->quiet, "no progress output");
+  c->add_option("--format", a->format, "table | json | csv")->capture_default_str();
+  c->callback([a] { regress(*a); });
+}
+
+}  // namespace rockcut::cli
