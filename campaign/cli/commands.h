@@ -12,6 +12,7 @@ void add_specimen_command(CLI::App& app);
 void add_cut_command(CLI::App& app);
 void add_campaign_commands(CLI::App& app);
 void add_summary_commands(CLI::App& app);
+void add_slurm_commands(CLI::App& app);
 void add_regress_command(CLI::App& app);
 
 // Bad input (a file, a key, a value): exit status 2, nothing run.

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   rockcut::cli::add_cut_command(app);
   rockcut::cli::add_campaign_commands(app);
   rockcut::cli::add_summary_commands(app);
+  rockcut::cli::add_slurm_commands(app);
   rockcut::cli::add_regress_command(app);
   try {
     app.parse(argc, argv);
