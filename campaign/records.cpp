@@ -82,6 +82,7 @@ nlohmann::ordered_json cut_record(const CutJob& job, const CutResult& r) {
   j["confinement_steps"] = r.confinement_steps;
   j["cracks_confinement"] = r.cracks_confinement;
   j["balls_escaped"] = r.balls_escaped;
+  j["debris_cleared"] = r.debris_cleared;
   j["threads"] = r.threads;
   j["wall_s"] = r.wall_s;
   j["specimen_key"] = r.specimen_key;

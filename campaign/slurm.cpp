@@ -111,7 +111,10 @@ std::string trim(const std::string& s) {
 
 std::string command_line(const std::vector<std::string>& argv) {
   std::string s;
-  for (const auto& a : argv) s += (s.empty() ? "" : " ") + shell_quote(a);
+  for (const auto& a : argv) {
+    if (!s.empty()) s += ' ';
+    s += shell_quote(a);
+  }
   return s;
 }
 
@@ -168,7 +171,8 @@ std::string format_task_ranges(const std::vector<int>& tasks) {
   for (std::size_t i = 0; i < t.size();) {
     std::size_t j = i;
     while (j + 1 < t.size() && t[j + 1] == t[j] + 1) ++j;
-    s += (s.empty() ? "" : ",") + (j == i ? std::to_string(t[i]) : fmt::format("{}-{}", t[i], t[j]));
+    if (!s.empty()) s += ',';
+    s += j == i ? std::to_string(t[i]) : fmt::format("{}-{}", t[i], t[j]);
     i = j + 1;
   }
   return s;
@@ -423,6 +427,10 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file, 
   sub.jobs_side_by_side = std::max(1, std::min(o.cpus_per_task, per_task));
   sub.threads_per_job = std::max(1, o.cpus_per_task / sub.jobs_side_by_side);
 
+  if (!o.dry_run && run_command({"sbatch", "--version"}).status == 127)
+    throw std::runtime_error("sbatch: not found on PATH; `rockcut submit --slurm` runs where Slurm's "
+                             "commands are (a login node), or use --dry-run to only write the scripts");
+
   // An earlier submission still in the queue would write the same shard databases.
   if (!o.dry_run && record.contains("submissions") && !record["submissions"].empty()) {
     const auto& last = record["submissions"].back();
@@ -445,6 +453,7 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file, 
 
   fs::create_directories(sub.folder + "/scripts");
   fs::create_directories(sub.folder + "/logs");
+  fs::create_directories(sub.folder + "/tasks");
   record["study"] = study.name;
   record["study_file"] = sub.study_file;
   record["database"] = sub.db;
@@ -468,16 +477,25 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file, 
                                      "status 4 means some of its jobs failed (recorded in its database).",
                                      sub.shards, study.name),
                          o) +
-                 "i=${SLURM_ARRAY_TASK_ID:?this script runs as a Slurm array task}\n" +
-                 fmt::format("exec {} run {} --db {}\"$i\".db --shard \"$i\"/{} --quiet --jobs {} --threads-per-job {}{}{}{}\n",
+                 "i=${SLURM_ARRAY_TASK_ID:?this script runs as a Slurm array task}\n"
+                 "# The merge job reads these if scontrol has forgotten the task by then.\n" +
+                 fmt::format("mark={}\"${{SLURM_ARRAY_JOB_ID:-0}}_$i\"\n", shell_quote(sub.folder + "/tasks/")) +
+                 "echo \"$(date -u +%Y-%m-%dT%H:%M:%SZ) on $(hostname) as job ${SLURM_JOB_ID:-?}\" > \"$mark.started\"\n" +
+                 fmt::format("{} run {} --db {}\"$i\".db --shard \"$i\"/{} --quiet --jobs {} --threads-per-job {}{}{}{}\n",
                              exe, study_q, shell_quote(sub.folder + "/shard-"), sub.shards, sub.jobs_side_by_side,
                              sub.threads_per_job, o.retry_failed ? " --retry-failed" : "",
-                             o.write_files ? "" : " --no-files", set_args(o)),
+                             o.write_files ? "" : " --no-files", set_args(o)) +
+                 "status=$?\n"
+                 "echo \"$status $(date -u +%Y-%m-%dT%H:%M:%SZ)\" > \"$mark.exit\"\n"
+                 "exit \"$status\"\n",
              true);
   write_text(merge_sh,
-             script_head("rockcut: merge the shard databases into the campaign database; $1 is the array's job id.", o) +
-                 fmt::format("exec {} merge --into {} --slurm-dir {} --slurm-array \"${{1:?array job id}}\"\n", exe,
-                             shell_quote(sub.db), shell_quote(sub.folder)),
+             script_head("rockcut: merge the shard databases into the campaign database; $1 is the array's job id, "
+                             "$2 its task ids.",
+                             o) +
+                 fmt::format("exec {} merge --into {} --slurm-dir {} --slurm-array \"${{1:?array job id}}\" "
+                             "--slurm-tasks \"${{2:?array task ids}}\"\n",
+                             exe, shell_quote(sub.db), shell_quote(sub.folder)),
              true);
   sub.submitted_at = utc_now();
   if (sub.tasks.empty()) return sub;  // every job is finished (or failed, without --retry-failed)
@@ -528,7 +546,7 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file, 
       auto a = common(base + "-merge", "merge-%j.out");
       a.push_back("--cpus-per-task=1");
       a.push_back("--dependency=afterany:" + array);
-      a = finish(a, {merge_sh, array});
+      a = finish(a, {merge_sh, array, format_task_ranges(sub.tasks)});
       sub.commands.push_back(a);
       if (!o.dry_run) submitted.push_back(sub.merge_job = sbatch(a));
     }
@@ -637,41 +655,86 @@ std::size_t mark_task_jobs_failed(const std::string& db, const std::string& camp
 }
 
 nlohmann::ordered_json record_array_tasks(const std::string& folder, const std::string& db,
-                                          const std::string& array_job) {
+                                          const std::string& array_job, const std::vector<int>& submitted) {
   const std::string record_path = folder + "/submission.json";
   if (!fs::exists(record_path))
     throw std::invalid_argument(record_path + ": not a campaign folder of `rockcut submit --slurm`");
   const nlohmann::ordered_json record = nlohmann::ordered_json::parse(read_text(record_path));
   const std::string campaign = record.at("study").get<std::string>();
   const int shards = record.at("shards").get<int>();
+  std::set<int> task_ids(submitted.begin(), submitted.end());
+  if (task_ids.empty() && record.contains("submissions"))
+    for (const auto& sub : record["submissions"])
+      if (sub.value("array_job", "") == array_job)
+        for (int t : parse_task_ranges(sub.value("tasks", ""))) task_ids.insert(t);
+
+  // What scontrol still knows (it forgets a job MinJobAge seconds after it ended)...
+  std::map<int, SlurmJob> known;
+  const CommandResult r = run_command({"scontrol", "-o", "show", "job", array_job});
+  const bool scontrol_ok = r.status == 0 || r.err.find("Invalid job id") != std::string::npos;
+  if (r.status != 0 && !scontrol_ok)
+    spdlog::warn("scontrol show job {} failed ({}): {}; using the tasks' own records", array_job, r.status, trim(r.err));
+  if (r.status == 0)
+    for (const SlurmJob& j : parse_scontrol_jobs(r.out))
+      if (j.array_job_id == array_job && j.task >= 0) {
+        known[j.task] = j;
+        task_ids.insert(j.task);
+      }
+
   nlohmann::ordered_json out;
   out["array_job"] = array_job;
   out["recorded_at"] = utc_now();
+  if (!scontrol_ok) out["scontrol_error"] = trim(r.err);
   nlohmann::ordered_json tasks = nlohmann::ordered_json::array();
-  const CommandResult r = run_command({"scontrol", "-o", "show", "job", array_job});
   std::vector<std::pair<int, std::string>> dead;
-  if (r.status != 0) {
-    spdlog::warn("scontrol show job {} failed ({}): {}; array tasks not recorded", array_job, r.status, trim(r.err));
-    out["error"] = trim(r.err);
-  } else {
-    for (const SlurmJob& j : parse_scontrol_jobs(r.out)) {
-      if (j.array_job_id != array_job || j.task < 0) continue;
-      nlohmann::ordered_json t;
-      const std::string log = fmt::format("{}/logs/task-{}_{}.out", folder, array_job, j.task);
-      t["task"] = j.task;
+  for (int task : task_ids) {
+    // ...and what the task's script wrote when it started and ended.
+    const std::string mark = fmt::format("{}/tasks/{}_{}", folder, array_job, task);
+    const std::string started = trim(read_text(mark + ".started"));
+    const std::string ended = trim(read_text(mark + ".exit"));
+    const std::string log = fmt::format("{}/logs/task-{}_{}.out", folder, array_job, task);
+    nlohmann::ordered_json t;
+    t["task"] = task;
+    for (const char* k : {"source", "job_id", "state", "reason", "exit_code", "run_time"}) t[k] = "";
+    t["started"] = started;
+    std::string outcome, why;
+    if (const auto it = known.find(task); it != known.end()) {
+      const SlurmJob& j = it->second;
+      t["source"] = "scontrol";
       t["job_id"] = j.job_id;
       t["state"] = j.state;
       t["reason"] = j.reason;
       t["exit_code"] = j.exit_code;
       t["run_time"] = j.run_time;
-      t["outcome"] = j.outcome();
-      t["log"] = log;
-      if (j.outcome() == "failed")
-        dead.emplace_back(j.task, fmt::format("Slurm array task {}_{} ended {} (exit code {}, reason {}) before "
-                                              "this job finished; log: {}",
-                                              array_job, j.task, j.state, j.exit_code, j.reason, log));
-      tasks.push_back(t);
+      outcome = j.outcome();
+      why = fmt::format("ended {} (exit code {}, reason {})", j.state, j.exit_code, j.reason);
+    } else {
+      t["source"] = "task";
+      t["job_id"] = fmt::format("{}_{}", array_job, task);
+      if (!ended.empty()) {
+        const std::string code = ended.substr(0, ended.find(' '));
+        t["state"] = "EXITED";
+        t["exit_code"] = code + ":0";
+        outcome = code == "0" ? "ok" : code == "4" ? "jobs-failed" : "failed";
+        why = fmt::format("exited with status {}", code);
+      } else if (!started.empty()) {
+        t["state"] = "UNKNOWN";
+        // Killed with its script (time limit, memory, node failure, scancel): it never said how it ended.
+        outcome = scontrol_ok ? "failed" : "unfinished";
+        why = fmt::format("started ({}) and never reported an end: time limit, memory, node failure or "
+                          "scancel (scontrol no longer knows it)",
+                          started);
+      } else {
+        t["state"] = "UNKNOWN";
+        outcome = "never-ran";
+      }
     }
+    t["outcome"] = outcome;
+    t["log"] = log;
+    if (outcome == "failed")
+      dead.emplace_back(task, fmt::format("Slurm array task {}_{} {} before this job finished; log: {}", array_job,
+                                          task, why, log));
+    tasks.push_back(t);
   }
   out["tasks"] = tasks;
   out["jobs_marked_failed"] = mark_task_jobs_failed(db, campaign, shards, dead);

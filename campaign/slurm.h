@@ -10,7 +10,8 @@
 //                          logs/             prepare-<job>.out, task-<array>_<task>.out, merge-<job>.out
 //                          shard-<I>.db      array task I's database (it keeps its finished jobs)
 //                          <study>/<job_id>/ the jobs' signal and plot files
-//                          tasks-<array>.json what scontrol said of each task, written by the merge
+//                          tasks/            <array>_<task>.started, .exit: written by each task
+//                          tasks-<array>.json how each task ended, written by the merge
 #pragma once
 
 #include <string>
@@ -117,11 +118,15 @@ struct SlurmWait {
 SlurmWait wait_for_slurm_job(const std::string& job_id, const std::string& array_job, double timeout_s,
                              double poll_s = 2.0);
 
-// For the merge job: asks scontrol how the array's tasks ended, writes
-// <folder>/tasks-<array>.json and marks the unfinished jobs of each task that died as
-// failed (error_kind 'slurm', the reason and the task's log). Returns the task records.
+// For the merge job: how the array's tasks ended, from scontrol, or, for a task it has
+// forgotten (MinJobAge after the task ended), from what the task's script wrote into
+// <folder>/tasks/<array>_<task>.started and .exit (a task that started and never wrote
+// its exit status was killed). Writes <folder>/tasks-<array>.json and marks the
+// unfinished jobs of each task that died as failed (error_kind 'slurm', the reason and
+// the task's log). `tasks`: the ids submitted (empty: from submission.json). Returns
+// the record.
 nlohmann::ordered_json record_array_tasks(const std::string& folder, const std::string& db,
-                                          const std::string& array_job);
+                                          const std::string& array_job, const std::vector<int>& tasks = {});
 
 // The marking part, for the given tasks of an N-task array: every pending or running
 // job of the campaign whose position % N is the task's becomes failed with its reason.

@@ -332,6 +332,22 @@ class CutTest {
     return steps;
   }
 
+  // Chips of an earlier pass can lie where the next cutter appears: they would start
+  // deep inside it and fly off at absurd speed. They leave the scene instead.
+  static std::size_t clear_debris(Simulation<Dim>& sim, int wall) {
+    const WallSet& w = sim.walls();
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < sim.particles().size(); ++i)
+      for (int fi : w.walls()[static_cast<std::size_t>(wall)].faces)
+        if (face_distance(w.faces()[static_cast<std::size_t>(fi)], sim.particles().x[i]).distance <
+            sim.particles().radius[i]) {
+          sim.freeze_ball(i);
+          ++n;
+          break;
+        }
+    return n;
+  }
+
   PassResult run_pass(Simulation<Dim>& sim, const Material& m, int k, RockProfile& rock,
                       CutResult& total) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -361,6 +377,7 @@ class CutTest {
 
     const int wall = add_cutter_wall(sim.walls(), g, fmt::format("cutter-{}", k + 1),
                                      m.cutter_normal_stiffness, m.cutter_kn_ks, m.cutter_friction);
+    if (k > 0) total.debris_cleared += clear_debris(sim, wall);
     sim.set_phase(fmt::format("confinement-{}", k + 1));
     const std::size_t cracks_before_conf = sim.cracks().size();
     total.confinement_steps += equilibrate(sim, wall);

@@ -87,7 +87,8 @@ struct CutResult {
   std::int64_t steps = 0;
   std::int64_t confinement_steps = 0;
   std::size_t cracks_confinement = 0;
-  std::size_t balls_escaped = 0;  // debris frozen after leaving the scene
+  std::size_t balls_escaped = 0;  // debris frozen after leaving the scene (or cleared)
+  std::size_t debris_cleared = 0;  // chips of earlier passes where a later cutter appeared
   double wall_s = 0.0;
   int threads = 0;
   std::string specimen_key;

@@ -669,6 +669,16 @@ void Simulation<Dim>::integrate() {
 }
 
 template <class Dim>
+void Simulation<Dim>::freeze_ball(std::size_t i) {
+  if (p_.frozen.at(i)) return;
+  p_.frozen[i] = 1;
+  p_.v[i].setZero();
+  p_.w[i].setZero();
+  ++escaped_;
+  rebuild_needed_ = true;
+}
+
+template <class Dim>
 void Simulation<Dim>::finish_step() {
   unsigned flags = step_flags_.exchange(0);
   if ((flags & kFlagBlowup) && params_.freeze_escaped) {

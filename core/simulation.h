@@ -151,6 +151,8 @@ class Simulation {
   std::int64_t rebuilds() const { return rebuilds_; }
   int threads() const { return threads_; }
   std::size_t escaped() const { return escaped_; }
+  // Takes a ball out of the simulation where it is (debris in the way of a new cutter).
+  void freeze_ball(std::size_t i);
 
   std::size_t intact_bonds() const;
   std::size_t cracks_of(BondMode m) const;

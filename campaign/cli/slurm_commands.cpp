@@ -44,7 +44,7 @@ Study load(const std::string& file, const std::vector<std::string>& set) {
 struct MergeArgs {
   std::vector<std::string> shards;
   std::string into;
-  std::string slurm_dir, slurm_array;
+  std::string slurm_dir, slurm_array, slurm_tasks;
   std::string format = "table";
 };
 
@@ -91,7 +91,13 @@ void merge(const MergeArgs& a) {
   j["changed"] = m.changed();
   nlohmann::ordered_json tasks;
   if (!a.slurm_array.empty()) {
-    tasks = record_array_tasks(fs::absolute(a.slurm_dir).string(), a.into, a.slurm_array);
+    std::vector<int> ids;
+    try {
+      ids = parse_task_ranges(a.slurm_tasks);
+    } catch (const std::exception&) {
+      throw UsageError("--slurm-tasks takes task ids such as 0-3,7, not '" + a.slurm_tasks + "'");
+    }
+    tasks = record_array_tasks(fs::absolute(a.slurm_dir).string(), a.into, a.slurm_array, ids);
     std::map<std::string, int> outcomes;
     for (const auto& t : tasks["tasks"]) ++outcomes[t["outcome"].get<std::string>()];
     std::string s;
@@ -238,7 +244,7 @@ void submit(const SubmitArgs& a) {
         if (task["outcome"] != "ok") bad.push_back(task);
       out["tasks_not_ok"] = bad;
       for (const auto& task : bad)
-        spdlog::warn("array task {} {} ({}, exit code {}): {}", task["job_id"].get<std::string>(),
+        spdlog::warn("array task {}_{} {} ({}, exit code {}): {}", sub.array_job, task["task"].get<int>(),
                      task["outcome"].get<std::string>(), task["state"].get<std::string>(),
                      task["exit_code"].get<std::string>(), task["log"].get<std::string>());
     }
@@ -328,6 +334,7 @@ void add_slurm_commands(CLI::App& app) {
   merge_cmd->add_option("--slurm-dir", m->slurm_dir, "campaign folder of `rockcut submit --slurm`");
   merge_cmd->add_option("--slurm-array", m->slurm_array,
                         "array job id: record how its tasks ended; the jobs of dead tasks become failed");
+  merge_cmd->add_option("--slurm-tasks", m->slurm_tasks, "the array's task ids, e.g. 0-23 (default: from submission.json)");
   merge_cmd->add_option("--format", m->format, "table | json | csv")->capture_default_str();
   merge_cmd->callback([m] { merge(*m); });
 
