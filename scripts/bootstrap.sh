@@ -62,6 +62,11 @@ case "$mode" in
   test)
     build build
     (cd "$here/build" && ctest --output-on-failure -j "$jobs")
+    # The fast subset of the nightly regression against its baseline.
+    "$here/build/rockcut" regress "$here/studies/nightly-ci.yaml" \
+      --baseline "$here/tests/baselines/nightly-ci.json" --quiet
+    # Campaigns on a real (local, single-node) Slurm cluster, when the shared tool is there.
+    SLURM_INTEGRATION_SKIP_QUICKSTART=1 bash "$here/scripts/slurm-integration.sh"
     # The same suite under AddressSanitizer and UndefinedBehaviorSanitizer.
     build build-asan -DROCKCUT_SANITIZE=ON -DROCKCUT_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
     (cd "$here/build-asan" && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
