@@ -794,26 +794,6 @@ std::size_t Simulation<Dim>::cracks_of(BondMode m) const {
 }
 
 template <class Dim>
-std::vector<int> Simulation<Dim>::contact_numbers() const {
-  std::vector<int> z(p_.size(), 0);
-  auto touching = [&](std::uint32_t i, std::uint32_t j) {
-    const double reach = p_.radius[i] + p_.radius[j];
-    return (p_.x[j] - p_.x[i]).squaredNorm() < reach * reach;
-  };
-  for (const BondedPair& b : bonds_)
-    if (b.mode == BondMode::Intact || touching(b.i, b.j)) {
-      ++z[b.i];
-      ++z[b.j];
-    }
-  for (const ContactPair& c : contacts_)
-    if (touching(c.i, c.j)) {
-      ++z[c.i];
-      ++z[c.j];
-    }
-  return z;
-}
-
-template <class Dim>
 double Simulation<Dim>::kinetic_energy() const {
   double e = 0.0;
   for (std::size_t i = 0; i < p_.size(); ++i)

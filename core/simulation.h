@@ -156,8 +156,6 @@ class Simulation {
 
   std::size_t intact_bonds() const;
   std::size_t cracks_of(BondMode m) const;
-  // Ball-ball contacts (overlap > 0) touching ball i, bonded or not.
-  std::vector<int> contact_numbers() const;
   double kinetic_energy() const;
   double strain_energy() const;
   // Mean |net force| over mean |contact force|: the equilibrium measure.

@@ -251,9 +251,9 @@ TEST_F(Merge, TheJobsOfADeadTaskAreFailedUntilItsShardIsMerged) {
   EXPECT_EQ(database_status(into)[0]["done"], 4);
 }
 
-// How the tasks of an array ended, from a (fake) scontrol that still knows tasks 2 and
-// 3, and from the markers the others' scripts wrote: 0 exited 0, 1 started and was
-// killed, and task 4 of another study never ran... of this 4-shard campaign.
+// How the tasks of a 4-task array ended: from a (fake) scontrol that still knows tasks 2
+// (completed) and 3 (timed out), and from the markers the other tasks' scripts wrote:
+// task 0 exited 0, task 1 started and was killed without a word.
 TEST_F(Merge, RecordsHowTasksEndedFromScontrolOrTheTasksOwnMarkers) {
   const std::string into = copy(shard(0), "target.db");  // positions 0 and 2 done, 1 and 3 pending
   const std::string folder = file("tinymerge-slurm");
@@ -376,7 +376,7 @@ TEST_F(SlurmScriptsDir, DryRunWritesScriptsThatRunTheShards) {
   EXPECT_NE(array.find("--account=rock"), std::string::npos) << array;
   const std::string merge = j["commands"][2];
   EXPECT_NE(merge.find("--dependency=afterany:ARRAY_JOB"), std::string::npos) << merge;
-  EXPECT_NE(merge.find("merge.sh ARRAY_JOB 0-2"), std::string::npos) << merge;
+  EXPECT_NE(merge.find("merge.sh' ARRAY_JOB 0-2"), std::string::npos) << merge;
 
   setenv("SLURM_ARRAY_TASK_ID", "2", 1);
   setenv("SLURM_ARRAY_JOB_ID", "77", 1);
