@@ -35,6 +35,9 @@ if(ROCKCUT_NATIVE AND NOT ROCKCUT_SANITIZE)
 endif()
 if(ROCKCUT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12 under -fsanitize reports false -Wmaybe-uninitialized inside libstdc++'s
+  # std::regex and std::function (56 of them, none in our code); the Release build keeps it.
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
