@@ -226,20 +226,25 @@ TEST_F(Campaign, ResumesAfterKillWithoutDuplicateOrPartialRows) {
     return pid;
   };
   const pid_t pid = start();
-  // Kill once at least one job is stored and the campaign is not finished.
+  // Kill once at least two jobs are stored and the campaign is not finished; poll until
+  // the child exits (a sanitizer build takes minutes where Release takes seconds).
   bool killed = false;
-  for (int i = 0; i < 600 && !killed; ++i) {
+  int status = 0;
+  bool exited = false;
+  for (int i = 0; i < 36000 && !killed; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
     try {
       const long long done = count(db, "SELECT COUNT(*) FROM jobs WHERE status = 'done'");
       if (done >= 2 && done < 6) kill(pid, SIGKILL), killed = true;
-      if (done == 6) break;
     } catch (const std::exception&) {
       // not created yet
     }
   }
-  int status = 0;
-  waitpid(pid, &status, 0);
+  if (!exited) waitpid(pid, &status, 0);
   ASSERT_TRUE(killed) << "the campaign finished before it could be killed";
   EXPECT_TRUE(WIFSIGNALED(status));
   const long long before = count(db, "SELECT COUNT(*) FROM cut_results");
