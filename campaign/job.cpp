@@ -134,21 +134,45 @@ Params resolve_passes(const Params& given, const CutterParams& cutter, bool thre
   return out;
 }
 
+// dim, material and the card's fingerprint, checked against each other.
+Material resolve_dim_and_material(const Params& given, const std::string& materials_dir, Params& p) {
+  const std::string dim = text(given, "dim", "3d");
+  if (dim != "2d" && dim != "3d") bad("dim", "must be 2d or 3d");
+  p["dim"] = dim;
+  const std::string material = text(given, "material", "vosges-" + dim);
+  Material m = card(material, materials_dir);
+  if ((m.dim == 3) != (dim == "3d"))
+    bad("material", fmt::format("card '{}' is {}D but the job is {}", material, m.dim, dim));
+  p["material"] = material;
+  p["material_key"] = card_key(m);
+  return m;
+}
+
+// The core job of (resolved) parameters, on a card already loaded.
+CutJob cut_job_on(const Params& p, const Material& m) {
+  CutJob job;
+  job.material = m;
+  job.cutter = cutter_of(p);
+  job.passes.clear();
+  for (const auto& e : p.at("passes"))
+    job.passes.push_back({e.at("doc_mm").get<double>() * 1e-3, e.at("offset_mm").get<double>() * 1e-3});
+  job.velocity = p.at("velocity_m_s").get<double>();
+  job.confinement = p.at("confinement_mpa").get<double>() * 1e6;
+  job.fidelity = p.at("fidelity").get<std::string>();
+  job.cut_length = p.at("cut_length_mm").get<double>() * 1e-3;
+  job.block_width = p.at("block_width_mm").get<double>() * 1e-3;
+  job.seed = p.at("seed").get<std::uint64_t>();
+  return job;
+}
+
 }  // namespace
 
 Params resolve_cut_params(const Params& given, const std::string& materials_dir) {
   refuse_unknown(given, kCutKeys, "cut");
   Params p;
   p["kind"] = "cut";
-  const std::string dim = text(given, "dim", "3d");
-  if (dim != "2d" && dim != "3d") bad("dim", "must be 2d or 3d");
-  p["dim"] = dim;
-  const std::string material = text(given, "material", "vosges-" + dim);
-  const Material m = card(material, materials_dir);
-  if ((m.dim == 3) != (dim == "3d"))
-    bad("material", fmt::format("card '{}' is {}D but the job is {}", material, m.dim, dim));
-  p["material"] = material;
-  p["material_key"] = card_key(m);
+  const Material m = resolve_dim_and_material(given, materials_dir, p);
+  const std::string dim = p["dim"].get<std::string>();
   std::string shape = text(given, "cutter", dim == "2d" ? "polyline2d" : "circular");
   if (dim == "2d" && shape == "circular") shape = "polyline2d";  // the 2D section of a cutter
   p["cutter"] = shape;
@@ -180,16 +204,7 @@ Params resolve_cut_params(const Params& given, const std::string& materials_dir)
   p["fidelity"] = fidelity;
   p["seed"] = seed_of(given);
   // The profile's defaults made explicit, so the stored row says what ran.
-  CutJob job;
-  job.material = m;
-  job.cutter = cutter;
-  job.passes.clear();
-  for (const auto& e : passes) job.passes.push_back({e.at("doc_mm").get<double>() * 1e-3, e.at("offset_mm").get<double>() * 1e-3});
-  job.velocity = p["velocity_m_s"].get<double>();
-  job.confinement = p["confinement_mpa"].get<double>() * 1e6;
-  job.fidelity = fidelity;
-  job.cut_length = p["cut_length_mm"].get<double>() * 1e-3;
-  job.block_width = p["block_width_mm"].get<double>() * 1e-3;
+  const CutJob job = cut_job_on(p, m);
   validate_job(job);
   const CutBlock b = plan_cut_block(job);
   p["cut_length_mm"] = b.cut_length * 1e3;
@@ -201,15 +216,7 @@ Params resolve_lab_params(const Params& given, const std::string& materials_dir)
   refuse_unknown(given, kLabKeys, "lab");
   Params p;
   p["kind"] = "lab";
-  const std::string dim = text(given, "dim", "3d");
-  if (dim != "2d" && dim != "3d") bad("dim", "must be 2d or 3d");
-  p["dim"] = dim;
-  const std::string material = text(given, "material", "vosges-" + dim);
-  const Material m = card(material, materials_dir);
-  if ((m.dim == 3) != (dim == "3d"))
-    bad("material", fmt::format("card '{}' is {}D but the job is {}", material, m.dim, dim));
-  p["material"] = material;
-  p["material_key"] = card_key(m);
+  const Material m = resolve_dim_and_material(given, materials_dir, p);
   const double sigma3 = number(given, "sigma3_mpa", 0.0);
   if (sigma3 < 0.0) bad("sigma3_mpa", "must not be negative");
   const std::string test = text(given, "test", sigma3 > 0.0 ? "triaxial" : "ucs");
@@ -237,22 +244,10 @@ std::string job_id(const Params& resolved) {
 }
 
 CutJob cut_job_from(const Params& p, const std::string& materials_dir) {
-  CutJob job;
-  job.material = card(p.at("material").get<std::string>(), materials_dir);
-  if (card_key(job.material) != p.at("material_key").get<std::string>())
-    bad("material", fmt::format("card '{}' has changed since this job was planned",
-                                job.material.name));
-  job.cutter = cutter_of(p);
-  job.passes.clear();
-  for (const auto& e : p.at("passes"))
-    job.passes.push_back({e.at("doc_mm").get<double>() * 1e-3, e.at("offset_mm").get<double>() * 1e-3});
-  job.velocity = p.at("velocity_m_s").get<double>();
-  job.confinement = p.at("confinement_mpa").get<double>() * 1e6;
-  job.fidelity = p.at("fidelity").get<std::string>();
-  job.cut_length = p.at("cut_length_mm").get<double>() * 1e-3;
-  job.block_width = p.at("block_width_mm").get<double>() * 1e-3;
-  job.seed = p.at("seed").get<std::uint64_t>();
-  return job;
+  const Material m = card(p.at("material").get<std::string>(), materials_dir);
+  if (card_key(m) != p.at("material_key").get<std::string>())
+    bad("material", fmt::format("card '{}' has changed since this job was planned", m.name));
+  return cut_job_on(p, m);
 }
 
 LabOptions lab_options_from(const Params& p) {
