@@ -1,6 +1,8 @@
 #include "campaign/job.h"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <numbers>
@@ -312,6 +314,7 @@ void run_cut_job(const Params& p, const JobContext& ctx, JobOutcome& o) {
   CutJob job = cut_job_from(p, ctx.materials_dir);
   job.threads = ctx.threads;
   job.cache_dir = ctx.cache_dir;
+  if (ctx.snapshots && !ctx.out_dir.empty()) job.snapshot_dir = ctx.out_dir + "/snapshots";
   const double n = static_cast<double>(job.passes.size());
   if (ctx.on_progress)
     job.on_progress = [&ctx, n](int pass, double done, double total) {
@@ -332,6 +335,18 @@ void run_cut_job(const Params& p, const JobContext& ctx, JobOutcome& o) {
       add_file(o, "signals_h5", pass, files[i].value("signals", Params()));
       add_file(o, "signals_csv", pass, files[i].value("signals_csv", Params()));
       add_file(o, "plot", pass, files[i].value("plot", Params()));
+    }
+  }
+  if (!job.snapshot_dir.empty() && std::filesystem::is_directory(job.snapshot_dir)) {
+    // <what>_pass<k>.vtp: one row per what and pass (the store keys files by kind and pass).
+    std::vector<std::string> snaps;
+    for (const auto& f : std::filesystem::directory_iterator(job.snapshot_dir)) snaps.push_back(f.path().string());
+    std::sort(snaps.begin(), snaps.end());
+    for (const auto& f : snaps) {
+      const std::string stem = std::filesystem::path(f).stem().string();
+      const auto at = stem.rfind("_pass");
+      if (at == std::string::npos) continue;
+      add_file(o, "snapshot_" + stem.substr(0, at), std::stoi(stem.substr(at + 5)), f);
     }
   }
 }

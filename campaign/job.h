@@ -60,6 +60,7 @@ struct JobOutcome {
 struct JobContext {
   int threads = 1;
   std::string out_dir;    // this job's files; empty = none
+  bool snapshots = false; // VTK snapshots of each pass under out_dir/snapshots
   std::string cache_dir;  // specimens; empty = default
   std::string materials_dir;
   std::function<void(double fraction)> on_progress;

@@ -119,6 +119,7 @@ class Scheduler {
     ctx.cache_dir = opt_.cache_dir;
     ctx.materials_dir = opt_.materials_dir;
     if (opt_.write_files) ctx.out_dir = files_dir_ + "/" + job.id;
+    ctx.snapshots = opt_.snapshots;
     const std::string started = utc_now();
     const JobOutcome o = execute_job(job.params, ctx);
     store_.record(job, o, started, utc_now(), host_);

@@ -17,6 +17,7 @@ struct RunOptions {
   bool force = false;       // rerun finished jobs too
   bool quiet = false;       // no progress lines
   bool write_files = true;  // signals, curves and plots per job
+  bool snapshots = false;   // and VTK snapshots at the end of each pass (needs write_files)
   std::string files_dir;    // default: beside the database, <db dir>/<study>/
   std::string cache_dir;    // specimens; empty = default
   std::string materials_dir;

@@ -1,6 +1,7 @@
 #include "campaign/summary.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -240,38 +241,120 @@ Records summarize_optimal_doc(const Records& rows, const SummaryOptions& o) {
   return out;
 }
 
-Records summarize_envelope(const Records& lab, const SummaryOptions& o) {
+namespace {
+
+struct EnvelopeSeries {
+  std::string name;
   std::vector<double> s3, s1;
-  for (const auto& r : lab)
-    if (std::isfinite(num(r, "sigma3_mpa")) && std::isfinite(num(r, "peak_stress_mpa")))
-      s3.push_back(num(r, "sigma3_mpa")), s1.push_back(num(r, "peak_stress_mpa"));
+};
+
+// Lab rows per synthetic rock (dimension and card): two cards never share a fit.
+std::vector<EnvelopeSeries> synthetic_series(const Records& lab) {
+  std::vector<EnvelopeSeries> out;
+  std::map<std::string, std::size_t> index;
+  for (const auto& r : lab) {
+    if (!std::isfinite(num(r, "sigma3_mpa")) || !std::isfinite(num(r, "peak_stress_mpa"))) continue;
+    std::string name = r.value("material", std::string("synthetic rock"));
+    if (r.contains("dim") && r.at("dim").is_string()) name += " (" + r.at("dim").get<std::string>() + ")";
+    auto [it, fresh] = index.emplace(name, out.size());
+    if (fresh) out.push_back({name, {}, {}});
+    out[it->second].s3.push_back(num(r, "sigma3_mpa"));
+    out[it->second].s1.push_back(num(r, "peak_stress_mpa"));
+  }
+  return out;
+}
+
+// The laboratory's triaxial series: columns conf_mpa and peak_stress_mpa.
+EnvelopeSeries lab_series(const std::string& path) {
+  const Table t = read_csv(path);
+  EnvelopeSeries s{"lab", {}, {}};
+  try {
+    s.s3 = t.col("conf_mpa").values;
+    s.s1 = t.col("peak_stress_mpa").values;
+  } catch (const std::out_of_range&) {
+    throw std::invalid_argument(fmt::format("--lab-data {}: needs columns conf_mpa and peak_stress_mpa", path));
+  }
+  return s;
+}
+
+// Mean peak per confining stress (replicates pooled).
+std::map<double, double> mean_peaks(const EnvelopeSeries& s) {
+  std::map<double, std::pair<double, int>> acc;
+  for (std::size_t i = 0; i < s.s3.size(); ++i) {
+    auto& a = acc[std::round(s.s3[i] * 1e6) / 1e6];
+    a.first += s.s1[i], ++a.second;
+  }
+  std::map<double, double> out;
+  for (const auto& [p, a] : acc) out[p] = a.first / a.second;
+  return out;
+}
+
+}  // namespace
+
+Records summarize_envelope(const Records& lab, const SummaryOptions& o) {
+  std::vector<EnvelopeSeries> series = synthetic_series(lab);
+  const std::size_t synthetic = series.size();
+  if (!o.lab_data.empty()) series.push_back(lab_series(o.lab_data));
   Records out;
   out["summary"] = "envelope";
-  out["points"] = s3.size();
+  out["points"] = [&] {
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < synthetic; ++k) n += series[k].s3.size();
+    return n;
+  }();
+  if (!o.lab_data.empty()) out["lab_data"] = o.lab_data;
   Records segs = Records::array();
-  std::vector<Column> cols = {{"sigma3", "MPa", s3}, {"sigma1", "MPa", s1}, {"fs3", "MPa", {}}, {"fs1", "MPa", {}}};
-  for (const EnvelopeSegment& s : fit_envelope(s3, s1, {0.0, 5.0, 30.0, 70.0})) {
-    Records j;
-    j["sigma3_from_mpa"] = s.sigma3_lo_mpa;
-    j["sigma3_to_mpa"] = s.sigma3_hi_mpa;
-    j["points"] = s.points;
-    j["cohesion_mpa"] = s.ok ? Records(s.cohesion_mpa) : Records();
-    j["friction_angle_deg"] = s.ok ? Records(s.phi_deg) : Records();
-    j["note"] = s.note;
-    segs.push_back(j);
-    if (s.ok)
-      for (double x : {s.sigma3_lo_mpa, s.sigma3_hi_mpa}) {
-        cols[2].values.push_back(x);
-        cols[3].values.push_back(s.q_mpa + s.k * x);
-      }
-  }
-  out["segments"] = segs;
-  if (s3.empty()) out["note"] = "no lab results in the database: run a lab study (studies/lab-envelope-3d.yaml)";
+  std::vector<Column> cols;
   PlotSpec p;
-  p.title = "Mohr-Coulomb envelope of the synthetic rock (piecewise fit)";
+  p.title = "Mohr-Coulomb envelope (piecewise fit, 0-5 / 5-30 / 30-70 MPa)";
   p.x_label = "confining stress sigma3 (MPa)";
   p.y_label = "peak axial stress sigma1 (MPa)";
-  p.series = {{"sigma3", "sigma1", "virtual triaxial tests", true}, {"fs3", "fs1", "piecewise Mohr-Coulomb", false}};
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const EnvelopeSeries& s = series[k];
+    const std::string px = fmt::format("s3_{}", k), py = fmt::format("s1_{}", k);
+    const std::string fx = fmt::format("fs3_{}", k), fy = fmt::format("fs1_{}", k);
+    Column fit_x{fx, "MPa", {}}, fit_y{fy, "MPa", {}};
+    for (const EnvelopeSegment& g : fit_envelope(s.s3, s.s1, {0.0, 5.0, 30.0, 70.0})) {
+      Records j;
+      j["series"] = s.name;
+      j["sigma3_from_mpa"] = g.sigma3_lo_mpa;
+      j["sigma3_to_mpa"] = g.sigma3_hi_mpa;
+      j["points"] = g.points;
+      j["cohesion_mpa"] = g.ok ? Records(g.cohesion_mpa) : Records();
+      j["friction_angle_deg"] = g.ok ? Records(g.phi_deg) : Records();
+      j["note"] = g.note;
+      segs.push_back(j);
+      if (g.ok)
+        for (double x : {g.sigma3_lo_mpa, g.sigma3_hi_mpa})
+          fit_x.values.push_back(x), fit_y.values.push_back(g.q_mpa + g.k * x);
+    }
+    const bool is_lab = k >= synthetic;
+    cols.push_back({px, "MPa", s.s3});
+    cols.push_back({py, "MPa", s.s1});
+    p.series.push_back({px, py, is_lab ? "laboratory (Vosges sandstone)" : s.name + ": virtual triaxial tests", true});
+    if (!fit_x.values.empty()) {
+      cols.push_back(fit_x), cols.push_back(fit_y);
+      p.series.push_back({fx, fy, (is_lab ? std::string("laboratory") : s.name) + ": piecewise Mohr-Coulomb", false});
+    }
+  }
+  out["segments"] = segs;
+  if (synthetic == 0) out["note"] = "no lab results in the database: run a lab study (studies/lab-envelope-3d.yaml)";
+  if (!o.lab_data.empty() && synthetic > 0) {
+    const std::map<double, double> lab_peak = mean_peaks(series.back());
+    Records cmp = Records::array();
+    for (std::size_t k = 0; k < synthetic; ++k)
+      for (const auto& [s3, peak] : mean_peaks(series[k])) {
+        Records j;
+        j["series"] = series[k].name;
+        j["sigma3_mpa"] = s3;
+        j["peak_stress_mpa"] = peak;
+        const auto it = lab_peak.find(s3);
+        j["lab_peak_stress_mpa"] = it != lab_peak.end() ? Records(it->second) : Records();
+        j["difference_pct"] = it != lab_peak.end() ? Records(100.0 * (peak / it->second - 1.0)) : Records();
+        cmp.push_back(j);
+      }
+    out["comparison"] = cmp;
+  }
   out["plots"] = plot_files(padded(cols), p, o, "envelope");
   return out;
 }
@@ -294,11 +377,17 @@ Records summarize_eopt_model(const Records& rows, const Records& lab, const Summ
       dopt[g["confinement_mpa"].get<double>()] = g["doc_opt_mm"].get<double>();
     }
   // Mohr-Coulomb of the synthetic rock: its own lab series, or angles given.
+  // The lab series of the cuts' own card when the database has one, else all of them.
   std::vector<EnvelopeSegment> env;
   if (!lab.empty()) {
+    const std::string card = sharp.empty() ? "" : sharp[0].value("material", std::string());
+    const bool own = std::any_of(lab.begin(), lab.end(), [&](const Records& r) { return r.value("material", std::string()) == card; });
     std::vector<double> s3, s1;
-    for (const auto& r : lab) s3.push_back(num(r, "sigma3_mpa")), s1.push_back(num(r, "peak_stress_mpa"));
+    for (const auto& r : lab)
+      if (!own || r.value("material", std::string()) == card)
+        s3.push_back(num(r, "sigma3_mpa")), s1.push_back(num(r, "peak_stress_mpa"));
     env = fit_envelope(s3, s1, {0.0, 5.0, 30.0, 70.0});
+    out["lab_series"] = own ? card : "all lab rows";
   }
   std::vector<double> phi = o.phi_deg;
   if (phi.empty())
@@ -375,50 +464,134 @@ Records summarize_eopt_model(const Records& rows, const Records& lab, const Summ
   return out;
 }
 
+namespace {
+
+// Rows split by the values of the `by` factors, in order of first appearance.
+std::vector<std::pair<std::string, Records>> facets(const Records& rows, const std::vector<std::string>& by) {
+  std::vector<std::pair<std::string, Records>> out;
+  std::map<std::string, std::size_t> index;
+  for (const auto& r : rows) {
+    std::string label;
+    for (const auto& k : by) label += (label.empty() ? "" : ", ") + k + "=" + text_of(r.contains(k) ? r.at(k) : Records());
+    auto [it, fresh] = index.emplace(label, out.size());
+    if (fresh) out.emplace_back(label, Records::array());
+    out[it->second].second.push_back(r);
+  }
+  return out;
+}
+
+std::string file_safe(const std::string& s) {
+  std::string out;
+  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '=' ? c : '_';
+  return out;
+}
+
+}  // namespace
+
 Records summarize_factor(const Records& rows, const SummaryOptions& o) {
-  if (o.x.empty()) throw std::invalid_argument("--x: name the factor for the x axis (e.g. doc_mm)");
   const auto& params = cut_parameter_columns();
-  if (std::find(params.begin(), params.end(), o.x) == params.end())
-    throw std::invalid_argument(fmt::format("--x {}: not a job parameter", o.x));
+  if (o.x.empty()) throw std::invalid_argument("--x: name the factor for the x axis (e.g. doc_mm)");
+  for (const auto& f : [&] { auto v = o.by; v.push_back(o.x); return v; }())
+    if (std::find(params.begin(), params.end(), f) == params.end())
+      throw std::invalid_argument(fmt::format("--{} {}: not a job parameter", f == o.x ? "x" : "by", f));
   Records table = Records::array();
-  std::vector<Column> cols;
-  PlotSpec pe;
-  pe.title = fmt::format("E against {}", o.x);
-  pe.x_label = o.x;
-  pe.y_label = "specific energy E (MPa)";
-  PlotSpec pm = pe;
-  pm.title = fmt::format("M against {}", o.x);
-  pm.y_label = "aggressiveness M (-)";
-  int n = 0;
-  for (const Group& g : group_rows(rows, {o.x})) {
-    std::map<double, std::vector<const Records*>> by_x;
-    for (const Records* r : g.rows) by_x[num(*r, o.x)].push_back(r);
-    ++n;
-    Column cx{fmt::format("x{}", n), "", {}}, ce{fmt::format("e{}", n), "MPa", {}}, cm{fmt::format("m{}", n), "", {}};
-    for (const auto& [x, rs] : by_x) {
-      double e = 0, s = 0, m = 0;
-      for (const Records* r : rs) e += num(*r, "e_mpa"), s += num(*r, "s_mpa"), m += num(*r, "m");
-      const double k = static_cast<double>(rs.size());
-      table.push_back({{"group", g.label}, {o.x, x}, {"replicates", rs.size()}, {"e_mpa", e / k},
-                       {"s_mpa", s / k}, {"m", m / k}});
-      cx.values.push_back(x), ce.values.push_back(e / k), cm.values.push_back(m / k);
+  Records plots = Records::array();
+  for (const auto& [facet, facet_rows] : facets(rows, o.by)) {
+    std::vector<Column> cols;
+    PlotSpec pe;
+    pe.title = fmt::format("E against {}{}", o.x, facet.empty() ? "" : " at " + facet);
+    pe.x_label = o.x;
+    pe.y_label = "specific energy E (MPa)";
+    PlotSpec pm = pe;
+    pm.title = fmt::format("M against {}{}", o.x, facet.empty() ? "" : " at " + facet);
+    pm.y_label = "aggressiveness M (-)";
+    std::vector<std::string> free = o.by;
+    free.push_back(o.x);
+    int n = 0;
+    for (const Group& g : group_rows(facet_rows, free)) {
+      std::map<double, std::vector<const Records*>> by_x;
+      for (const Records* r : g.rows) by_x[num(*r, o.x)].push_back(r);
+      ++n;
+      Column cx{fmt::format("x{}", n), "", {}}, ce{fmt::format("e{}", n), "MPa", {}}, cm{fmt::format("m{}", n), "", {}};
+      for (const auto& [x, rs] : by_x) {
+        double e = 0, s = 0, m = 0;
+        for (const Records* r : rs) e += num(*r, "e_mpa"), s += num(*r, "s_mpa"), m += num(*r, "m");
+        const double k = static_cast<double>(rs.size());
+        Records j;
+        if (!o.by.empty()) j["facet"] = facet;
+        j["group"] = g.label;
+        j[o.x] = x;
+        j["replicates"] = rs.size();
+        j["e_mpa"] = e / k, j["s_mpa"] = s / k, j["m"] = m / k;
+        table.push_back(j);
+        cx.values.push_back(x), ce.values.push_back(e / k), cm.values.push_back(m / k);
+      }
+      pe.series.push_back({cx.name, ce.name, short_label(g.label), false});
+      pm.series.push_back({cx.name, cm.name, short_label(g.label), false});
+      cols.push_back(cx), cols.push_back(ce), cols.push_back(cm);
     }
-    pe.series.push_back({cx.name, ce.name, short_label(g.label), false});
-    pm.series.push_back({cx.name, cm.name, short_label(g.label), false});
-    cols.push_back(cx), cols.push_back(ce), cols.push_back(cm);
+    const std::string suffix = facet.empty() ? "" : "_" + file_safe(facet);
+    for (const auto& f : plot_files(padded(cols), pe, o, "e_vs_" + o.x + suffix)) plots.push_back(f);
+    for (const auto& f : plot_files(padded(cols), pm, o, "m_vs_" + o.x + suffix)) plots.push_back(f);
   }
   Records out;
   out["summary"] = "factor";
   out["x"] = o.x;
+  out["by"] = o.by;
   out["table"] = table;
-  Records plots = plot_files(padded(cols), pe, o, "e_vs_" + o.x);
-  for (const auto& f : plot_files(padded(cols), pm, o, "m_vs_" + o.x)) plots.push_back(f);
   out["plots"] = plots;
   return out;
 }
 
+namespace {
+
+// A surface read as gnuplot draws it best in 2D: E against x, one colour per y level
+// (measured points and the fitted surface's section), and the fitted minimum marked.
+Records plot_surface(const QuadraticSurfaceFit& f, const std::vector<double>& x, const std::vector<double>& y,
+                     const std::vector<double>& e, const SummaryOptions& o, const std::string& name) {
+  std::map<double, std::vector<std::size_t>> levels;
+  for (std::size_t i = 0; i < y.size(); ++i) levels[y[i]].push_back(i);
+  std::vector<Column> cols;
+  PlotSpec p;
+  p.title = fmt::format("E over {} x {}: measured and fitted quadratic surface", o.surface_x, o.surface_y);
+  p.x_label = o.surface_x;
+  p.y_label = "specific energy E (MPa)";
+  int n = 0;
+  for (const auto& [level, idx] : levels) {
+    ++n;
+    Column px{fmt::format("x{}", n), "", {}}, pe{fmt::format("e{}", n), "MPa", {}};
+    for (std::size_t i : idx) px.values.push_back(x[i]), pe.values.push_back(e[i]);
+    cols.push_back(px), cols.push_back(pe);
+    p.series.push_back({px.name, pe.name, fmt::format("{} = {:g}", o.surface_y, level), true});
+    if (!f.ok) continue;
+    Column cx{fmt::format("cx{}", n), "", {}}, ce{fmt::format("ce{}", n), "MPa", {}};
+    for (int k = 0; k <= 40; ++k) {
+      const double xv = f.x_min + (f.x_max - f.x_min) * k / 40.0;
+      cx.values.push_back(xv), ce.values.push_back(quadratic_surface(f, xv, level));
+    }
+    cols.push_back(cx), cols.push_back(ce);
+    p.series.push_back({cx.name, ce.name, fmt::format("fit at {} = {:g}", o.surface_y, level), false});
+  }
+  if (f.ok) {
+    cols.push_back({"xmin", "", {f.x_opt}});
+    cols.push_back({"emin", "MPa", {f.e_opt}});
+    p.series.push_back({"xmin", "emin",
+                        fmt::format("fitted minimum ({} = {:.3g}, {} = {:.3g})", o.surface_x, f.x_opt, o.surface_y, f.y_opt),
+                        true});
+  }
+  return plot_files(padded(cols), p, o, name);
+}
+
+}  // namespace
+
 Records summarize_surface(const Records& rows, const SummaryOptions& o) {
+  const auto& params = cut_parameter_columns();
+  for (const auto& f : {o.surface_x, o.surface_y})
+    if (std::find(params.begin(), params.end(), f) == params.end())
+      throw std::invalid_argument(fmt::format("--surface: '{}' is not a job parameter", f));
   Records groups = Records::array();
+  Records plots = Records::array();
+  int n = 0;
   for (const Group& g : group_rows(rows, {o.surface_x, o.surface_y})) {
     std::vector<double> x, y, e;
     for (const Records* r : g.rows)
@@ -436,9 +609,13 @@ Records summarize_surface(const Records& rows, const SummaryOptions& o) {
     j["r2"] = f.ok ? Records(f.r2) : Records();
     j["note"] = f.note;
     groups.push_back(j);
+    if (x.empty()) continue;
+    const std::string name = fmt::format("surface_{}_{}{}", o.surface_x, o.surface_y, ++n == 1 ? "" : fmt::format("_{}", n));
+    for (const auto& file : plot_surface(f, x, y, e, o, name)) plots.push_back(file);
   }
   Records out;
   out["summary"] = "surface";
+  out["plots"] = plots;
   out["x"] = o.surface_x;
   out["y"] = o.surface_y;
   out["groups"] = groups;

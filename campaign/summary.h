@@ -20,7 +20,9 @@ struct SummaryOptions {
   std::vector<double> phi_deg;    // E_opt model: Mohr-Coulomb angles 0-5/5-30/30-70 MPa
                                   // when the database has no lab series
   std::string x;                  // factor summary: the x axis
+  std::vector<std::string> by;    // factor summary: one facet (table block, plot) per value
   std::string surface_x, surface_y;
+  std::string lab_data;           // envelope: laboratory CSV (conf_mpa, peak_stress_mpa) drawn beside
 };
 
 // Result rows of the first pass of every finished cut (v_cut_results), lab rows.

@@ -257,7 +257,15 @@ class CutTest {
     }
     RockProfile rock = RockProfile::flat(height_);
     for (std::size_t k = 0; k < job_.passes.size(); ++k) {
-      PassResult pr = run_pass(sim, m, static_cast<int>(k), rock, r);
+      PassResult pr;
+      try {
+        pr = run_pass(sim, m, static_cast<int>(k), rock, r);
+      } catch (const SimulationError&) {
+        // The state that failed, for ParaView: the cutter is the last wall added.
+        if (!job_.snapshot_dir.empty())
+          write_snapshot(sim, static_cast<int>(sim.walls().walls().size()) - 1, static_cast<int>(k), "_failed");
+        throw;
+      }
       r.passes.push_back(std::move(pr));
     }
     r.dt = sim.dt();
@@ -474,13 +482,13 @@ class CutTest {
     pr.signals.attributes["force_convention"] =
         "ft = -(force on cutter).x, fn = (force on cutter).z, fl = (force on cutter).y";
     pr.signals.attributes["per_unit"] = Dim::kDim == 2 ? "1 m of thickness" : "cutter";
-    if (!job_.snapshot_dir.empty()) write_snapshot(sim, wall, k);
+    if (!job_.snapshot_dir.empty()) write_snapshot(sim, wall, k, "");
     rock = rock.carved_by(g);
     pr.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return pr;
   }
 
-  void write_snapshot(const Simulation<Dim>& sim, int wall, int k) const {
+  void write_snapshot(const Simulation<Dim>& sim, int wall, int k, const std::string& tag) const {
     std::filesystem::create_directories(job_.snapshot_dir);
     const ParticleArrays& p = sim.particles();
     ParticleSnapshot snap;
@@ -489,7 +497,7 @@ class CutTest {
     snap.radius = p.radius;
     snap.zone = std::vector<int>(p.zone.begin(), p.zone.end());
     snap.damage = damage_per_ball(sim);
-    write_particles_vtp(snap, fmt::format("{}/particles_pass{}.vtp", job_.snapshot_dir, k + 1));
+    write_particles_vtp(snap, fmt::format("{}/particles_pass{}{}.vtp", job_.snapshot_dir, k + 1, tag));
     std::vector<CrackLine> lines;
     std::vector<std::uint32_t> slot(p.size());
     for (std::uint32_t i = 0; i < p.size(); ++i) slot[p.id[i]] = i;
@@ -497,7 +505,7 @@ class CutTest {
       const Vec3 d = 0.5 * (p.x[slot[c.j]] - p.x[slot[c.i]]).normalized() * c.radius;
       lines.push_back({c.position - d, c.position + d, static_cast<int>(c.mode), c.time});
     }
-    write_cracks_vtp(lines, fmt::format("{}/cracks_pass{}.vtp", job_.snapshot_dir, k + 1));
+    write_cracks_vtp(lines, fmt::format("{}/cracks_pass{}{}.vtp", job_.snapshot_dir, k + 1, tag));
     std::map<std::string, MeshFace> faces;
     for (int fi : sim.walls().walls()[static_cast<std::size_t>(wall)].faces) {
       const WallFace& f = sim.walls().faces()[static_cast<std::size_t>(fi)];
@@ -512,7 +520,7 @@ class CutTest {
     }
     std::vector<MeshFace> list;
     for (auto& [n, f] : faces) list.push_back(f);
-    write_mesh_vtp(list, fmt::format("{}/cutter_pass{}.vtp", job_.snapshot_dir, k + 1));
+    write_mesh_vtp(list, fmt::format("{}/cutter_pass{}{}.vtp", job_.snapshot_dir, k + 1, tag));
   }
 
   CutJob job_;

@@ -712,8 +712,10 @@ void Simulation<Dim>::finish_step() {
             steps_, time_, i));
       if (p_.v[i].norm() > params_.max_speed)
         throw SimulationError(fmt::format(
-            "blow-up at step {} (t = {:.6g} s): ball {} moves at {:.3g} m/s (limit {:.3g} m/s)",
-            steps_, time_, i, p_.v[i].norm(), params_.max_speed));
+            "blow-up at step {} (t = {:.6g} s): ball {} (radius {:.3g} mm, at ({:.4g}, {:.4g}, {:.4g}) mm) "
+            "moves at {:.3g} m/s (limit {:.3g} m/s)",
+            steps_, time_, i, p_.radius[i] * 1e3, x.x() * 1e3, x.y() * 1e3, x.z() * 1e3, p_.v[i].norm(),
+            params_.max_speed));
     }
     const Vec3 span = params_.domain_hi - params_.domain_lo;
     for (std::size_t i = 0; i < p_.size(); ++i) {

@@ -16,6 +16,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <system_error>
@@ -301,6 +303,74 @@ void write_csv(const Table& t, const std::string& path) {
     throw;
   }
   publish_file(tmp, path, "write_csv");
+}
+
+namespace {
+
+// One CSV record split into fields, RFC 4180 quotes undone.
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        out.back() += '"', ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        out.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.emplace_back();
+    } else if (c != '\r') {
+      out.back() += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Table read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(fmt::format("read_csv: cannot open '{}'", path));
+  Table t;
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(fmt::format("{}: empty file, no header", path));
+  for (const std::string& h : csv_fields(line)) {
+    Column c;
+    const auto open = h.rfind(" [");
+    if (open != std::string::npos && h.size() > open + 2 && h.back() == ']') {
+      c.name = h.substr(0, open);
+      c.unit = h.substr(open + 2, h.size() - open - 3);
+    } else {
+      c.name = h;
+    }
+    t.columns.push_back(std::move(c));
+  }
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty() || line == "\r") continue;
+    const auto fields = csv_fields(line);
+    if (fields.size() != t.columns.size())
+      throw std::runtime_error(
+          fmt::format("{}:{}: {} fields where the header has {}", path, n, fields.size(), t.columns.size()));
+    for (std::size_t k = 0; k < fields.size(); ++k) {
+      const std::string& f = fields[k];
+      double v = std::numeric_limits<double>::quiet_NaN();
+      if (!f.empty()) {
+        char* end = nullptr;
+        v = std::strtod(f.c_str(), &end);
+        if (end == f.c_str() || *end != '\0')
+          throw std::runtime_error(
+              fmt::format("{}:{}: column '{}': '{}' is not a number", path, n, t.columns[k].name, f));
+      }
+      t.columns[k].values.push_back(v);
+    }
+  }
+  return t;
 }
 
 void write_hdf5(const Table& t, const std::string& path, const std::string& group) {

@@ -32,6 +32,12 @@ struct Table {
 // same double. Attributes are not written: plain CSV has no place for them.
 void write_csv(const Table& t, const std::string& path);
 
+// Reads a numeric CSV table: a header row of names ("name [unit]" gives the unit; RFC 4180
+// quoting), then rows of numbers (an empty field or "nan" reads as NaN). Throws
+// std::runtime_error naming the file and line for a missing file, a ragged row or a field
+// that is not a number.
+Table read_csv(const std::string& path);
+
 // Replaces the whole file at `path`. `group` ("/" or e.g. "/curves/cut1", created with its
 // parents) holds one 1-D float64 dataset per column, with a string attribute "unit", in
 // column order (link creation order is tracked), and the table attributes as string

@@ -26,15 +26,20 @@ namespace {
 
 using testing_support::ScratchDirTest;
 
-// Six 2D jobs of the test profile, ~1 s each.
-std::string tiny_study(const std::string& extra = "") {
+// Six 2D jobs of the test profile, ~0.15 s each in Release (a fast cut: these tests
+// are about the campaign machinery, and the sanitizer build runs them 20x slower).
+constexpr const char* kFastCut = "{dim: 2d, fidelity: test, cut_length_mm: 3, velocity_m_s: 4}";
+// ~0.7 s each: slow enough to kill a campaign between its jobs.
+constexpr const char* kSlowCut = "{dim: 2d, fidelity: test, cut_length_mm: 3}";
+
+std::string tiny_study(const std::string& extra = "", const std::string& defaults = kFastCut) {
   return std::string(R"(study: tiny
 kind: cut
-defaults: {dim: 2d, fidelity: test, cut_length_mm: 3}
+defaults: )") + defaults + R"(
 factors:
   confinement_mpa: [0, 5]
   doc_mm: [0.5, 1.0, 1.5]
-)") + extra;
+)" + extra;
 }
 
 class Campaign : public ScratchDirTest {
@@ -210,7 +215,7 @@ TEST_F(Campaign, QueryFiltersColumnsAndRefusesUnknownColumns) {
 // SIGKILL in the middle, then again: it finishes with every job exactly once.
 TEST_F(Campaign, ResumesAfterKillWithoutDuplicateOrPartialRows) {
   const std::string study = file("tiny.yaml");
-  std::ofstream(study) << tiny_study();
+  std::ofstream(study) << tiny_study("", kSlowCut);
   const std::string db = file("tiny.db");
   const std::string cache = file("specimens");
   auto start = [&] {

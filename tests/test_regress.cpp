@@ -24,7 +24,7 @@ class Regress : public ScratchDirTest {
   nlohmann::ordered_json run(const std::string& cards, const std::string& name) {
     const Study st = parse_study(R"(study: reg
 kind: cut
-defaults: {dim: 2d, fidelity: test, cut_length_mm: 3, material: card}
+defaults: {dim: 2d, fidelity: test, cut_length_mm: 3, velocity_m_s: 4, material: card}
 points:
   - {doc_mm: 1.0, confinement_mpa: 0}
   - {doc_mm: 1.0, confinement_mpa: 10}

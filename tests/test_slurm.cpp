@@ -30,11 +30,11 @@ namespace {
 namespace fs = std::filesystem;
 using testing_support::ScratchDirTest;
 
-// Four 2D jobs of the test profile, ~0.5 s each.
+// Four 2D jobs of the test profile, ~0.15 s each (a fast cut: the machinery is tested).
 std::string four_jobs(const std::string& name) {
   return "study: " + name + R"(
 kind: cut
-defaults: {dim: 2d, fidelity: test, cut_length_mm: 3}
+defaults: {dim: 2d, fidelity: test, cut_length_mm: 3, velocity_m_s: 4}
 factors:
   confinement_mpa: [0, 5]
   doc_mm: [0.5, 1.0]

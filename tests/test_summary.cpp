@@ -3,6 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "support.h"
 
 #include "campaign/summary.h"
 
@@ -135,6 +140,72 @@ TEST(Summary, FactorSummaryAveragesReplicatesPerGroup) {
   EXPECT_DOUBLE_EQ(out["table"][1]["m"].get<double>(), 2.5);
   o.x = "colour";
   EXPECT_THROW(summarize_factor(rows, o), std::invalid_argument);
+}
+
+TEST(Summary, FactorSummaryFacetsByAnotherFactor) {
+  Records rows = Records::array();
+  for (double p : {0.0, 20.0})
+    for (double d : {0.5, 1.0, 1.5}) rows.push_back(row(p, d, "sharp", 0, 100 + p + d, 50, 1.0));
+  SummaryOptions o;
+  o.x = "doc_mm";
+  o.by = {"confinement_mpa"};
+  const Records out = summarize_factor(rows, o);
+  ASSERT_EQ(out["table"].size(), 6u);
+  EXPECT_EQ(out["table"][0]["facet"], "confinement_mpa=0");
+  EXPECT_EQ(out["table"][3]["facet"], "confinement_mpa=20");
+  EXPECT_DOUBLE_EQ(out["table"][4]["e_mpa"].get<double>(), 121.0);
+  EXPECT_EQ(out["table"][4]["group"], "all");  // nothing else varies inside a facet
+  o.by = {"colour"};
+  EXPECT_THROW(summarize_factor(rows, o), std::invalid_argument);
+}
+
+class SummaryFiles : public testing_support::ScratchDirTest {};
+
+// The laboratory CSV beside two cards' series: one fit per series, and the comparison
+// per confining stress against the laboratory's peak.
+TEST_F(SummaryFiles, EnvelopeIsDrawnBesideTheLaboratoryData) {
+  std::ofstream(file("lab.csv")) << "conf_mpa,yield_stress_mpa,peak_stress_mpa\n0,57,71\n20,105,148\n";
+  Records lab = Records::array();
+  for (const char* card : {"a", "b"})
+    for (double s3 : {0.0, 20.0, 20.0})
+      lab.push_back({{"material", card}, {"dim", "3d"}, {"sigma3_mpa", s3},
+                     {"peak_stress_mpa", (card[0] == 'a' ? 1.0 : 2.0) * (s3 == 0 ? 71.0 : 148.0 + (lab.size() % 2))}});
+  SummaryOptions o;
+  o.lab_data = file("lab.csv");
+  const Records out = summarize_envelope(lab, o);
+  EXPECT_EQ(out["points"], 6);
+  std::set<std::string> series;
+  for (const auto& s : out["segments"]) series.insert(s["series"].get<std::string>());
+  EXPECT_EQ(series, (std::set<std::string>{"a (3d)", "b (3d)", "lab"}));
+  ASSERT_EQ(out["comparison"].size(), 4u);
+  EXPECT_EQ(out["comparison"][0]["series"], "a (3d)");
+  EXPECT_NEAR(out["comparison"][0]["difference_pct"].get<double>(), 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(out["comparison"][1]["peak_stress_mpa"].get<double>(), 148.5);  // replicates pooled
+  EXPECT_NEAR(out["comparison"][2]["difference_pct"].get<double>(), 100.0, 1e-9);
+  std::ofstream(file("bad.csv")) << "sigma,peak\n0,71\n";
+  o.lab_data = file("bad.csv");
+  EXPECT_THROW(summarize_envelope(lab, o), std::invalid_argument);
+}
+
+TEST_F(SummaryFiles, SurfaceFindsTheMinimumAndPlotsIt) {
+  Records rows = Records::array();
+  for (double d : {0.5, 1.0, 1.5, 2.0})
+    for (double sr : {0.0, 10.0, 20.0}) {
+      Records r = row(20, d, "sharp", 0, 100 + 40 * (d - 1.2) * (d - 1.2) + 0.05 * (sr - 8) * (sr - 8), 50, 1.0);
+      r["side_rake_deg"] = sr;
+      rows.push_back(r);
+    }
+  SummaryOptions o;
+  o.surface_x = "doc_mm", o.surface_y = "side_rake_deg";
+  o.plots_dir = file("plots");
+  const Records out = summarize_surface(rows, o);
+  ASSERT_EQ(out["groups"].size(), 1u);
+  EXPECT_NEAR(out["groups"][0]["doc_mm_at_min"].get<double>(), 1.2, 1e-9);
+  EXPECT_NEAR(out["groups"][0]["side_rake_deg_at_min"].get<double>(), 8.0, 1e-9);
+  EXPECT_NEAR(out["groups"][0]["e_min_mpa"].get<double>(), 100.0, 1e-9);
+  EXPECT_TRUE(std::filesystem::exists(file("plots/surface_doc_mm_side_rake_deg.csv")));
+  o.surface_y = "colour";
+  EXPECT_THROW(summarize_surface(rows, o), std::invalid_argument);
 }
 
 }  // namespace

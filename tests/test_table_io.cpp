@@ -119,6 +119,30 @@ TEST_F(TableIoTest, CsvNanReadsBack) {
   EXPECT_EQ(second, "1.5");
 }
 
+TEST_F(TableIoTest, ReadCsvReadsWhatWriteCsvWrites) {
+  const Table t = sample_table();
+  write_csv(t, file("t.csv"));
+  const Table back = read_csv(file("t.csv"));
+  expect_same_columns(t, back);
+  ASSERT_EQ(back.columns.size(), 3u);
+  EXPECT_EQ(back.columns[1].name, "force");
+  EXPECT_EQ(back.columns[1].unit, "N");
+  EXPECT_EQ(back.columns[2].unit, "");
+}
+
+TEST_F(TableIoTest, ReadCsvNamesTheLineOfABadField) {
+  std::ofstream(file("bad.csv")) << "conf_mpa,peak_mpa\n0,71\n5,12x\n";
+  try {
+    read_csv(file("bad.csv"));
+    FAIL() << "a bad field was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.csv:3: column 'peak_mpa': '12x'"), std::string::npos) << e.what();
+  }
+  std::ofstream(file("ragged.csv")) << "a,b\n1,2,3\n";
+  EXPECT_THROW(read_csv(file("ragged.csv")), std::runtime_error);
+  EXPECT_THROW(read_csv(file("missing.csv")), std::runtime_error);
+}
+
 TEST_F(TableIoTest, RaggedTableIsRejected) {
   Table t = sample_table();
   t.columns[1].values.pop_back();

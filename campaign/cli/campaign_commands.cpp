@@ -78,7 +78,7 @@ struct RunArgs {
   std::vector<std::string> set;
   std::string db;
   int jobs = 0, threads_per_job = 0;
-  bool retry_failed = false, force = false, quiet = false, no_files = false;
+  bool retry_failed = false, force = false, quiet = false, no_files = false, snapshots = false;
   std::string shard;
   std::string format = "table";
 };
@@ -93,6 +93,8 @@ void run(const RunArgs& a) {
   o.force = a.force;
   o.quiet = a.quiet;
   o.write_files = !a.no_files;
+  o.snapshots = a.snapshots;
+  if (a.snapshots && a.no_files) throw UsageError("--snapshots needs files: drop --no-files");
   if (!a.shard.empty()) {
     char slash = 0;
     std::istringstream in(a.shard);
@@ -203,6 +205,7 @@ void add_campaign_commands(CLI::App& app) {
   run_cmd->add_flag("--force", r->force, "run every job again, finished ones too");
   run_cmd->add_option("--shard", r->shard, "run only shard I of N (I/N): jobs whose position % N == I");
   run_cmd->add_flag("--no-files", r->no_files, "write no signal or plot files");
+  run_cmd->add_flag("--snapshots", r->snapshots, "also write VTK snapshots (ParaView) at the end of each pass");
   run_cmd->add_flag("--quiet", r->quiet, "no progress output");
   run_cmd->add_option("--format", r->format, "table | json | csv")->capture_default_str();
   run_cmd->callback([r] { run(*r); });

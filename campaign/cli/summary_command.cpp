@@ -25,10 +25,20 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
+// The laboratory triaxial series of Vosges sandstone shipped with the calibration target.
+std::string default_lab_data() { return ROCKCUT_SOURCE_DIR "/materials/targets/lab-vosges-polyaxial.csv"; }
+
+std::string lab_data_of(const std::string& arg) {
+  if (arg == "none") return "";
+  if (!std::filesystem::exists(arg)) throw UsageError(fmt::format("--lab-data {}: no such file", arg));
+  return arg;
+}
+
 struct SummaryArgs {
   std::string db;
   bool es = false, optimal_doc = false, eopt = false, envelope = false;
-  std::string x, surface, vary, phi, plots;
+  std::string x, by, surface, vary, phi, plots;
+  std::string lab_data = default_lab_data();
   std::string format = "table";
 };
 
@@ -50,6 +60,9 @@ SummaryOptions options_of(const SummaryArgs& a) {
   if (!o.phi_deg.empty() && o.phi_deg.size() != 3) throw UsageError("--phi takes three angles (0-5, 5-30, 30-70 MPa)");
   o.plots_dir = a.plots.empty() ? default_plots_dir(a.db) : a.plots;
   o.x = a.x;
+  o.by = split(a.by);
+  if (!o.by.empty() && o.x.empty()) throw UsageError("--by facets a factor summary: give --x too");
+  o.lab_data = lab_data_of(a.lab_data);
   if (!a.surface.empty()) {
     const auto xy = split(a.surface);
     if (xy.size() != 2) throw UsageError("--surface takes two factors, e.g. doc_mm,side_rake_deg");
@@ -71,6 +84,10 @@ void print_summary(const Records& s, OutputFormat f) {
   if (t.empty()) fmt::print("{}: nothing to summarise{}\n", s.value("summary", ""),
                             s.contains("note") ? ": " + s["note"].get<std::string>() : "");
   else print_records(t, f);
+  if (s.contains("comparison") && !s["comparison"].empty()) {
+    if (f == OutputFormat::Table) fmt::print("\nagainst the laboratory:\n");
+    print_records(s["comparison"], f);
+  }
   if (f == OutputFormat::Table) {
     for (const char* k : {"e0_mpa", "theta_f_deg", "m_mean"})
       if (s.contains(k)) fmt::print("{} = {}\n", k, s[k].dump());
@@ -128,6 +145,7 @@ void report(const ReportArgs& a) {
   fs::create_directories(dir + "/tables");
   SummaryOptions o;
   o.plots_dir = dir + "/plots";
+  o.lab_data = lab_data_of(default_lab_data());
   Records cut, lab, status;
   try {
     cut = load_cut_rows(a.db);
@@ -156,7 +174,7 @@ void report(const ReportArgs& a) {
     commands.emplace_back("eopt_model", fmt::format("rockcut summary {} --eopt-model", a.db));
   }
   if (!lab.empty()) {
-    parts.emplace_back("Mohr-Coulomb envelope of the synthetic rock", summarize_envelope(lab, o));
+    parts.emplace_back("Mohr-Coulomb envelope of the synthetic rock beside the laboratory's", summarize_envelope(lab, o));
     commands.emplace_back("envelope", fmt::format("rockcut summary {} --envelope", a.db));
   }
   std::string md = fmt::format("# Campaign report: {}\n\n", a.db);
@@ -174,6 +192,12 @@ void report(const ReportArgs& a) {
     if (s.contains("note")) md += "Note: " + s["note"].get<std::string>() + "\n\n";
     md += t.empty() ? "Nothing to summarise.\n\n" : "```\n" + format_records(t, OutputFormat::Table) + "```\n\n";
     md += fmt::format("Table: [{}]({})\n\n", csv, csv);
+    if (s.contains("comparison") && !s["comparison"].empty()) {
+      const std::string cmp = "tables/" + name + "_vs_lab.csv";
+      write_text(dir + "/" + cmp, format_records(s["comparison"], OutputFormat::Csv));
+      md += "Against the laboratory:\n\n```\n" + format_records(s["comparison"], OutputFormat::Table) + "```\n\n";
+      md += fmt::format("Table: [{}]({})\n\n", cmp, cmp);
+    }
     for (const auto& p : s.value("plots", Records::array())) {
       const std::string rel = fs::relative(p.get<std::string>(), dir).string();
       if (rel.ends_with(".png")) md += fmt::format("![{}]({})\n\n", title, rel);
@@ -199,6 +223,9 @@ void add_summary_commands(CLI::App& app) {
   c->add_flag("--eopt-model", a->eopt, "the piecewise optimal-specific-energy model beside the fitted E_opt");
   c->add_flag("--envelope", a->envelope, "Mohr-Coulomb envelope of the lab series in the database");
   c->add_option("--x", a->x, "E, S, M against this factor, one line per group of the others");
+  c->add_option("--by", a->by, "F[,G]: with --x, one facet (table block and plot) per value of these factors");
+  c->add_option("--lab-data", a->lab_data, "envelope: laboratory CSV (conf_mpa, peak_stress_mpa) drawn beside; 'none' for none")
+      ->capture_default_str();
   c->add_option("--surface", a->surface, "X,Y: quadratic response surface of E and its minimum");
   c->add_option("--vary", a->vary, "factors that change inside an E-S group (default: the cutter's wear)");
   c->add_option("--phi", a->phi, "E_opt model angles phi(0-5),phi(5-30),phi(30-70) when the db has no lab series");
