@@ -327,11 +327,17 @@ class CutTest {
     p.external = pressure_;
   }
 
+  // The 2D chain costs little next to a step; the 3D lamp's depth buffers do not.
+  int confinement_interval() const {
+    if (job_.confinement_interval > 0) return job_.confinement_interval;
+    return Dim::kDim == 2 ? 20 : 200;
+  }
+
   // Cycles under the pressure until the block is at rest again.
   std::int64_t equilibrate(Simulation<Dim>& sim, int cutter_wall) {
     if (!confinement_) return 0;
     std::int64_t steps = 0;
-    const int every = std::max(1, job_.confinement_interval);
+    const int every = confinement_interval();
     for (; steps < 40000; steps += every) {
       apply_confinement(sim, cutter_wall);
       sim.run(every);
@@ -403,7 +409,7 @@ class CutTest {
     std::map<std::string, std::vector<double>> face_f[3];
     const double travel = cut_length_ - x0;  // lowest point from x0 to cut_length
     double next_sample = 0.0;
-    const int every = std::max(1, job_.confinement_interval);
+    const int every = confinement_interval();
     const std::int64_t steps0 = sim.steps();
     for (std::int64_t s = 0;; ++s) {
       if (confinement_ && s % every == 0) apply_confinement(sim, wall);

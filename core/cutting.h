@@ -51,7 +51,11 @@ struct CutJob {
   std::uint64_t seed = 1;
   int threads = 0;
   std::string cache_dir;        // specimens; empty = default
-  int confinement_interval = 200;  // steps between re-evaluations of the pressure
+  // Steps between re-evaluations of the pressure; 0 = the dimension's default. A load
+  // left in place too long on a grain that has lost its support launches it: in 2D the
+  // chain puts the pressure of a whole bridged span on its end grains, and at the thesis
+  // resolution 200 steps of such a load sent chip grains off at 500 m/s under 40 MPa.
+  int confinement_interval = 0;
   std::string snapshot_dir;     // VTK snapshots at the end of each pass when set
   std::function<void(int pass, double done, double total)> on_progress;
 };
