@@ -3,6 +3,7 @@
 # (docs/data/validation-*.csv) and the plots (docs/validation/*.png) next to the study's
 # shared/reference/sharp_circular_sr0_br15.csv. On the 2-core development machine:
 # about 6 min for 3D (quick profile) and 8 min for 2D (standard profile).
+# ROCKCUT_NO_RUN=1: tables and plots from the databases already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rc=${ROCKCUT:-./build/rockcut}
@@ -11,7 +12,7 @@ mkdir -p docs/data docs/validation
 cols=confinement_mpa,doc_mm,ac_mm2,e_mpa,s_mpa,m,ft_mean_n,ft_std_n,fn_mean_n,fn_std_n,cracks_tension,cracks_shear,window_found,particles,total_steps,wall_s
 
 for d in 3d 2d; do
-  $rc run studies/validation-protocol-1-$d.yaml --snapshots --quiet
+  [ -n "${ROCKCUT_NO_RUN:-}" ] || $rc run studies/validation-protocol-1-$d.yaml --snapshots --quiet
   $rc query results/validation-protocol-1-$d.db --columns $cols \
     --format csv > docs/data/validation-$d.csv
 done
@@ -29,7 +30,7 @@ for what in e cv; do
   gnuplot <<EOF
 set terminal pngcairo size 1000,700 noenhanced
 set output "docs/validation/protocol1-$what.png"
-set title "Protocol 1, sharp circular cutter (3D) and sharp 2D cutter, back rake 15 deg: $ylabel against mud pressure"
+set title "Protocol 1 (sharp cutters, back rake 15 deg): $ylabel against mud pressure"
 set xlabel "mud pressure p_m (MPa)"
 set ylabel "$ylabel"
 set grid
