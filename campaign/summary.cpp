@@ -42,12 +42,14 @@ struct Group {
   std::string label;
 };
 
-// Groups rows by every parameter column except `free` (and the seed: replicates pool).
+// Groups rows by every parameter column except `free`, the seed (replicates pool) and the
+// 3D block width, which follows the groove (2.5 x its width) and so the DOC and cutter.
 // The label names only the fixed parameters that differ between groups.
 std::vector<Group> group_rows(const Records& rows, const std::vector<std::string>& free) {
   std::vector<std::string> keys;
   for (const auto& c : cut_parameter_columns())
-    if (std::find(free.begin(), free.end(), c) == free.end() && c != "seed") keys.push_back(c);
+    if (std::find(free.begin(), free.end(), c) == free.end() && c != "seed" && c != "block_width_mm")
+      keys.push_back(c);
   std::map<std::string, std::size_t> index;
   std::vector<Group> groups;
   for (const auto& r : rows) {
@@ -156,13 +158,13 @@ Records summarize_es(const Records& rows, const SummaryOptions& o) {
     const std::string sx = fmt::format("s{}", n), ex = fmt::format("e{}", n);
     cols.push_back({sx, "MPa", s});
     cols.push_back({ex, "MPa", e});
-    plot.series.push_back({sx, ex, short_label(g.label), true});
+    plot.series.push_back({sx, ex, short_label(g.label), true, n});
     if (f.ok) {
       const auto [lo, hi] = std::minmax_element(s.begin(), s.end());
       const std::string lx = fmt::format("ls{}", n), ly = fmt::format("le{}", n);
       cols.push_back({lx, "MPa", {*lo, *hi}});
       cols.push_back({ly, "MPa", {f.e0_mpa + f.mu * *lo, f.e0_mpa + f.mu * *hi}});
-      plot.series.push_back({lx, ly, fmt::format("mu = {:.2f}", f.mu), false});
+      plot.series.push_back({lx, ly, fmt::format("mu = {:.2f}", f.mu), false, n});
     }
   }
   out["summary"] = "es";
@@ -206,7 +208,7 @@ Records summarize_optimal_doc(const Records& rows, const SummaryOptions& o) {
     ++n;
     cols.push_back({fmt::format("d{}", n), "mm", d});
     cols.push_back({fmt::format("e{}", n), "MPa", e});
-    plot.series.push_back({fmt::format("d{}", n), fmt::format("e{}", n), short_label(g.label), true});
+    plot.series.push_back({fmt::format("d{}", n), fmt::format("e{}", n), short_label(g.label), true, n});
     if (f.ok) {
       std::vector<double> cd, ce;
       const auto [lo, hi] = std::minmax_element(d.begin(), d.end());
@@ -216,7 +218,7 @@ Records summarize_optimal_doc(const Records& rows, const SummaryOptions& o) {
       }
       cols.push_back({fmt::format("cd{}", n), "mm", cd});
       cols.push_back({fmt::format("ce{}", n), "MPa", ce});
-      plot.series.push_back({fmt::format("cd{}", n), fmt::format("ce{}", n), "fit", false});
+      plot.series.push_back({fmt::format("cd{}", n), fmt::format("ce{}", n), "fit", false, n});
     }
     if (min && j["confinement_mpa"].is_number()) {
       opt_cols[0].values.push_back(j["confinement_mpa"].get<double>());
@@ -331,10 +333,13 @@ Records summarize_envelope(const Records& lab, const SummaryOptions& o) {
     const bool is_lab = k >= synthetic;
     cols.push_back({px, "MPa", s.s3});
     cols.push_back({py, "MPa", s.s1});
-    p.series.push_back({px, py, is_lab ? "laboratory (Vosges sandstone)" : s.name + ": virtual triaxial tests", true});
+    const int colour = static_cast<int>(k) + 1;
+    p.series.push_back(
+        {px, py, is_lab ? "laboratory (Vosges sandstone)" : s.name + ": virtual triaxial tests", true, colour});
     if (!fit_x.values.empty()) {
       cols.push_back(fit_x), cols.push_back(fit_y);
-      p.series.push_back({fx, fy, (is_lab ? std::string("laboratory") : s.name) + ": piecewise Mohr-Coulomb", false});
+      p.series.push_back(
+          {fx, fy, (is_lab ? std::string("laboratory") : s.name) + ": piecewise Mohr-Coulomb", false, colour});
     }
   }
   out["segments"] = segs;
@@ -562,7 +567,7 @@ Records plot_surface(const QuadraticSurfaceFit& f, const std::vector<double>& x,
     Column px{fmt::format("x{}", n), "", {}}, pe{fmt::format("e{}", n), "MPa", {}};
     for (std::size_t i : idx) px.values.push_back(x[i]), pe.values.push_back(e[i]);
     cols.push_back(px), cols.push_back(pe);
-    p.series.push_back({px.name, pe.name, fmt::format("{} = {:g}", o.surface_y, level), true});
+    p.series.push_back({px.name, pe.name, fmt::format("{} = {:g}", o.surface_y, level), true, n});
     if (!f.ok) continue;
     Column cx{fmt::format("cx{}", n), "", {}}, ce{fmt::format("ce{}", n), "MPa", {}};
     for (int k = 0; k <= 40; ++k) {
@@ -570,7 +575,7 @@ Records plot_surface(const QuadraticSurfaceFit& f, const std::vector<double>& x,
       cx.values.push_back(xv), ce.values.push_back(quadratic_surface(f, xv, level));
     }
     cols.push_back(cx), cols.push_back(ce);
-    p.series.push_back({cx.name, ce.name, fmt::format("fit at {} = {:g}", o.surface_y, level), false});
+    p.series.push_back({cx.name, ce.name, fmt::format("fit at {} = {:g}", o.surface_y, level), false, n});
   }
   if (f.ok) {
     cols.push_back({"xmin", "", {f.x_opt}});

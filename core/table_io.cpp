@@ -463,8 +463,9 @@ bool write_plot(const Table& t, const PlotSpec& spec, const std::string& png_or_
     for (const PlotSeries& s : series) {
       const std::size_t x = index_of(s.x_column);
       const std::size_t y = index_of(s.y_column);
-      plots.push_back(fmt::format("using {}:{} with {} title {} axes {}", x, y,
+      plots.push_back(fmt::format("using {}:{} with {}{} title {} axes {}", x, y,
                                   s.points ? "points pt 7 ps 1.2" : "lines lw 1.5",
+                                  s.colour > 0 ? fmt::format(" lc {}", s.colour) : "",
                                   gp_quote(s.title.empty() ? s.y_column : s.title), axes));
     }
   };

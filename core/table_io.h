@@ -54,6 +54,7 @@ struct PlotSeries {
   std::string y_column;
   std::string title;  // legend entry; empty = the y column's name
   bool points = false;  // markers (measurements) instead of a line (curves, fits)
+  int colour = 0;       // gnuplot line type whose colour to use; 0 = the next in turn
 };
 
 struct PlotSpec {

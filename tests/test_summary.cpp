@@ -142,6 +142,22 @@ TEST(Summary, FactorSummaryAveragesReplicatesPerGroup) {
   EXPECT_THROW(summarize_factor(rows, o), std::invalid_argument);
 }
 
+// The 3D block width follows the groove, so it changes with the DOC: it must not split
+// the DOC series of one pressure into single points.
+TEST(Summary, BlockWidthThatFollowsTheDocDoesNotSplitGroups) {
+  Records rows = Records::array();
+  const double a = 20, c = 20 / (1.5 * 1.5), b = 60 - 2 * std::sqrt(a * c);  // E* = 60 at 1.5 mm
+  for (double d : {0.5, 1.0, 1.5, 2.0, 2.5}) {
+    Records r = row(0.1, d, "sharp", 0, a / d + b + c * d, 60, 1.5);
+    r["block_width_mm"] = 10.0 + 4.0 * d;
+    rows.push_back(r);
+  }
+  const Records out = summarize_optimal_doc(rows, {});
+  ASSERT_EQ(out["groups"].size(), 1u);
+  EXPECT_NEAR(out["groups"][0]["doc_opt_mm"].get<double>(), 1.5, 1e-9);
+  EXPECT_NEAR(out["groups"][0]["e_opt_mpa"].get<double>(), 60.0, 1e-9);
+}
+
 TEST(Summary, FactorSummaryFacetsByAnotherFactor) {
   Records rows = Records::array();
   for (double p : {0.0, 20.0})
