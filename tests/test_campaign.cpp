@@ -206,8 +206,10 @@ TEST_F(Campaign, QueryFiltersColumnsAndRefusesUnknownColumns) {
   bad.where = {"colour=red"};
   EXPECT_THROW(query_database(db, bad), std::invalid_argument);
   QueryOptions sql;
-  sql.sql = "SELECT COUNT(*) AS n FROM v_cut_results WHERE e_mpa > 0";
-  EXPECT_EQ(query_database(db, sql)[0]["n"], 6);
+  // Any read-only statement; the fast cut's shallow atmospheric job may meet no rock at
+  // all on another build's round-off, so count results, not positive energies.
+  sql.sql = "SELECT COUNT(*) AS n FROM v_cut_results WHERE e_mpa IS NOT NULL AND confinement_mpa = 5";
+  EXPECT_EQ(query_database(db, sql)[0]["n"], 3);
   sql.sql = "DELETE FROM jobs";
   EXPECT_ANY_THROW(query_database(db, sql));
 }
