@@ -68,6 +68,7 @@ nlohmann::ordered_json cut_record(const CutJob& job, const CutResult& r) {
   j["velocity_m_s"] = job.velocity;
   j["confinement_mpa"] = job.confinement * 1e-6;
   j["fidelity"] = r.fidelity;
+  j["setup"] = cut_setup_name(job.setup);
   j["cutter_normal_stiffness_n_per_m"] = job.material.cutter_normal_stiffness;
   j["cutter_friction"] = job.material.cutter_friction;
   // The first pass's results at the top level; every pass under "passes".

@@ -93,7 +93,7 @@ const std::vector<std::string> kJobColumns = {
     "dim", "material", "material_key", "fidelity", "seed", "cutter", "cutter_name", "edge",
     "diameter_mm", "chamfer_angle_deg", "chamfer_length_mm", "wearflat_mm", "back_rake_deg",
     "side_rake_deg", "doc_mm", "velocity_m_s", "confinement_mpa", "cut_length_mm",
-    "block_width_mm", "test", "sigma3_mpa", "size_mm", "strain_rate_per_s"};
+    "block_width_mm", "setup", "test", "sigma3_mpa", "size_mm", "strain_rate_per_s"};
 
 }  // namespace
 

@@ -92,6 +92,13 @@ void validate_job(const CutJob& job) {
   if (!(job.velocity > 0.0)) throw std::invalid_argument("velocity must be positive");
   if (job.confinement < 0.0) throw std::invalid_argument("confinement must not be negative");
   if (job.cut_length < 0.0) throw std::invalid_argument("cut length must not be negative");
+  if (job.setup == CutSetup::Slab) {
+    if (job.material.dim != 3)
+      throw std::invalid_argument("setup: the slab test is a 3D setup (a 2D model is a slab already)");
+    for (const CutPass& p : job.passes)
+      if (p.y_offset != 0.0)
+        throw std::invalid_argument("setup: a slab is as wide as its groove; passes take no lateral offset");
+  }
   if ((job.material.dim == 2) != (job.cutter.shape == "polyline2d"))
     throw std::invalid_argument(fmt::format("cutter '{}' does not fit a {}D job (2D takes polyline2d)",
                                             job.cutter.shape, job.material.dim));
@@ -153,7 +160,8 @@ CutBlock plan_cut_block(const CutJob& job) {
   }
   // Whole micrometres: the width travels through job files and databases in mm, and a
   // last-digit difference would be another packing.
-  b.width = k3 ? std::round((job.block_width > 0.0 ? job.block_width : 2.5 * span) * 1e6) / 1e6 : 0.0;
+  const double automatic = job.setup == CutSetup::Slab ? span : 2.5 * span;
+  b.width = k3 ? std::round((job.block_width > 0.0 ? job.block_width : automatic) * 1e6) / 1e6 : 0.0;
   b.spec.dim = job.material.dim;
   b.spec.box_hi = Vec3(b.length, b.width, b.height);
   b.spec.seed = job.seed;
@@ -277,36 +285,16 @@ class CutTest {
 
  private:
   void add_container(Simulation<Dim>& sim, const Material& m, double doc_max) {
-    WallSet& w = sim.walls();
-    const double kw = 10.0 * Dim::ball_normal_stiffness(m.contact_modulus, m.radius_max);
-    // The entry wall stays below the cutter's path; the far wall stands taller than the
-    // block to stop it rotating (brief section 5). All frictionless.
-    const double entry_top = height_ - doc_max - 2.0 * m.radius_max;
-    const double far_top = height_ + 5e-3;
-    const int bottom = w.add_wall("bottom", kw, 1.0, 0.0);
-    w.add_plane(bottom, "bottom", Vec3::Zero(), Vec3::UnitZ());
-    if constexpr (Dim::kDim == 3) {
-      const int entry = w.add_wall("entry", kw, 1.0, 0.0);
-      rectangle_x(w, entry, 0.0, entry_top);
-      const int far = w.add_wall("far", kw, 1.0, 0.0);
-      rectangle_x(w, far, length_, far_top);
-      const int ym = w.add_wall("y-", kw, 1.0, 0.0);
-      w.add_plane(ym, "y-", Vec3::Zero(), Vec3::UnitY());
-      const int yp = w.add_wall("y+", kw, 1.0, 0.0);
-      w.add_plane(yp, "y+", Vec3(0, width_, 0), -Vec3::UnitY());
-    } else {
-      const int entry = w.add_wall("entry", kw, 1.0, 0.0);
-      w.add_segment(entry, "entry", Vec3(0, 0, entry_top), Vec3(0, 0, 0));
-      const int far = w.add_wall("far", kw, 1.0, 0.0);
-      w.add_segment(far, "far", Vec3(length_, 0, 0), Vec3(length_, 0, far_top));
-    }
-  }
-
-  void rectangle_x(WallSet& w, int wall, double x, double top) {
-    const Vec3 a(x, 0, 0), b(x, width_, 0), c(x, width_, top), d(x, 0, top);
-    const std::string name = w.walls()[static_cast<std::size_t>(wall)].name;
-    w.add_triangle(wall, name, a, b, c);
-    w.add_triangle(wall, name, a, c, d);
+    ContainerSpec c;
+    c.dim = Dim::kDim;
+    c.setup = job_.setup;
+    c.length = length_;
+    c.width = width_;
+    c.height = height_;
+    c.entry_top = height_ - doc_max - 2.0 * m.radius_max;
+    c.far_top = height_ + 5e-3;
+    c.stiffness = 10.0 * Dim::ball_normal_stiffness(m.contact_modulus, m.radius_max);
+    add_cut_container(sim.walls(), c);
   }
 
   Occluder occluder(const Simulation<Dim>& sim, int wall) const {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/active_surface.h"
+#include "core/cut_container.h"
 #include "core/cut_signal.h"
 #include "core/cutter.h"
 #include "core/material.h"
@@ -47,7 +48,8 @@ struct CutJob {
   double confinement = 0.0;     // mud pressure, Pa
   std::string fidelity = "quick";
   double cut_length = 0.0;      // m; 0 = the profile's
-  double block_width = 0.0;     // 3D, m; 0 = 2.5 x the widest groove
+  double block_width = 0.0;     // 3D, m; 0 = 2.5 x the widest groove (slab: the groove)
+  CutSetup setup = CutSetup::Block;
   std::uint64_t seed = 1;
   int threads = 0;
   std::string cache_dir;        // specimens; empty = default

@@ -185,6 +185,23 @@ TEST(JobIdentity, StableAcrossKeyOrderAndNumberSpelling) {
   EXPECT_EQ(job_id(a), job_id(c));
 }
 
+TEST(JobIdentity, TheDefaultSetupIsNotStoredSoBlockJobsKeepTheirIdentities) {
+  const Params block = resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}});
+  const Params named = resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}, {"setup", "block"}});
+  EXPECT_FALSE(block.contains("setup"));
+  EXPECT_EQ(job_id(block), job_id(named));
+  const Params slab = resolve_cut_params(
+      {{"dim", "3d"}, {"fidelity", "test"}, {"cutter", "rectangular"}, {"setup", "slab"}});
+  EXPECT_EQ(slab.at("setup"), "slab");
+  EXPECT_NEAR(slab.at("block_width_mm").get<double>(), 10.0, 1e-9);  // the cutter's width
+  try {
+    resolve_cut_params({{"dim", "3d"}, {"setup", "box"}});
+    FAIL() << "an unknown setup was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("setup"), std::string::npos) << e.what();
+  }
+}
+
 TEST(JobIdentity, PinnedForFixedParameters) {
   // The hash of the canonical text and the physics version: changes only on purpose
   // (bump kPhysicsVersion and update this number).
@@ -200,7 +217,7 @@ TEST(JobIdentity, EveryParameterMovesIt) {
   const std::vector<std::pair<std::string, Params>> changes = {
       {"doc_mm", 1.5}, {"back_rake_deg", 20}, {"side_rake_deg", 10}, {"velocity_m_s", 2},
       {"confinement_mpa", 5}, {"seed", 2}, {"fidelity", "quick"}, {"cutter", "rectangular"},
-      {"edge", "chamfered"}, {"diameter_mm", 16}, {"cut_length_mm", 3}};
+      {"edge", "chamfered"}, {"diameter_mm", 16}, {"cut_length_mm", 3}, {"setup", "slab"}};
   for (const auto& [k, v] : changes) {
     Params given = {{"dim", "3d"}, {"fidelity", "test"}};
     given[k] = v;

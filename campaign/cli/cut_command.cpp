@@ -119,7 +119,8 @@ void add_cut_command(CLI::App& app) {
   param_flag<double>(c, a, "velocity-m-s", "cutting velocity (default 1)");
   param_flag<double>(c, a, "confinement-mpa", "mud pressure (default 0)");
   param_flag<double>(c, a, "cut-length-mm", "cut length (default: the profile's)");
-  param_flag<double>(c, a, "block-width-mm", "3D block width (default 2.5 x groove)");
+  param_flag<double>(c, a, "block-width-mm", "3D block width (default 2.5 x groove; slab: the groove)");
+  param_flag<std::string>(c, a, "setup", "block | slab (3D slab test: sample as wide as the groove, half-height side walls)");
   param_flag<std::string>(c, a, "fidelity", "thesis | standard | quick | test (default quick)");
   param_flag<std::uint64_t>(c, a, "seed", "specimen seed (default 1)");
   c->add_option("--threads", a->threads, "threads (default: all cores)");
