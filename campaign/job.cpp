@@ -345,18 +345,8 @@ void run_cut_job(const Params& p, const JobContext& ctx, JobOutcome& o) {
       add_file(o, "plot", pass, files[i].value("plot", Params()));
     }
   }
-  if (!job.snapshot_dir.empty() && std::filesystem::is_directory(job.snapshot_dir)) {
-    // <what>_pass<k>.vtp: one row per what and pass (the store keys files by kind and pass).
-    std::vector<std::string> snaps;
-    for (const auto& f : std::filesystem::directory_iterator(job.snapshot_dir)) snaps.push_back(f.path().string());
-    std::sort(snaps.begin(), snaps.end());
-    for (const auto& f : snaps) {
-      const std::string stem = std::filesystem::path(f).stem().string();
-      const auto at = stem.rfind("_pass");
-      if (at == std::string::npos) continue;
-      add_file(o, "snapshot_" + stem.substr(0, at), std::stoi(stem.substr(at + 5)), f);
-    }
-  }
+  for (const PassResult& pass : r.passes)
+    for (const auto& [what, path] : pass.snapshots) add_file(o, "snapshot_" + what, pass.pass, path);
 }
 
 void run_lab_job(const Params& p, const JobContext& ctx, JobOutcome& o) {

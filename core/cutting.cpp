@@ -476,14 +476,19 @@ class CutTest {
     pr.signals.attributes["force_convention"] =
         "ft = -(force on cutter).x, fn = (force on cutter).z, fl = (force on cutter).y";
     pr.signals.attributes["per_unit"] = Dim::kDim == 2 ? "1 m of thickness" : "cutter";
-    if (!job_.snapshot_dir.empty()) write_snapshot(sim, wall, k, "");
+    if (!job_.snapshot_dir.empty()) pr.snapshots = write_snapshot(sim, wall, k, "");
     rock = rock.carved_by(g);
     pr.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return pr;
   }
 
-  void write_snapshot(const Simulation<Dim>& sim, int wall, int k, const std::string& tag) const {
+  // The end of pass k (1-based in the names) for ParaView; returns what -> file.
+  std::map<std::string, std::string> write_snapshot(const Simulation<Dim>& sim, int wall, int k,
+                                                    const std::string& tag) const {
     std::filesystem::create_directories(job_.snapshot_dir);
+    std::map<std::string, std::string> files;
+    for (const char* what : {"particles", "cracks", "cutter"})
+      files[what] = fmt::format("{}/{}_pass{}{}.vtp", job_.snapshot_dir, what, k + 1, tag);
     const ParticleArrays& p = sim.particles();
     ParticleSnapshot snap;
     snap.x = p.x;
@@ -491,7 +496,7 @@ class CutTest {
     snap.radius = p.radius;
     snap.zone = std::vector<int>(p.zone.begin(), p.zone.end());
     snap.damage = damage_per_ball(sim);
-    write_particles_vtp(snap, fmt::format("{}/particles_pass{}{}.vtp", job_.snapshot_dir, k + 1, tag));
+    write_particles_vtp(snap, files["particles"]);
     std::vector<CrackLine> lines;
     std::vector<std::uint32_t> slot(p.size());
     for (std::uint32_t i = 0; i < p.size(); ++i) slot[p.id[i]] = i;
@@ -499,7 +504,7 @@ class CutTest {
       const Vec3 d = 0.5 * (p.x[slot[c.j]] - p.x[slot[c.i]]).normalized() * c.radius;
       lines.push_back({c.position - d, c.position + d, static_cast<int>(c.mode), c.time});
     }
-    write_cracks_vtp(lines, fmt::format("{}/cracks_pass{}{}.vtp", job_.snapshot_dir, k + 1, tag));
+    write_cracks_vtp(lines, files["cracks"]);
     std::map<std::string, MeshFace> faces;
     for (int fi : sim.walls().walls()[static_cast<std::size_t>(wall)].faces) {
       const WallFace& f = sim.walls().faces()[static_cast<std::size_t>(fi)];
@@ -514,7 +519,8 @@ class CutTest {
     }
     std::vector<MeshFace> list;
     for (auto& [n, f] : faces) list.push_back(f);
-    write_mesh_vtp(list, fmt::format("{}/cutter_pass{}{}.vtp", job_.snapshot_dir, k + 1, tag));
+    write_mesh_vtp(list, files["cutter"]);
+    return files;
   }
 
   CutJob job_;

@@ -79,6 +79,7 @@ struct PassResult {
   std::size_t cracks_tension = 0, cracks_shear = 0;  // during this pass
   double cracks_penetration = 0.0, cracks_per_mm = 0.0;
   Table signals;                // x_mm, ft_n, fn_n, fl_n, per-face forces, cracks
+  std::map<std::string, std::string> snapshots;  // particles, cracks, cutter -> VTK file
   std::int64_t steps = 0;
   double wall_s = 0.0;
 };

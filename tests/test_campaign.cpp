@@ -82,6 +82,28 @@ TEST_F(Campaign, AnOlderDatabaseKeepsItsResultsThroughTheMigrations) {
   EXPECT_EQ(s.db().execAndGet("SELECT setup FROM v_cut_results WHERE job_id = 'a1'").getString(), "block");
 }
 
+TEST_F(Campaign, SnapshotsAreRecordedPerPassAndExist) {
+  const Study st = parse_study(R"(study: snaps
+kind: cut
+defaults: {dim: 2d, fidelity: test, cut_length_mm: 3, velocity_m_s: 4, doc_mm: 1}
+factors:
+  confinement_mpa: [0]
+)", "snaps.yaml");
+  const std::string db = file("snaps.db");
+  RunOptions o = options();
+  o.snapshots = true;
+  ASSERT_EQ(run_study(st, db, o).succeeded, 1u);
+  SQLite::Database d(db, SQLite::OPEN_READONLY);
+  SQLite::Statement q(d, "SELECT kind, pass, path FROM job_files WHERE kind LIKE 'snapshot_%' ORDER BY kind");
+  std::vector<std::string> kinds;
+  while (q.executeStep()) {
+    kinds.push_back(q.getColumn(0).getString());
+    EXPECT_EQ(q.getColumn(1).getInt(), 1);
+    EXPECT_TRUE(std::filesystem::is_regular_file(q.getColumn(2).getString())) << q.getColumn(2).getString();
+  }
+  EXPECT_EQ(kinds, (std::vector<std::string>{"snapshot_cracks", "snapshot_cutter", "snapshot_particles"}));
+}
+
 TEST_F(Campaign, RunsStoresAndSkipsFinishedJobs) {
   const Study st = parse_study(tiny_study(), "tiny.yaml");
   const std::string db = file("tiny.db");
