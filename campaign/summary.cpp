@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -42,6 +43,22 @@ struct Group {
   std::string label;
 };
 
+// Row indices bucketed by a label (rows without one are left out), buckets in order of
+// first appearance.
+template <class LabelOf>
+std::vector<std::pair<std::string, std::vector<std::size_t>>> buckets(const Records& rows, LabelOf label_of) {
+  std::vector<std::pair<std::string, std::vector<std::size_t>>> out;
+  std::map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::optional<std::string> label = label_of(rows[i]);
+    if (!label) continue;
+    auto [it, fresh] = index.emplace(*label, out.size());
+    if (fresh) out.emplace_back(*label, std::vector<std::size_t>{});
+    out[it->second].second.push_back(i);
+  }
+  return out;
+}
+
 // Groups rows by every parameter column except `free`, the seed (replicates pool) and the
 // 3D block width, which follows the groove (2.5 x its width) and so the DOC and cutter.
 // The label names only the fixed parameters that differ between groups.
@@ -50,15 +67,16 @@ std::vector<Group> group_rows(const Records& rows, const std::vector<std::string
   for (const auto& c : cut_parameter_columns())
     if (std::find(free.begin(), free.end(), c) == free.end() && c != "seed" && c != "block_width_mm")
       keys.push_back(c);
-  std::map<std::string, std::size_t> index;
-  std::vector<Group> groups;
-  for (const auto& r : rows) {
+  auto key_of = [&](const Records& r) {
     Records key = Records::object();
     for (const auto& k : keys) key[k] = r.contains(k) ? r.at(k) : Records();
-    const std::string id = key.dump();
-    auto [it, fresh] = index.emplace(id, groups.size());
-    if (fresh) groups.push_back({key, {}, ""});
-    groups[it->second].rows.push_back(&r);
+    return key;
+  };
+  std::vector<Group> groups;
+  for (const auto& [id, idx] : buckets(rows, [&](const Records& r) { return std::optional(key_of(r).dump()); })) {
+    Group g{key_of(rows[idx.front()]), {}, ""};
+    for (std::size_t i : idx) g.rows.push_back(&rows[i]);
+    groups.push_back(std::move(g));
   }
   std::vector<std::string> varying;
   for (const auto& k : keys) {
@@ -247,21 +265,26 @@ namespace {
 
 struct EnvelopeSeries {
   std::string name;
+  std::string material;  // the card; empty for the laboratory's
   std::vector<double> s3, s1;
 };
 
 // Lab rows per synthetic rock (dimension and card): two cards never share a fit.
 std::vector<EnvelopeSeries> synthetic_series(const Records& lab) {
-  std::vector<EnvelopeSeries> out;
-  std::map<std::string, std::size_t> index;
-  for (const auto& r : lab) {
-    if (!std::isfinite(num(r, "sigma3_mpa")) || !std::isfinite(num(r, "peak_stress_mpa"))) continue;
+  auto name_of = [](const Records& r) -> std::optional<std::string> {
+    if (!std::isfinite(num(r, "sigma3_mpa")) || !std::isfinite(num(r, "peak_stress_mpa"))) return std::nullopt;
     std::string name = r.value("material", std::string("synthetic rock"));
     if (r.contains("dim") && r.at("dim").is_string()) name += " (" + r.at("dim").get<std::string>() + ")";
-    auto [it, fresh] = index.emplace(name, out.size());
-    if (fresh) out.push_back({name, {}, {}});
-    out[it->second].s3.push_back(num(r, "sigma3_mpa"));
-    out[it->second].s1.push_back(num(r, "peak_stress_mpa"));
+    return name;
+  };
+  std::vector<EnvelopeSeries> out;
+  for (const auto& [name, idx] : buckets(lab, name_of)) {
+    EnvelopeSeries s{name, lab[idx.front()].value("material", std::string()), {}, {}};
+    for (std::size_t i : idx) {
+      s.s3.push_back(num(lab[i], "sigma3_mpa"));
+      s.s1.push_back(num(lab[i], "peak_stress_mpa"));
+    }
+    out.push_back(std::move(s));
   }
   return out;
 }
@@ -269,7 +292,7 @@ std::vector<EnvelopeSeries> synthetic_series(const Records& lab) {
 // The laboratory's triaxial series: columns conf_mpa and peak_stress_mpa.
 EnvelopeSeries lab_series(const std::string& path) {
   const Table t = read_csv(path);
-  EnvelopeSeries s{"lab", {}, {}};
+  EnvelopeSeries s{"lab", "", {}, {}};
   try {
     s.s3 = t.col("conf_mpa").values;
     s.s1 = t.col("peak_stress_mpa").values;
@@ -384,15 +407,18 @@ Records summarize_eopt_model(const Records& rows, const Records& lab, const Summ
   // Mohr-Coulomb of the synthetic rock: its own lab series, or angles given.
   // The lab series of the cuts' own card when the database has one, else all of them.
   std::vector<EnvelopeSegment> env;
-  if (!lab.empty()) {
+  const std::vector<EnvelopeSeries> series = synthetic_series(lab);
+  if (!series.empty()) {
     const std::string card = sharp.empty() ? "" : sharp[0].value("material", std::string());
-    const bool own = std::any_of(lab.begin(), lab.end(), [&](const Records& r) { return r.value("material", std::string()) == card; });
+    const auto own = std::find_if(series.begin(), series.end(), [&](const EnvelopeSeries& s) { return s.material == card; });
     std::vector<double> s3, s1;
-    for (const auto& r : lab)
-      if (!own || r.value("material", std::string()) == card)
-        s3.push_back(num(r, "sigma3_mpa")), s1.push_back(num(r, "peak_stress_mpa"));
+    for (const EnvelopeSeries& s : series)
+      if (own == series.end() || &s == &*own) {
+        s3.insert(s3.end(), s.s3.begin(), s.s3.end());
+        s1.insert(s1.end(), s.s1.begin(), s.s1.end());
+      }
     env = fit_envelope(s3, s1, {0.0, 5.0, 30.0, 70.0});
-    out["lab_series"] = own ? card : "all lab rows";
+    out["lab_series"] = own != series.end() ? card : "all lab rows";
   }
   std::vector<double> phi = o.phi_deg;
   if (phi.empty())
@@ -473,14 +499,16 @@ namespace {
 
 // Rows split by the values of the `by` factors, in order of first appearance.
 std::vector<std::pair<std::string, Records>> facets(const Records& rows, const std::vector<std::string>& by) {
-  std::vector<std::pair<std::string, Records>> out;
-  std::map<std::string, std::size_t> index;
-  for (const auto& r : rows) {
+  auto label_of = [&](const Records& r) {
     std::string label;
     for (const auto& k : by) label += (label.empty() ? "" : ", ") + k + "=" + text_of(r.contains(k) ? r.at(k) : Records());
-    auto [it, fresh] = index.emplace(label, out.size());
-    if (fresh) out.emplace_back(label, Records::array());
-    out[it->second].second.push_back(r);
+    return std::optional(label);
+  };
+  std::vector<std::pair<std::string, Records>> out;
+  for (const auto& [label, idx] : buckets(rows, label_of)) {
+    Records part = Records::array();
+    for (std::size_t i : idx) part.push_back(rows[i]);
+    out.emplace_back(label, std::move(part));
   }
   return out;
 }
