@@ -191,12 +191,18 @@ CutCost estimate_cut_cost(const CutJob& job) {
   const Material& m = b.material;
   const bool k3 = m.dim == 3;
   const double lo = m.radius_min, hi = m.radius_max;
-  // Mean grain volume (area in 2D) for radii uniform in [lo, hi], zones ignored.
-  const double grain = k3 ? std::numbers::pi / 3.0 * (std::pow(hi, 4) - std::pow(lo, 4)) / (hi - lo)
-                          : std::numbers::pi / 3.0 * (std::pow(hi, 3) - std::pow(lo, 3)) / (hi - lo);
-  const double space = k3 ? b.length * b.width * b.height : b.length * b.height;
+  // Mean grain volume (area in 2D) for radii uniform in [lo, hi] x the zone's multiplier.
+  auto grain = [&](double mult) {
+    const double a = lo * mult, b = hi * mult;
+    return k3 ? std::numbers::pi / 3.0 * (std::pow(b, 4) - std::pow(a, 4)) / (b - a)
+              : std::numbers::pi / 3.0 * (std::pow(b, 3) - std::pow(a, 3)) / (b - a);
+  };
+  const double section = k3 ? b.length * b.width : b.length;
+  double grains = 0.0;
+  if (b.spec.zones.empty()) grains = section * b.height / grain(1.0);
+  for (const SizeZone& z : b.spec.zones) grains += section * (z.z_max - z.z_min) / grain(z.radius_multiplier);
   CutCost c;
-  c.particles = static_cast<std::size_t>(space * (1.0 - m.porosity) / grain);
+  c.particles = static_cast<std::size_t>(grains * (1.0 - m.porosity));
   // The automatic step is ~0.4 sqrt(m/k) of the smallest grain (measured on both profiles).
   const double mass = m.density * (k3 ? 4.0 / 3.0 * std::numbers::pi * lo * lo * lo
                                       : std::numbers::pi * lo * lo);

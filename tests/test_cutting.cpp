@@ -94,6 +94,21 @@ TEST(Cutting, SecondPassInTheSameGrooveMeetsLessRock) {
   EXPECT_LT(r.passes[1].metrics.ft_mean, r.passes[0].metrics.ft_mean);
 }
 
+// The scheduler's estimate counts the coarser depth zones: it must be near the block's
+// real grain count, or the longest jobs are not started first.
+TEST(Cutting, CostEstimateCountsTheGrainsOfEachZone) {
+  CutJob job3 = tiny_2d_job();
+  job3.material = load_material("vosges-3d");
+  job3.cutter.shape = "circular";
+  CutJob job2 = tiny_2d_job();
+  job3.fidelity = "quick";  // the test block is a few of its coarse grains across
+  for (const CutJob& job : {job2, job3}) {
+    const double estimated = static_cast<double>(estimate_cut_cost(job).particles);
+    const double real = static_cast<double>(cut_specimen(job).size());
+    EXPECT_NEAR(estimated / real, 1.0, 0.3) << job.material.dim << "D: " << estimated << " vs " << real;
+  }
+}
+
 TEST(Cutting, RefusesJobsThatMakeNoSense) {
   CutJob job = tiny_2d_job();
   job.passes = {CutPass{5e-3, 0.0}};  // test block is 8 mm high
