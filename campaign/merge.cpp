@@ -240,6 +240,9 @@ MergeSummary merge_databases(const std::vector<std::string>& shards, const std::
   Merger merger(db);
   MergeSummary sum;
   for (const auto& s : shards) {
+    // An older shard is migrated in place first, as opening it with this rockcut would
+    // (the migrations only add); a newer one is refused by the store.
+    CampaignStore{s};
     Attached shard(db, s);
     const int v = db.execAndGet("PRAGMA shard.user_version").getInt();
     if (v != version)

@@ -9,6 +9,9 @@
 #include <iterator>
 #include <string>
 
+#include <SQLiteCpp/Database.h>
+
+#include "campaign/schemas.h"
 #include "core/simulation.h"
 
 namespace rockcut::testing_support {
@@ -35,6 +38,17 @@ class ScratchDirTest : public ::testing::Test {
   }
   std::filesystem::path dir_;
 };
+
+// A campaign database as schema version 1 wrote it, with one finished cut (job 'a1',
+// E = 42 MPa): what a database of an older rockcut looks like to the migrations.
+inline void write_schema_v1_database(const std::string& path) {
+  SQLite::Database d(path, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
+  d.exec(std::string(kDatabaseMigrations[0].second));
+  d.exec("PRAGMA user_version = 1");
+  d.exec("INSERT INTO jobs (job_id, kind, params_json, dim, doc_mm, status) "
+         "VALUES ('a1', 'cut', '{}', '3d', 1.0, 'done')");
+  d.exec("INSERT INTO cut_results (job_id, pass, e_mpa, result_json) VALUES ('a1', 1, 42.0, '{}')");
+}
 
 // Hand checks need the undamped law of motion and a single thread.
 inline SimulationParams hand_check_params(double contact_modulus, double kn_ks, double friction) {

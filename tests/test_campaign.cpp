@@ -17,7 +17,6 @@
 #include <SQLiteCpp/Statement.h>
 
 #include "campaign/query.h"
-#include "campaign/schemas.h"
 #include "campaign/runner.h"
 #include "campaign/store.h"
 #include "support.h"
@@ -67,14 +66,7 @@ TEST_F(Campaign, SchemaIsMigratedToTheLatestVersion) {
 
 TEST_F(Campaign, AnOlderDatabaseKeepsItsResultsThroughTheMigrations) {
   const std::string db = file("v1.db");
-  {
-    SQLite::Database d(db, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
-    d.exec(std::string(kDatabaseMigrations[0].second));
-    d.exec("PRAGMA user_version = 1");
-    d.exec("INSERT INTO jobs (job_id, kind, params_json, dim, doc_mm, status) "
-           "VALUES ('a1', 'cut', '{}', '3d', 1.0, 'done')");
-    d.exec("INSERT INTO cut_results (job_id, pass, e_mpa, result_json) VALUES ('a1', 1, 42.0, '{}')");
-  }
+  testing_support::write_schema_v1_database(db);
   CampaignStore s(db);
   EXPECT_EQ(s.schema_version(), CampaignStore::latest_schema_version());
   EXPECT_EQ(s.db().execAndGet("SELECT e_mpa FROM v_cut_results WHERE job_id = 'a1'").getDouble(), 42.0);

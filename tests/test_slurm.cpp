@@ -231,6 +231,15 @@ TEST_F(Merge, RefusesAMissingShardAndTheTargetItself) {
   EXPECT_THROW(merge_databases({shard(0)}, file("u.db")), std::runtime_error);  // another writer
 }
 
+TEST_F(Merge, AnOlderShardIsMigratedAndMerged) {
+  const std::string old = file("v1.db");
+  testing_support::write_schema_v1_database(old);
+  const MergeSummary m = merge_databases({old}, file("into.db"));
+  EXPECT_EQ(m.done, 1u);
+  SQLite::Database d(file("into.db"), SQLite::OPEN_READONLY);
+  EXPECT_EQ(d.execAndGet("SELECT e_mpa FROM v_cut_results WHERE job_id = 'a1'").getDouble(), 42.0);
+}
+
 TEST_F(Merge, TheJobsOfADeadTaskAreFailedUntilItsShardIsMerged) {
   const std::string into = copy(shard(0), "target.db");
   std::vector<JobState> states = CampaignStore(into).jobs_of("tinymerge");
