@@ -120,10 +120,17 @@ class Scheduler {
     ctx.materials_dir = opt_.materials_dir;
     if (opt_.write_files) ctx.out_dir = files_dir_ + "/" + job.id;
     ctx.snapshots = opt_.snapshots;
+    // A long job moves the log too: its done fraction counts toward the total.
+    ctx.on_progress = [this, &t](double fraction) {
+      std::lock_guard<std::mutex> lock(mu_);
+      fraction_[t.job] = fraction;
+      report();
+    };
     const std::string started = utc_now();
     const JobOutcome o = execute_job(job.params, ctx);
     store_.record(job, o, started, utc_now(), host_);
     std::lock_guard<std::mutex> lock(mu_);
+    fraction_.erase(t.job);
     --pending_;
     --running_;
     if (o.ok) {
@@ -137,8 +144,9 @@ class Scheduler {
   }
 
   void report() {  // under mu_
-    progress_.update(static_cast<double>(succeeded_ + failed_),
-                     fmt::format("{} running, {} failed", running_, failed_));
+    double done = static_cast<double>(succeeded_ + failed_);
+    for (const auto& [job, f] : fraction_) done += f;
+    progress_.update(done, fmt::format("{} running, {} failed", running_, failed_));
   }
 
   const Study& study_;
@@ -148,6 +156,7 @@ class Scheduler {
   std::string files_dir_;
   Progress& progress_;
   std::string host_;
+  std::map<std::size_t, double> fraction_;  // running jobs: done fraction
   std::map<std::string, std::vector<Task>> waiting_;
   std::map<std::string, double> specimen_cost_;
   std::priority_queue<Task> ready_;
