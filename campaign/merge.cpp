@@ -236,7 +236,6 @@ MergeSummary merge_databases(const std::vector<std::string>& shards, const std::
   WriterLock lock(into);
   CampaignStore store(into);
   SQLite::Database& db = store.db();
-  const int version = CampaignStore::latest_schema_version();
   Merger merger(db);
   MergeSummary sum;
   for (const auto& s : shards) {
@@ -244,12 +243,6 @@ MergeSummary merge_databases(const std::vector<std::string>& shards, const std::
     // (the migrations only add); a newer one is refused by the store.
     CampaignStore{s};
     Attached shard(db, s);
-    const int v = db.execAndGet("PRAGMA shard.user_version").getInt();
-    if (v != version)
-      throw std::invalid_argument(fmt::format(
-          "{}: database schema version {}, this rockcut's is {}; merge with the rockcut that wrote the "
-          "shards",
-          s, v, version));
     SQLite::Transaction t(db);
     merger.merge_shard(sum);
     t.commit();
