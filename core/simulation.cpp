@@ -1,15 +1,15 @@
 #include "core/simulation.h"
 
+#include <fmt/format.h>
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/info.h>
+#include <oneapi/tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <mutex>
 #include <numeric>
-
-#include <fmt/format.h>
-#include <oneapi/tbb/blocked_range.h>
-#include <oneapi/tbb/info.h>
-#include <oneapi/tbb/parallel_for.h>
 
 #include "core/material.h"
 
@@ -94,8 +94,8 @@ LinearContact Simulation<Dim>::ball_contact(std::uint32_t i, std::uint32_t j) co
 
 template <class Dim>
 ParallelBond Simulation<Dim>::bond_law(const BondedPair& b) const {
-  return ParallelBond::make<Dim>(params_.bond_modulus, params_.bond_kn_ks, b.radius,
-                                 p_.radius[b.i], p_.radius[b.j]);
+  return ParallelBond::make<Dim>(params_.bond_modulus, params_.bond_kn_ks, b.radius, p_.radius[b.i],
+                                 p_.radius[b.j]);
 }
 
 template <class Dim>
@@ -157,8 +157,8 @@ std::vector<std::uint32_t> spatial_order(const Specimen& s) {
 template <class Dim>
 void Simulation<Dim>::load_specimen(const Specimen& s) {
   if (s.dim != Dim::kDim)
-    throw std::invalid_argument(fmt::format("a {}D specimen cannot be loaded into a {}D run", s.dim,
-                                            Dim::kDim));
+    throw std::invalid_argument(
+        fmt::format("a {}D specimen cannot be loaded into a {}D run", s.dim, Dim::kDim));
   p_ = ParticleArrays{};
   bonds_.clear();
   contacts_.clear();
@@ -181,7 +181,8 @@ void Simulation<Dim>::load_specimen(const Specimen& s) {
     return a.i != b.i ? a.i < b.i : a.j < b.j;
   });
   bonds_.reserve(sorted.size());
-  for (const BondRecord& b : sorted) add_bond(b.i, b.j, b.radius, b.tensile_strength, b.shear_strength);
+  for (const BondRecord& b : sorted)
+    add_bond(b.i, b.j, b.radius, b.tensile_strength, b.shear_strength);
 }
 
 template <class Dim>
@@ -190,7 +191,8 @@ Specimen Simulation<Dim>::to_specimen() const {
   const std::size_t n = p_.size();
   std::vector<std::uint32_t> by_id(n);
   std::iota(by_id.begin(), by_id.end(), 0u);
-  std::sort(by_id.begin(), by_id.end(), [&](std::uint32_t a, std::uint32_t b) { return p_.id[a] < p_.id[b]; });
+  std::sort(by_id.begin(), by_id.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return p_.id[a] < p_.id[b]; });
   std::vector<std::uint32_t> rank(n);
   for (std::size_t k = 0; k < n; ++k) rank[by_id[k]] = static_cast<std::uint32_t>(k);
   Specimen s;
@@ -273,9 +275,19 @@ void Simulation<Dim>::set_friction(double mu) {
 // --- neighbour search -------------------------------------------------------
 
 template <class Dim>
+void Simulation<Dim>::refresh_bonded_laws() {
+  bonded_laws_.resize(bonds_.size());
+  for (std::size_t k = 0; k < bonds_.size(); ++k) {
+    const LinearContact c = ball_contact(bonds_[k].i, bonds_[k].j);
+    bonded_laws_[k] = BondedLaws{bond_law(bonds_[k]), c.kn, c.ks};
+  }
+}
+
+template <class Dim>
 void Simulation<Dim>::rebuild_lists() {
   const std::size_t n = p_.size();
   ++rebuilds_;
+  refresh_bonded_laws();
   if (bond_partners_dirty_) {
     std::vector<std::uint32_t> count(n + 1, 0);
     for (const BondedPair& b : bonds_) {
@@ -339,8 +351,9 @@ void Simulation<Dim>::rebuild_lists() {
       cell_index[i] = kNoCell;
       continue;
     }
-    const std::size_t c = (static_cast<std::size_t>(cell_of(p_.x[i], 2)) * dims[1] +
-                           cell_of(p_.x[i], 1)) * dims[0] + cell_of(p_.x[i], 0);
+    const std::size_t c =
+        (static_cast<std::size_t>(cell_of(p_.x[i], 2)) * dims[1] + cell_of(p_.x[i], 1)) * dims[0] +
+        cell_of(p_.x[i], 0);
     cell_index[i] = static_cast<std::uint32_t>(c);
     ++cell_start[c + 1];
   }
@@ -348,7 +361,8 @@ void Simulation<Dim>::rebuild_lists() {
   {
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
-      if (cell_index[i] != kNoCell) cell_balls[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
+      if (cell_index[i] != kNoCell)
+        cell_balls[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
   }
 
   // Scan the neighbour cells of ball i; j > i only, bonded pairs excluded.
@@ -435,8 +449,8 @@ void Simulation<Dim>::rebuild_lists() {
       WallContact wc;
       wc.particle = i;
       wc.face = static_cast<int>(f);
-      while (o < old_wall.size() &&
-             (old_wall[o].particle < i || (old_wall[o].particle == i && old_wall[o].face < wc.face)))
+      while (o < old_wall.size() && (old_wall[o].particle < i ||
+                                     (old_wall[o].particle == i && old_wall[o].face < wc.face)))
         ++o;
       if (o < old_wall.size() && old_wall[o].particle == i && old_wall[o].face == wc.face)
         wc.shear = old_wall[o].shear;
@@ -536,17 +550,19 @@ void Simulation<Dim>::update_timestep() {
 template <class Dim>
 void Simulation<Dim>::compute_bond_forces() {
   const double dt = dt_;
+  const double mu = params_.friction;
   parallel_range(bonds_.size(), 512, [&](std::size_t k) {
     BondedPair& b = bonds_[k];
-    const PairKinematics kin = pair_kinematics(p_.x[b.i], p_.x[b.j], p_.radius[b.i],
-                                               p_.radius[b.j], p_.v[b.i], p_.v[b.j], p_.w[b.i],
-                                               p_.w[b.j], dt);
+    const BondedLaws& laws = bonded_laws_[k];
+    const PairKinematics kin = pair_kinematics(p_.x[b.i], p_.x[b.j], p_.radius[b.i], p_.radius[b.j],
+                                               p_.v[b.i], p_.v[b.j], p_.w[b.i], p_.w[b.j], dt);
     double fn;
-    Vec3 f = ball_contact(b.i, b.j).evaluate(kin, dt, b.contact_shear, fn);
+    const LinearContact contact{laws.contact_kn, laws.contact_ks, mu};
+    Vec3 f = contact.evaluate(kin, dt, b.contact_shear, fn);
     Vec3 m = Vec3::Zero();
     if (b.mode == BondMode::Intact) {
       Vec3 mb;
-      const ParallelBond law = bond_law(b);
+      const ParallelBond& law = laws.bond;
       const Vec3 fb = law.evaluate(kin, dt, b.state, mb);
       const BondMode failed = law.failure(b.state, b.tensile_strength, b.shear_strength);
       if (failed == BondMode::Intact) {
@@ -576,9 +592,8 @@ void Simulation<Dim>::compute_contact_forces() {
       out_[nb + k] = PairOutput{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
       return;
     }
-    const PairKinematics kin = pair_kinematics(p_.x[c.i], p_.x[c.j], p_.radius[c.i],
-                                               p_.radius[c.j], p_.v[c.i], p_.v[c.j], p_.w[c.i],
-                                               p_.w[c.j], dt);
+    const PairKinematics kin = pair_kinematics(p_.x[c.i], p_.x[c.j], p_.radius[c.i], p_.radius[c.j],
+                                               p_.v[c.i], p_.v[c.j], p_.w[c.i], p_.w[c.j], dt);
     double fn;
     const Vec3 f = ball_contact(c.i, c.j).evaluate(kin, dt, c.shear, fn);
     const Vec3 nxf = kin.normal.cross(f);
@@ -596,8 +611,12 @@ void Simulation<Dim>::compute_wall_forces() {
     const WallFace& face = faces[static_cast<std::size_t>(wc.face)];
     const Wall& wall = walls[static_cast<std::size_t>(face.wall)];
     const std::uint32_t i = wc.particle;
-    const FaceDistance d = face_distance(face, p_.x[i]);
-    const double overlap = p_.radius[i] - d.distance;
+    // A ball farther from a triangle's plane than its radius cannot touch the
+    // triangle: most of a cutter mesh's candidates end here, before the closest point.
+    const bool clear = face.kind == FaceKind::Triangle &&
+                       std::abs((p_.x[i] - face.a).dot(face.normal)) > p_.radius[i];
+    const FaceDistance d = clear ? FaceDistance{} : face_distance(face, p_.x[i]);
+    const double overlap = clear ? 0.0 : p_.radius[i] - d.distance;
     if (overlap <= 0.0 || !wall.active) {
       wc.shear.setZero();
       wc.force.setZero();
@@ -711,11 +730,12 @@ void Simulation<Dim>::finish_step() {
             "blow-up at step {} (t = {:.6g} s): ball {} has a non-finite position or velocity",
             steps_, time_, i));
       if (p_.v[i].norm() > params_.max_speed)
-        throw SimulationError(fmt::format(
-            "blow-up at step {} (t = {:.6g} s): ball {} (radius {:.3g} mm, at ({:.4g}, {:.4g}, {:.4g}) mm) "
-            "moves at {:.3g} m/s (limit {:.3g} m/s)",
-            steps_, time_, i, p_.radius[i] * 1e3, x.x() * 1e3, x.y() * 1e3, x.z() * 1e3, p_.v[i].norm(),
-            params_.max_speed));
+        throw SimulationError(
+            fmt::format("blow-up at step {} (t = {:.6g} s): ball {} (radius {:.3g} mm, at ({:.4g}, "
+                        "{:.4g}, {:.4g}) mm) "
+                        "moves at {:.3g} m/s (limit {:.3g} m/s)",
+                        steps_, time_, i, p_.radius[i] * 1e3, x.x() * 1e3, x.y() * 1e3, x.z() * 1e3,
+                        p_.v[i].norm(), params_.max_speed));
     }
     const Vec3 span = params_.domain_hi - params_.domain_lo;
     for (std::size_t i = 0; i < p_.size(); ++i) {
@@ -785,8 +805,9 @@ void Simulation<Dim>::run(std::int64_t steps) {
 
 template <class Dim>
 std::size_t Simulation<Dim>::intact_bonds() const {
-  return static_cast<std::size_t>(std::count_if(
-      bonds_.begin(), bonds_.end(), [](const BondedPair& b) { return b.mode == BondMode::Intact; }));
+  return static_cast<std::size_t>(
+      std::count_if(bonds_.begin(), bonds_.end(),
+                    [](const BondedPair& b) { return b.mode == BondMode::Intact; }));
 }
 
 template <class Dim>

@@ -3,8 +3,6 @@
 // failure, the crack record, and the negative-draw rule of the strength draws.
 #include <gtest/gtest.h>
 
-#include "tests/support.h"
-
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -17,6 +15,7 @@
 #include "core/random.h"
 #include "core/simulation.h"
 #include "core/specimen_generation.h"
+#include "tests/support.h"
 
 namespace rockcut {
 namespace {
@@ -293,6 +292,31 @@ TEST(Bonds, PlaneBondHasNoTwist) {
   EXPECT_EQ(m.dot(Vec3::UnitX()), 0.0);
   st.twist = 1e9;  // even a stray twist value does not count in 2D
   EXPECT_NEAR(law.max_shear_stress(st), st.shear_force.norm() / law.area, 1e-9);
+}
+
+// The engine keeps each bond's stiffnesses beside it; a radius changed once the bond
+// exists (as the radius expansion does) must reach them: kn_b = Eb / (Ri + Rj).
+TEST(Bonds, StiffnessFollowsARadiusChangedAfterBonding) {
+  const double ri = 1.0e-3, rj = 1.5e-3, rj2 = 0.5e-3, rb = 0.5e-3, gap = 1e-9;
+  Simulation<Space3D> sim(clean_params());
+  const Vec3 xi = Vec3::Zero(), n = Vec3::UnitX();
+  sim.add_particle(xi, ri);
+  sim.add_particle(xi + (ri + rj + gap) * n, rj);
+  sim.add_bond(0, 1, rb, kHuge, kHuge);
+  sim.step();  // bond laws built for rj
+  sim.set_radius(1, rj2);
+  const Vec3 xj0 = xi + (ri + rj2 + gap) * n;
+  prescribe(sim, 0, xi, Vec3::Zero());
+  prescribe(sim, 1, xj0, Vec3::Zero());
+  sim.step();             // the radius change takes effect, no motion yet
+  const double u = 1e-3;  // m/s, pulling j away
+  prescribe(sim, 0, xi, Vec3::Zero());
+  prescribe(sim, 1, xj0 + u * sim.dt() * n, u * n);
+  sim.step();
+  const double expected = -kEb / (ri + rj2) * kPi * rb * rb * u * sim.dt();
+  EXPECT_NEAR(sim.particles().force[1].dot(n), expected, 1e-9 * std::abs(expected));
+  EXPECT_GT(std::abs(expected + kEb / (ri + rj) * kPi * rb * rb * u * sim.dt()),
+            0.1 * std::abs(expected));
 }
 
 // --- after failure ------------------------------------------------------------------

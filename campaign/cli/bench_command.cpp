@@ -1,16 +1,17 @@
-#include <chrono>
-#include <memory>
-#include <vector>
-
 #include <fmt/format.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
+
+#include <chrono>
+#include <memory>
+#include <vector>
 
 #include "campaign/cli/commands.h"
 #include "campaign/output.h"
 #include "core/benchmark.h"
 #include "core/material.h"
 #include "core/specimen_generation.h"
+#include "core/specimen_io.h"
 
 namespace rockcut::cli {
 
@@ -18,6 +19,7 @@ namespace {
 
 struct BenchArgs {
   std::string packing;
+  std::string specimen;
   std::string material = "vosges-3d";
   std::string material_2d = "vosges-2d";
   std::int64_t steps = 2000;
@@ -37,7 +39,8 @@ double stream_triad_gb_s(int threads) {
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1 << 16),
                         [&](const tbb::blocked_range<std::size_t>& r) {
-                          for (std::size_t i = r.begin(); i != r.end(); ++i) a[i] = b[i] + 3.0 * c[i];
+                          for (std::size_t i = r.begin(); i != r.end(); ++i)
+                            a[i] = b[i] + 3.0 * c[i];
                         });
     });
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -79,13 +82,19 @@ void run(const BenchArgs& a) {
   const OutputFormat f = parse_format(a.format);
   if (a.steps <= 0) throw UsageError("--steps must be positive");
   std::vector<int> threads;
-  if (a.threads > 0) threads = {a.threads};
-  else threads = {1, tbb::this_task_arena::max_concurrency()};
+  if (a.threads > 0)
+    threads = {a.threads};
+  else
+    threads = {1, tbb::this_task_arena::max_concurrency()};
   if (threads.size() == 2 && threads[1] == 1) threads.pop_back();
   std::vector<std::pair<std::string, Specimen>> specimens;
   const Material m3 = load_material(a.material);
+  if (!a.packing.empty() && !a.specimen.empty())
+    throw UsageError("give --packing or --specimen, not both");
   if (!a.packing.empty()) {
     specimens.emplace_back("packing " + a.packing, read_packing(a.packing, m3));
+  } else if (!a.specimen.empty()) {
+    specimens.emplace_back("specimen " + a.specimen, load_specimen(a.specimen));
   } else {
     // About 30,000 spheres and 4,000 disks at the cards' sizes and reached porosity.
     const Material m2 = load_material(a.material_2d);
@@ -111,6 +120,9 @@ void add_bench_command(CLI::App& app) {
       "bench", "particle-steps per second of the bonded kernel (set-up not timed)");
   c->add_option("--packing", args->packing,
                 "a packing file ('x y z r' per line, m); every overlapping pair is bonded")
+      ->check(CLI::ExistingFile);
+  c->add_option("--specimen", args->specimen,
+                "a saved specimen (HDF5, e.g. from the specimen cache) with its own bonds")
       ->check(CLI::ExistingFile);
   c->add_option("--material", args->material, "card for the 3D contact and bond laws")
       ->capture_default_str();
