@@ -513,7 +513,10 @@ void Simulation<Dim>::update_timestep() {
       k += law.kn_area;
       r += law.ks_area;
     }
-    const double rot = b.mode == BondMode::Intact ? law.kn_inertia + law.ks_polar : 0.0;
+    // Each pair counts with its stiffest direction, as kn (not kn + ks) does for the
+    // translation: a bond bends about the axes across its normal and twists about the
+    // normal, so it stiffens any one axis of rotation by the larger of the two only.
+    const double rot = b.mode == BondMode::Intact ? std::max(law.kn_inertia, law.ks_polar) : 0.0;
     kt[b.i] += k;
     kt[b.j] += k;
     kr[b.i] += r * p_.radius[b.i] * p_.radius[b.i] + rot;

@@ -319,6 +319,29 @@ TEST(Bonds, StiffnessFollowsARadiusChangedAfterBonding) {
             0.1 * std::abs(expected));
 }
 
+// dt = 0.8 min(sqrt(m / kt), sqrt(I / kr)) for one bonded pair of equal balls, by hand:
+// kt = kn + kn_b A (each pair's stiffest direction, the normal); kr = (ks + ks_b A) R^2
+// plus the larger of the bending kn_b I and twist ks_b J stiffnesses, which act about
+// different axes and never add up on one.
+TEST(Bonds, TimestepTakesEachPairsStiffestDirection) {
+  const double r = 1e-3;
+  Simulation<Space3D> sim(clean_params());
+  sim.add_particle(Vec3::Zero(), r);
+  sim.add_particle(Vec3(2 * r, 0, 0), r);
+  sim.add_bond(0, 1, r, kHuge, kHuge);
+  sim.step();
+  const double kn = 4 * kEc * r * r / (2 * r), ks = kn / 3.0;
+  const double kn_b = kEb / (2 * r), ks_b = kn_b / kBondKnKs;
+  const double a = kPi * r * r, inertia = kPi * std::pow(r, 4) / 4, polar = 2 * inertia;
+  const double kt = kn + kn_b * a;
+  const double kr = (ks + ks_b * a) * r * r + std::max(kn_b * inertia, ks_b * polar);
+  const double m = sim.particles().mass[0], ball_inertia = 0.4 * m * r * r;
+  const double expected = 0.8 * std::min(std::sqrt(m / kt), std::sqrt(ball_inertia / kr));
+  EXPECT_NEAR(sim.dt(), expected, 1e-12 * expected);
+  // Here the rotation is the tighter bound, so summing bending and twist would show.
+  EXPECT_LT(std::sqrt(ball_inertia / kr), std::sqrt(m / kt));
+}
+
 // --- after failure ------------------------------------------------------------------
 
 void check_broken_bond_leaves_only_the_contact(const Vec3& n) {

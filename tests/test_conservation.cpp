@@ -166,7 +166,8 @@ Specimen small_generated_specimen_3d() {
 }
 
 // A random bonded packing: the generated specimen, bonds that never fail, random
-// velocities of 1 cm/s, no damping, no walls.
+// velocities of 1 cm/s and spins of 10 rad/s (the rotational bound of the step is
+// tested too), no damping, no walls.
 void start_random_packing(Simulation<Space3D>& sim, const Specimen& s) {
   Specimen strong = s;
   for (BondRecord& b : strong.bonds) b.tensile_strength = b.shear_strength = kHuge;
@@ -174,6 +175,8 @@ void start_random_packing(Simulation<Space3D>& sim, const Specimen& s) {
   Rng rng(99);
   for (Vec3& v : sim.particles().v)
     for (int c = 0; c < 3; ++c) v[c] = 1e-2 * rng.uniform(-1.0, 1.0);
+  for (Vec3& w : sim.particles().w)
+    for (int c = 0; c < 3; ++c) w[c] = 10.0 * rng.uniform(-1.0, 1.0);
 }
 
 TEST(Conservation, AutomaticTimestepIsStableAndOversizedOneBlowsUp) {
