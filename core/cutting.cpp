@@ -1,5 +1,8 @@
 #include "core/cutting.h"
 
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -7,9 +10,6 @@
 #include <memory>
 #include <numbers>
 #include <stdexcept>
-
-#include <fmt/format.h>
-#include <spdlog/spdlog.h>
 
 #include "core/confinement.h"
 #include "core/simulation.h"
@@ -84,9 +84,9 @@ void validate_job(const CutJob& job) {
   for (const CutPass& p : job.passes) {
     if (!(p.doc > 0.0)) throw std::invalid_argument("doc: the depth of cut must be positive");
     if (p.doc >= 0.5 * height)
-      throw std::invalid_argument(fmt::format(
-          "doc: {:g} mm must stay below half the {:g} mm block height ({:g} mm)", p.doc * 1e3,
-          height * 1e3, 0.5 * height * 1e3));
+      throw std::invalid_argument(
+          fmt::format("doc: {:g} mm must stay below half the {:g} mm block height ({:g} mm)",
+                      p.doc * 1e3, height * 1e3, 0.5 * height * 1e3));
     validate(job.cutter, p.doc);
   }
   if (!(job.velocity > 0.0)) throw std::invalid_argument("velocity must be positive");
@@ -94,14 +94,17 @@ void validate_job(const CutJob& job) {
   if (job.cut_length < 0.0) throw std::invalid_argument("cut length must not be negative");
   if (job.setup == CutSetup::Slab) {
     if (job.material.dim != 3)
-      throw std::invalid_argument("setup: the slab test is a 3D setup (a 2D model is a slab already)");
+      throw std::invalid_argument(
+          "setup: the slab test is a 3D setup (a 2D model is a slab already)");
     for (const CutPass& p : job.passes)
       if (p.y_offset != 0.0)
-        throw std::invalid_argument("setup: a slab is as wide as its groove; passes take no lateral offset");
+        throw std::invalid_argument(
+            "setup: a slab is as wide as its groove; passes take no lateral offset");
   }
   if ((job.material.dim == 2) != (job.cutter.shape == "polyline2d"))
-    throw std::invalid_argument(fmt::format("cutter '{}' does not fit a {}D job (2D takes polyline2d)",
-                                            job.cutter.shape, job.material.dim));
+    throw std::invalid_argument(
+        fmt::format("cutter '{}' does not fit a {}D job (2D takes polyline2d)", job.cutter.shape,
+                    job.material.dim));
 }
 
 namespace {
@@ -161,7 +164,8 @@ CutBlock plan_cut_block(const CutJob& job) {
   // Whole micrometres: the width travels through job files and databases in mm, and a
   // last-digit difference would be another packing.
   const double automatic = job.setup == CutSetup::Slab ? span : 2.5 * span;
-  b.width = k3 ? std::round((job.block_width > 0.0 ? job.block_width : automatic) * 1e6) / 1e6 : 0.0;
+  b.width =
+      k3 ? std::round((job.block_width > 0.0 ? job.block_width : automatic) * 1e6) / 1e6 : 0.0;
   b.spec.dim = job.material.dim;
   b.spec.box_hi = Vec3(b.length, b.width, b.height);
   b.spec.seed = job.seed;
@@ -200,17 +204,26 @@ CutCost estimate_cut_cost(const CutJob& job) {
   const double section = k3 ? b.length * b.width : b.length;
   double grains = 0.0;
   if (b.spec.zones.empty()) grains = section * b.height / grain(1.0);
-  for (const SizeZone& z : b.spec.zones) grains += section * (z.z_max - z.z_min) / grain(z.radius_multiplier);
+  for (const SizeZone& z : b.spec.zones)
+    grains += section * (z.z_max - z.z_min) / grain(z.radius_multiplier);
   CutCost c;
   c.particles = static_cast<std::size_t>(grains * (1.0 - m.porosity));
-  // The automatic step is ~0.4 sqrt(m/k) of the smallest grain (measured on both profiles).
-  const double mass = m.density * (k3 ? 4.0 / 3.0 * std::numbers::pi * lo * lo * lo
-                                      : std::numbers::pi * lo * lo);
-  const double kn = k3 ? 4.0 * lo * m.contact_modulus : 2.0 * m.contact_modulus;
-  const double dt = 0.4 * std::sqrt(mass / kn);
+  // The automatic step (Simulation::update_timestep) of the smallest grain bonded to
+  // its like on every side: contact and bond stiffness of one such pair times the
+  // coordination the packings reach (~6.5 in 3D, ~4 in 2D; CostEstimateMatchesTheStep).
+  const double mass =
+      m.density * (k3 ? 4.0 / 3.0 * std::numbers::pi * lo * lo * lo : std::numbers::pi * lo * lo);
+  const double kn = k3 ? 2.0 * lo * m.contact_modulus : m.contact_modulus;
+  const double lambda = m.bond_radius_multiplier;
+  const double kn_bond =
+      k3 ? m.bond_modulus * std::numbers::pi * lambda * lambda * lo / 2.0 : m.bond_modulus * lambda;
+  const double coordination = k3 ? 6.5 : 4.0;
+  c.dt = 0.8 * std::sqrt(mass / (coordination * (kn + kn_bond)));
+  const double dt = c.dt;
   double travel = 0.0;
   for (std::size_t k = 0; k < job.passes.size(); ++k) travel += b.cut_length + 2.0 * hi;
-  c.steps = static_cast<std::int64_t>(travel / job.velocity / dt * (job.confinement > 0.0 ? 1.3 : 1.05));
+  c.steps =
+      static_cast<std::int64_t>(travel / job.velocity / dt * (job.confinement > 0.0 ? 1.3 : 1.05));
   c.particle_steps = static_cast<double>(c.particles) * static_cast<double>(c.steps);
   return c;
 }
@@ -238,7 +251,8 @@ class CutTest {
       spdlog::warn(
           "cutter contact stiffness {:.3g} N/m is below a grain's own {:.3g} N/m (card '{}'): "
           "grains can be pushed through the cutter's faces{}",
-          m.cutter_normal_stiffness, kn_grain, m.name, k3 ? "" : " (2D stiffnesses are per metre of thickness)");
+          m.cutter_normal_stiffness, kn_grain, m.name,
+          k3 ? "" : " (2D stiffnesses are per metre of thickness)");
     const Specimen s = cut_specimen(job_);
     SimulationParams params = simulation_params(m);
     params.threads = job_.threads;
@@ -277,7 +291,8 @@ class CutTest {
       } catch (const SimulationError&) {
         // The state that failed, for ParaView: the cutter is the last wall added.
         if (!job_.snapshot_dir.empty())
-          write_snapshot(sim, static_cast<int>(sim.walls().walls().size()) - 1, static_cast<int>(k), "_failed");
+          write_snapshot(sim, static_cast<int>(sim.walls().walls().size()) - 1, static_cast<int>(k),
+                         "_failed");
         throw;
       }
       r.passes.push_back(std::move(pr));
@@ -377,9 +392,9 @@ class CutTest {
     pr.ac_per_face = as.per_face;
     pr.ac_nominal = nominal_ac(job_.cutter, pass.doc, Dim::kDim);
     if (Dim::kDim == 3 && job_.cutter.shape == "circular" && job_.cutter.edge == "chamfered")
-      pr.ac_bookkeeping = ac_split_bookkeeping(job_.cutter.diameter, pass.doc,
-                                               job_.cutter.chamfer_length,
-                                               job_.cutter.back_rake_deg, job_.cutter.side_rake_deg);
+      pr.ac_bookkeeping =
+          ac_split_bookkeeping(job_.cutter.diameter, pass.doc, job_.cutter.chamfer_length,
+                               job_.cutter.back_rake_deg, job_.cutter.side_rake_deg);
     pr.groove_width = groove_width(g, rock);
     pr.mean_doc = mean_doc(g, rock);
 
@@ -471,9 +486,14 @@ class CutTest {
     }
     std::vector<double> x_mm = xs;
     for (double& v : x_mm) v *= 1e3;
-    pr.signals.columns = {{"x", "mm", x_mm}, {"ft", "N", ft}, {"fn", "N", fn}, {"fl", "N", fl},
-                          {"ft_smoothed", "N", fts}, {"fn_smoothed", "N", fns},
-                          {"cracks_tension", "-", ct}, {"cracks_shear", "-", cs}};
+    pr.signals.columns = {{"x", "mm", x_mm},
+                          {"ft", "N", ft},
+                          {"fn", "N", fn},
+                          {"fl", "N", fl},
+                          {"ft_smoothed", "N", fts},
+                          {"fn_smoothed", "N", fns},
+                          {"cracks_tension", "-", ct},
+                          {"cracks_shear", "-", cs}};
     for (const std::string& n : names) {
       pr.signals.columns.push_back({"fx_" + n, "N", face_f[0][n]});
       pr.signals.columns.push_back({"fy_" + n, "N", face_f[1][n]});

@@ -36,29 +36,29 @@ const FidelityProfile& fidelity_profile(const std::string& name);
 std::vector<std::string> fidelity_names();
 
 struct CutPass {
-  double doc = 1e-3;       // m
-  double y_offset = 0.0;   // lateral offset of the cutter from the block's centre line, m
+  double doc = 1e-3;      // m
+  double y_offset = 0.0;  // lateral offset of the cutter from the block's centre line, m
 };
 
 struct CutJob {
   Material material;
   CutterParams cutter;
   std::vector<CutPass> passes{CutPass{}};
-  double velocity = 1.0;        // m/s
-  double confinement = 0.0;     // mud pressure, Pa
+  double velocity = 1.0;     // m/s
+  double confinement = 0.0;  // mud pressure, Pa
   std::string fidelity = "quick";
-  double cut_length = 0.0;      // m; 0 = the profile's
-  double block_width = 0.0;     // 3D, m; 0 = 2.5 x the widest groove (slab: the groove)
+  double cut_length = 0.0;   // m; 0 = the profile's
+  double block_width = 0.0;  // 3D, m; 0 = 2.5 x the widest groove (slab: the groove)
   CutSetup setup = CutSetup::Block;
   std::uint64_t seed = 1;
   int threads = 0;
-  std::string cache_dir;        // specimens; empty = default
+  std::string cache_dir;  // specimens; empty = default
   // Steps between re-evaluations of the pressure; 0 = the dimension's default. A load
   // left in place too long on a grain that has lost its support launches it: in 2D the
   // chain puts the pressure of a whole bridged span on its end grains, and at the thesis
   // resolution 200 steps of such a load sent chip grains off at 500 m/s under 40 MPa.
   int confinement_interval = 0;
-  std::string snapshot_dir;     // VTK snapshots at the end of each pass when set
+  std::string snapshot_dir;  // VTK snapshots at the end of each pass when set
   std::function<void(int pass, double done, double total)> on_progress;
 };
 
@@ -68,17 +68,17 @@ void validate_job(const CutJob& job);
 struct PassResult {
   int pass = 0;
   double doc = 0.0, y_offset = 0.0;
-  double ac = 0.0;              // geometric, against the rock left by earlier passes, m^2
-  double ac_nominal = 0.0;      // the sharp cutter's closed form (the study's E convention)
+  double ac = 0.0;          // geometric, against the rock left by earlier passes, m^2
+  double ac_nominal = 0.0;  // the sharp cutter's closed form (the study's E convention)
   std::map<std::string, double> ac_per_face;  // exact projection per face
-  AcSplit ac_bookkeeping;       // the study's flat face/chamfer bookkeeping (circular)
+  AcSplit ac_bookkeeping;  // the study's flat face/chamfer bookkeeping (circular)
   double mean_doc = 0.0, groove_width = 0.0;
   SteadyWindow window;
-  CutMetrics metrics{};         // E and S on the geometric Ac
-  double e_nominal = 0.0, s_nominal = 0.0;  // on ac_nominal
+  CutMetrics metrics{};                              // E and S on the geometric Ac
+  double e_nominal = 0.0, s_nominal = 0.0;           // on ac_nominal
   std::size_t cracks_tension = 0, cracks_shear = 0;  // during this pass
   double cracks_penetration = 0.0, cracks_per_mm = 0.0;
-  Table signals;                // x_mm, ft_n, fn_n, fl_n, per-face forces, cracks
+  Table signals;                                 // x_mm, ft_n, fn_n, fl_n, per-face forces, cracks
   std::map<std::string, std::string> snapshots;  // particles, cracks, cutter -> VTK file
   std::int64_t steps = 0;
   double wall_s = 0.0;
@@ -94,7 +94,7 @@ struct CutResult {
   std::int64_t steps = 0;
   std::int64_t confinement_steps = 0;
   std::size_t cracks_confinement = 0;
-  std::size_t balls_escaped = 0;  // debris frozen after leaving the scene (or cleared)
+  std::size_t balls_escaped = 0;   // debris frozen after leaving the scene (or cleared)
   std::size_t debris_cleared = 0;  // chips of earlier passes where a later cutter appeared
   double wall_s = 0.0;
   int threads = 0;
@@ -124,6 +124,7 @@ Specimen cut_specimen(const CutJob& job, bool* was_cached = nullptr);
 // of about two: enough to schedule the longest jobs first and to plan a study.
 struct CutCost {
   std::size_t particles = 0;
+  double dt = 0.0;  // estimated automatic time step, s
   std::int64_t steps = 0;
   double particle_steps = 0.0;
 };

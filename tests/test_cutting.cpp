@@ -89,7 +89,7 @@ TEST(Cutting, SecondPassInTheSameGrooveMeetsLessRock) {
   const CutResult r = run_cut(job);
   ASSERT_EQ(r.passes.size(), 3u);
   EXPECT_NEAR(r.passes[0].ac, 1e-3, 1e-12);
-  EXPECT_NEAR(r.passes[1].ac, 0.0, 1e-12);  // same path, same depth: nothing left
+  EXPECT_NEAR(r.passes[1].ac, 0.0, 1e-12);   // same path, same depth: nothing left
   EXPECT_NEAR(r.passes[2].ac, 1e-3, 1e-12);  // the deeper second millimetre
   EXPECT_LT(r.passes[1].metrics.ft_mean, r.passes[0].metrics.ft_mean);
 }
@@ -105,7 +105,39 @@ TEST(Cutting, CostEstimateCountsTheGrainsOfEachZone) {
   for (const CutJob& job : {job2, job3}) {
     const double estimated = static_cast<double>(estimate_cut_cost(job).particles);
     const double real = static_cast<double>(cut_specimen(job).size());
-    EXPECT_NEAR(estimated / real, 1.0, 0.3) << job.material.dim << "D: " << estimated << " vs " << real;
+    EXPECT_NEAR(estimated / real, 1.0, 0.3)
+        << job.material.dim << "D: " << estimated << " vs " << real;
+  }
+}
+
+// The step count, and so `rockcut plan` and the Slurm shards, rests on the step estimate
+// (measured: 0.77 and 0.81 of the real step on these coarse blocks, 1.03 on the 3D
+// thesis block of 29,805 balls).
+TEST(Cutting, CostEstimateMatchesTheStep) {
+  CutJob job3 = tiny_2d_job();
+  job3.material = load_material("vosges-3d");
+  job3.cutter.shape = "circular";
+  job3.fidelity = "quick";
+  for (const CutJob& job : {tiny_2d_job(), job3}) {
+    const Specimen s = cut_specimen(job);
+    SimulationParams p = simulation_params(plan_cut_block(job).material);
+    p.domain_lo = s.box_lo;
+    p.domain_hi = s.box_hi;
+    p.threads = 1;
+    double real = 0.0;
+    if (job.material.dim == 3) {
+      Simulation<Space3D> sim(p);
+      sim.load_specimen(s);
+      sim.step();
+      real = sim.dt();
+    } else {
+      Simulation<Plane2D> sim(p);
+      sim.load_specimen(s);
+      sim.step();
+      real = sim.dt();
+    }
+    EXPECT_NEAR(estimate_cut_cost(job).dt / real, 1.0, 0.3)
+        << job.material.dim << "D: " << estimate_cut_cost(job).dt << " vs " << real;
   }
 }
 
