@@ -219,11 +219,10 @@ CutCost estimate_cut_cost(const CutJob& job) {
       k3 ? m.bond_modulus * std::numbers::pi * lambda * lambda * lo / 2.0 : m.bond_modulus * lambda;
   const double coordination = k3 ? 6.5 : 4.0;
   c.dt = 0.8 * std::sqrt(mass / (coordination * (kn + kn_bond)));
-  const double dt = c.dt;
   double travel = 0.0;
   for (std::size_t k = 0; k < job.passes.size(); ++k) travel += b.cut_length + 2.0 * hi;
-  c.steps =
-      static_cast<std::int64_t>(travel / job.velocity / dt * (job.confinement > 0.0 ? 1.3 : 1.05));
+  c.steps = static_cast<std::int64_t>(travel / job.velocity / c.dt *
+                                      (job.confinement > 0.0 ? 1.3 : 1.05));
   c.particle_steps = static_cast<double>(c.particles) * static_cast<double>(c.steps);
   return c;
 }

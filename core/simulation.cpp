@@ -505,10 +505,11 @@ template <class Dim>
 void Simulation<Dim>::update_timestep() {
   const std::size_t n = p_.size();
   std::vector<double> kt(n, 0.0), kr(n, 0.0);
-  for (const BondedPair& b : bonds_) {
-    const LinearContact contact = ball_contact(b.i, b.j);
-    const ParallelBond law = bond_law(b);
-    double k = contact.kn, r = contact.ks;
+  // The rebuild that calls this has just renewed the bonded pairs' laws.
+  for (std::size_t kb = 0; kb < bonds_.size(); ++kb) {
+    const BondedPair& b = bonds_[kb];
+    const ParallelBond& law = bonded_laws_[kb].bond;
+    double k = bonded_laws_[kb].contact_kn, r = bonded_laws_[kb].contact_ks;
     if (b.mode == BondMode::Intact) {
       k += law.kn_area;
       r += law.ks_area;
