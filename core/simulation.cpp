@@ -326,12 +326,15 @@ void Simulation<Dim>::rebuild_lists() {
     return;
   }
   skin_ = params_.skin > 0.0 ? params_.skin : 0.25 * rmin;
-  const double cell = 2.0 * rmax + skin_;
+  // Cells half the largest cut-off, scanned two deep and only where a cell can hold a
+  // partner within this ball's reach: a fine ball next to the coarse zone's largest
+  // cut-off scans a quarter of the volume that 27 full-size cells cover.
+  const double cell = 0.5 * (2.0 * rmax + skin_);
   int dims[3];
   for (int a = 0; a < 3; ++a) {
     const double extent = hi[a] - lo[a];
-    // floor, not floor + 1: every cell must be at least the cut-off wide, or a pair
-    // within the cut-off can sit two cells apart and be missed.
+    // floor, not floor + 1: every cell must be at least half the largest cut-off wide,
+    // or a pair within it can sit three cells apart and be missed.
     dims[a] = std::max(1, static_cast<int>(std::min(extent / cell, 2000.0)));
   }
   if constexpr (Dim::kDim == 2) dims[1] = 1;
@@ -366,24 +369,32 @@ void Simulation<Dim>::rebuild_lists() {
   }
 
   // Scan the neighbour cells of ball i; j > i only, bonded pairs excluded.
+  const double width[3] = {1.0 / inv[0], 1.0 / inv[1], 1.0 / inv[2]};
+  auto gap = [&](const Vec3& x, int a, int c) {
+    const double c_lo = lo[a] + c * width[a];
+    return std::max({0.0, c_lo - x[a], x[a] - (c_lo + width[a])});
+  };
   auto for_neighbours = [&](std::uint32_t i, auto&& emit) {
     if (p_.frozen[i]) return;
-    const int ci[3] = {cell_of(p_.x[i], 0), cell_of(p_.x[i], 1), cell_of(p_.x[i], 2)};
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int z = ci[2] + dz;
-      if (z < 0 || z >= dims[2]) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int y = ci[1] + dy;
-        if (y < 0 || y >= dims[1]) continue;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int x = ci[0] + dx;
-          if (x < 0 || x >= dims[0]) continue;
+    const Vec3& xi = p_.x[i];
+    const double reach = p_.radius[i] + rmax + skin_;
+    const double reach2 = reach * reach * (1.0 + 1e-9);
+    const int ci[3] = {cell_of(xi, 0), cell_of(xi, 1), cell_of(xi, 2)};
+    for (int z = std::max(0, ci[2] - 2); z <= std::min(dims[2] - 1, ci[2] + 2); ++z) {
+      const double gz = gap(xi, 2, z);
+      if (gz * gz >= reach2) continue;
+      for (int y = std::max(0, ci[1] - 2); y <= std::min(dims[1] - 1, ci[1] + 2); ++y) {
+        const double gy = gap(xi, 1, y);
+        if (gz * gz + gy * gy >= reach2) continue;
+        for (int x = std::max(0, ci[0] - 2); x <= std::min(dims[0] - 1, ci[0] + 2); ++x) {
+          const double gx = gap(xi, 0, x);
+          if (gz * gz + gy * gy + gx * gx >= reach2) continue;
           const std::size_t c = (static_cast<std::size_t>(z) * dims[1] + y) * dims[0] + x;
           for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) {
             const std::uint32_t j = cell_balls[k];
             if (j <= i) continue;
             const double cut = p_.radius[i] + p_.radius[j] + skin_;
-            if ((p_.x[j] - p_.x[i]).squaredNorm() >= cut * cut) continue;
+            if ((p_.x[j] - xi).squaredNorm() >= cut * cut) continue;
             const auto b0 = bond_partners_.begin() + bond_partner_start_[i];
             const auto b1 = bond_partners_.begin() + bond_partner_start_[i + 1];
             if (std::binary_search(b0, b1, j)) continue;
@@ -434,33 +445,7 @@ void Simulation<Dim>::rebuild_lists() {
     });
   });
 
-  // Ball-wall candidates; history carried over by (ball, face).
-  std::vector<WallContact> old_wall = std::move(wall_contacts_);
-  wall_contacts_.clear();
-  const auto& faces = walls_.faces();
-  std::size_t o = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
-    if (p_.frozen[i]) continue;
-    for (std::size_t f = 0; f < faces.size(); ++f) {
-      if (!walls_.walls()[static_cast<std::size_t>(faces[f].wall)].active) continue;
-      const FaceDistance d = face_distance(faces[f], p_.x[i]);
-      if (d.distance >= p_.radius[i] + skin_) continue;
-      if (faces[f].kind == FaceKind::Plane && d.distance < -p_.radius[i] - skin_) continue;
-      WallContact wc;
-      wc.particle = i;
-      wc.face = static_cast<int>(f);
-      while (o < old_wall.size() && (old_wall[o].particle < i ||
-                                     (old_wall[o].particle == i && old_wall[o].face < wc.face)))
-        ++o;
-      if (o < old_wall.size() && old_wall[o].particle == i && old_wall[o].face == wc.face)
-        wc.shear = old_wall[o].shear;
-      wall_contacts_.push_back(wc);
-    }
-  }
-  wall_contact_start_.assign(n + 1, 0);
-  for (const WallContact& wc : wall_contacts_) ++wall_contact_start_[wc.particle + 1];
-  std::partial_sum(wall_contact_start_.begin(), wall_contact_start_.end(),
-                   wall_contact_start_.begin());
+  find_wall_contacts();
 
   x_at_build_ = p_.x;
   wall_disp_at_build_.clear();
@@ -468,6 +453,97 @@ void Simulation<Dim>::rebuild_lists() {
   build_gather();
   update_timestep();
   rebuild_needed_ = false;
+}
+
+// Ball-wall candidates within the skin, with their shear history carried over by
+// (ball, face). A box around each triangle or segment, and one around each wall made
+// of them, lets almost every ball skip a cutter mesh with a few comparisons: the
+// closest-point search over every face was most of a rebuild while cutting.
+template <class Dim>
+void Simulation<Dim>::find_wall_contacts() {
+  const std::size_t n = p_.size();
+  const auto& faces = walls_.faces();
+  struct Box {
+    Vec3 lo, hi;
+    bool bounded;
+    bool excludes(const Vec3& x, double reach) const {
+      return bounded &&
+             ((x.array() < lo.array() - reach).any() || (x.array() > hi.array() + reach).any());
+    }
+  };
+  struct WallFaces {
+    Box box;
+    std::vector<std::pair<int, Box>> faces;
+  };
+  std::vector<WallFaces> active;
+  for (const Wall& w : walls_.walls()) {
+    if (!w.active || w.faces.empty()) continue;
+    WallFaces wf;
+    wf.box = {Vec3::Constant(std::numeric_limits<double>::max()),
+              Vec3::Constant(-std::numeric_limits<double>::max()), true};
+    for (int fi : w.faces) {
+      const WallFace& f = faces[static_cast<std::size_t>(fi)];
+      Box b{f.a, f.a, f.kind != FaceKind::Plane};
+      if (f.kind != FaceKind::Plane) {
+        b.lo = b.lo.cwiseMin(f.b);
+        b.hi = b.hi.cwiseMax(f.b);
+      }
+      if (f.kind == FaceKind::Triangle) {
+        b.lo = b.lo.cwiseMin(f.c);
+        b.hi = b.hi.cwiseMax(f.c);
+      }
+      wf.box.bounded = wf.box.bounded && b.bounded;
+      wf.box.lo = wf.box.lo.cwiseMin(b.lo);
+      wf.box.hi = wf.box.hi.cwiseMax(b.hi);
+      wf.faces.emplace_back(fi, b);
+    }
+    active.push_back(std::move(wf));
+  }
+  auto for_candidates = [&](std::uint32_t i, auto&& emit) {
+    if (p_.frozen[i]) return;
+    const Vec3& x = p_.x[i];
+    const double reach = p_.radius[i] + skin_;
+    for (const WallFaces& w : active) {
+      if (w.box.excludes(x, reach)) continue;
+      for (const auto& [fi, box] : w.faces) {
+        if (box.excludes(x, reach)) continue;
+        const WallFace& f = faces[static_cast<std::size_t>(fi)];
+        const FaceDistance d = face_distance(f, x);
+        if (d.distance >= reach) continue;
+        if (f.kind == FaceKind::Plane && d.distance < -reach) continue;
+        emit(fi);
+      }
+    }
+  };
+
+  std::vector<WallContact> old = std::move(wall_contacts_);
+  std::vector<std::uint32_t> old_start(n + 1, 0);
+  for (const WallContact& wc : old)
+    if (wc.particle < n) ++old_start[wc.particle + 1];
+  std::partial_sum(old_start.begin(), old_start.end(), old_start.begin());
+  std::vector<std::uint32_t> count(n + 1, 0);
+  arena_->execute([&] {
+    parallel_range(n, 256, [&](std::size_t i) {
+      std::uint32_t c = 0;
+      for_candidates(static_cast<std::uint32_t>(i), [&](int) { ++c; });
+      count[i + 1] = c;
+    });
+  });
+  std::partial_sum(count.begin(), count.end(), count.begin());
+  wall_contacts_.assign(count[n], WallContact{});
+  arena_->execute([&] {
+    parallel_range(n, 256, [&](std::size_t i) {
+      std::uint32_t k = count[i];
+      for_candidates(static_cast<std::uint32_t>(i), [&](int fi) {
+        WallContact& wc = wall_contacts_[k++];
+        wc.particle = static_cast<std::uint32_t>(i);
+        wc.face = fi;
+        for (std::uint32_t o = old_start[i]; o < old_start[i + 1]; ++o)
+          if (old[o].face == fi) wc.shear = old[o].shear;
+      });
+    });
+  });
+  wall_contact_start_ = std::move(count);
 }
 
 template <class Dim>

@@ -165,6 +165,7 @@ class Simulation {
 
  private:
   void rebuild_lists();
+  void find_wall_contacts();
   void build_gather();
   void update_timestep();
   void compute_bond_forces();

@@ -2,11 +2,10 @@
 // objectivity of the shear history. Every expected number is derived by hand.
 #include <gtest/gtest.h>
 
-#include "tests/support.h"
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <set>
 #include <vector>
 
 #include "core/contact_linear.h"
@@ -14,6 +13,7 @@
 #include "core/pair_kinematics.h"
 #include "core/random.h"
 #include "core/simulation.h"
+#include "tests/support.h"
 
 namespace rockcut {
 namespace {
@@ -321,6 +321,47 @@ void check_all_overlaps_found(std::uint64_t seed) {
       ++wrong;
   EXPECT_EQ(wrong, 0) << "seed " << seed << ": " << wrong << " of " << count
                       << " balls miss contact forces";
+}
+
+// The neighbour list holds exactly the unbonded pairs within the cut-off Ri + Rj + skin
+// (skin = Rmin / 4), also when the radii span 1 to 6 as the cut block's depth zones do:
+// the cells are sized by the largest pair and scanned only where this ball can reach.
+template <class Dim>
+void check_neighbour_list_is_complete(std::uint64_t seed) {
+  Rng rng(seed);
+  const double box = 6e-3, rmin = 0.1e-3, rmax = 0.6e-3;
+  SimulationParams params = clean_params(0.5);
+  params.max_speed = 1e300;  // the balls overlap at random: only the lists are looked at
+  Simulation<Dim> sim(params);
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  for (int k = 0; k < (Dim::kDim == 3 ? 400 : 120); ++k) {
+    // Mostly fine balls, a few coarse ones: coarse-fine pairs reach farthest.
+    const double rad = rng.uniform() < 0.8 ? rng.uniform(rmin, 0.3e-3) : rng.uniform(0.3e-3, rmax);
+    x.emplace_back(rng.uniform(0, box), Dim::kDim == 3 ? rng.uniform(0, box) : 0.0,
+                   rng.uniform(0, box));
+    r.push_back(rad);
+    sim.add_particle(x.back(), rad);
+  }
+  sim.step();
+  // Storage is sorted in space: compare by the ids the balls were added with.
+  const auto& id = sim.particles().id;
+  std::set<std::pair<std::uint32_t, std::uint32_t>> found, expected;
+  for (const ContactPair& c : sim.contacts())
+    found.emplace(std::min(id[c.i], id[c.j]), std::max(id[c.i], id[c.j]));
+  const double skin = 0.25 * *std::min_element(r.begin(), r.end());
+  for (std::uint32_t i = 0; i < x.size(); ++i)
+    for (std::uint32_t j = i + 1; j < x.size(); ++j)
+      if ((x[j] - x[i]).norm() < r[i] + r[j] + skin) expected.emplace(i, j);
+  ASSERT_GT(expected.size(), x.size() / 4);
+  EXPECT_EQ(found, expected) << "seed " << seed;
+}
+
+TEST(ContactLaws, NeighbourListIsCompleteAcrossSizeZones3D) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) check_neighbour_list_is_complete<Space3D>(seed);
+}
+TEST(ContactLaws, NeighbourListIsCompleteAcrossSizeZones2D) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) check_neighbour_list_is_complete<Plane2D>(seed);
 }
 
 TEST(ContactLaws, EveryOverlappingPairIsFound3D) {

@@ -3,14 +3,17 @@
 // force each face reports, friction (and its absence) on sliding balls.
 #include <gtest/gtest.h>
 
-#include "tests/support.h"
-
+#include <algorithm>
 #include <cmath>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "core/contact_linear.h"
+#include "core/random.h"
 #include "core/simulation.h"
 #include "core/walls.h"
+#include "tests/support.h"
 
 namespace rockcut {
 namespace {
@@ -145,6 +148,48 @@ TEST(Walls, TriangleFaceIsItsOwnSensor) {
   EXPECT_NEAR(faces[static_cast<std::size_t>(f1)].force.z(), -k * overlap, 1e-9 * k * overlap);
   EXPECT_NEAR(faces[static_cast<std::size_t>(f2)].force.z(), -2 * k * overlap, 1e-9 * k * overlap);
   EXPECT_NEAR(sim.walls().wall_force(w).z(), -3 * k * overlap, 1e-9 * k * overlap);
+}
+
+TEST(Walls, WallCandidatesAreExactlyTheFacesWithinTheSkin) {
+  // A closed mesh (a tetrahedron of 4 faces, 3 mm across) among balls scattered around
+  // it, and one plane: the candidate list (ball, face) is every pair whose distance is
+  // below R + skin, as a brute-force search over all faces finds, bounding boxes or not.
+  Rng rng(7);
+  SimulationParams params = clean_params();
+  params.max_speed = 1e300;  // the balls overlap at random: only the lists are looked at
+  Simulation<Space3D> sim(params);
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  for (int k = 0; k < 300; ++k) {
+    x.emplace_back(rng.uniform(-2e-3, 5e-3), rng.uniform(-2e-3, 5e-3), rng.uniform(-2e-3, 5e-3));
+    r.push_back(rng.uniform(0.1e-3, 0.3e-3));
+    sim.add_particle(x.back(), r.back());
+  }
+  const int floor = sim.walls().add_wall("floor", 1e7, 1.0, 0.0);
+  sim.walls().add_plane(floor, "floor", Vec3(0, 0, -1e-3), Vec3::UnitZ());
+  const int w = sim.walls().add_wall("cutter", 1e7, 1.0, 0.5);
+  const Vec3 a(0, 0, 0), b(3e-3, 0, 0), c(0, 3e-3, 0), d(0, 0, 3e-3);
+  sim.walls().add_triangle(w, "f1", a, c, b);
+  sim.walls().add_triangle(w, "f2", a, b, d);
+  sim.walls().add_triangle(w, "f3", a, d, c);
+  sim.walls().add_triangle(w, "f4", b, c, d);
+  sim.step();
+  const auto& id = sim.particles().id;
+  std::set<std::pair<std::uint32_t, int>> found, expected;
+  for (const WallContact& wc : sim.wall_contacts()) found.emplace(id[wc.particle], wc.face);
+  const double skin = 0.25 * 0.1e-3;  // a quarter of the smallest radius, at least
+  const double rmin = *std::min_element(r.begin(), r.end());
+  const auto& faces = sim.walls().faces();
+  for (std::uint32_t i = 0; i < x.size(); ++i)
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      const double dist = face_distance(faces[f], x[i]).distance;
+      const double reach = r[i] + 0.25 * rmin;
+      if (dist < reach && (faces[f].kind != FaceKind::Plane || dist >= -reach))
+        expected.emplace(i, static_cast<int>(f));
+    }
+  ASSERT_GT(expected.size(), 20u);
+  EXPECT_GE(0.25 * rmin, skin);
+  EXPECT_EQ(found, expected);
 }
 
 // --- segments (2D) ------------------------------------------------------------------------
