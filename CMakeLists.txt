@@ -30,6 +30,9 @@ find_package(SQLiteCpp REQUIRED)
 find_package(valijson REQUIRED PATHS ${CMAKE_SOURCE_DIR}/.deps/valijson/usr/share/cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# errno is never read after a math call; without it sqrt is one instruction that the
+# bonded-pair lanes can vectorise (core/simulation.cpp).
+add_compile_options(-fno-math-errno)
 if(ROCKCUT_NATIVE AND NOT ROCKCUT_SANITIZE)
   add_compile_options(-march=native)
 endif()

@@ -301,6 +301,34 @@ void ShiningLamp::shine(int lamp, const std::vector<Vec3>& x, const std::vector<
   }
 }
 
+// --- the body ------------------------------------------------------------------------
+
+void confine_largest_fragment(Confinement& method, const std::vector<Vec3>& x,
+                              const std::vector<double>& r,
+                              const std::vector<std::uint32_t>& fragment, const Occluder& opaque,
+                              std::vector<Vec3>& force) {
+  if (fragment.size() != x.size() || r.size() != x.size())
+    throw std::invalid_argument("confinement: positions, radii and fragments differ in size");
+  std::vector<std::uint32_t> size(x.size(), 0);
+  for (std::uint32_t f : fragment) ++size.at(f);
+  // Ties go to the lower label, so the choice does not depend on anything but the balls.
+  const auto body =
+      static_cast<std::uint32_t>(std::max_element(size.begin(), size.end()) - size.begin());
+  std::vector<std::uint32_t> members;
+  for (std::uint32_t i = 0; i < fragment.size(); ++i)
+    if (fragment[i] == body) members.push_back(i);
+  std::vector<Vec3> xb(members.size());
+  std::vector<double> rb(members.size());
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    xb[k] = x[members[k]];
+    rb[k] = r[members[k]];
+  }
+  std::vector<Vec3> fb;
+  method.compute(xb, rb, opaque, fb);
+  force.assign(x.size(), Vec3::Zero());
+  for (std::size_t k = 0; k < members.size(); ++k) force[members[k]] = fb[k];
+}
+
 // --- SpanningChain --------------------------------------------------------------------
 
 SpanningChain::SpanningChain(double pressure, double x_left, double x_right, double thickness)

@@ -36,6 +36,17 @@ class Confinement {
   virtual std::string name() const = 0;
 };
 
+// The mud's pressure acts on the body the container holds: the largest fragment
+// (`fragment` labels each ball, as Simulation::fragments() does). A grain or chip
+// that has come off is surrounded by mud, whose pressure sums to nothing on it; lamps
+// shining from above and the sides only, or a chain hung on it, would drive it at tens
+// of m/s (120 m/s grains were measured in a 20 MPa thesis cut). Loose pieces are
+// neither loaded nor in the way of the light; `force` gets zeros for them.
+void confine_largest_fragment(Confinement& method, const std::vector<Vec3>& x,
+                              const std::vector<double>& r,
+                              const std::vector<std::uint32_t>& fragment, const Occluder& opaque,
+                              std::vector<Vec3>& force);
+
 // 3D "shining lamp". Lamps at infinity shine on the body; a ball lit by lamp k receives
 // F = p * A_lit * d_k, with d_k the direction the light travels and A_lit the part of
 // the ball's silhouette not hidden by balls or the cutter nearer to the lamp.

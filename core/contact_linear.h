@@ -19,21 +19,20 @@ struct LinearContact {
 
   // `shear` is the stored shear force on j (history). Returns the force on j, and
   // sets `normal_force` (compression positive). Out of contact, the history resets.
-  [[gnu::always_inline]] Vec3 evaluate(const PairKinematics& k, double dt, Vec3& shear,
-                                       double& normal_force) const {
-    if (k.overlap <= 0.0) {
-      shear.setZero();
-      normal_force = 0.0;
-      return Vec3::Zero();
-    }
-    normal_force = kn * k.overlap;
-    rotate_into_plane(shear, k.normal, k.mean_spin_dt);
-    const Vec3 vs = k.velocity - k.velocity.dot(k.normal) * k.normal;
-    shear -= ks * dt * vs;
+  template <class V>
+  [[gnu::always_inline]] V evaluate(const PairKinematicsOf<V>& k, double dt, V& shear,
+                                    double& normal_force) const {
+    const bool touching = k.overlap > 0.0;
+    normal_force = touching ? kn * k.overlap : 0.0;
+    V s = shear;
+    rotate_into_plane(s, k.normal, k.mean_spin_dt);
+    const V vs = k.velocity - dot(k.velocity, k.normal) * k.normal;
+    s = s - (ks * dt) * vs;
     const double limit = friction * normal_force;
-    const double s2 = shear.squaredNorm();
-    if (s2 > limit * limit) shear *= limit / std::sqrt(s2);
-    return normal_force * k.normal + shear;
+    const double s2 = dot(s, s);
+    s = (s2 > limit * limit ? limit / std::sqrt(s2) : 1.0) * s;
+    shear = select(touching, s, zero_vector<V>());
+    return select(touching, V(normal_force * k.normal + shear), zero_vector<V>());
   }
 
   double strain_energy(double overlap, const Vec3& shear) const {

@@ -279,8 +279,13 @@ class CutTest {
     if (job_.confinement > 0.0) {
       if constexpr (k3)
         confinement_ = std::make_unique<ShiningLamp>(job_.confinement, 0.25 * m.radius_min);
-      else
-        confinement_ = std::make_unique<SpanningChain>(job_.confinement, 0.0, length_);
+      else {
+        // Sampled on the card's smallest grain, as the lamp's pixels are: not on the
+        // smallest grain still in the body, which changes as grains come off.
+        auto chain = std::make_unique<SpanningChain>(job_.confinement, 0.0, length_);
+        chain->set_sample_size(SpanningChain::kDefaultSampleFraction * m.radius_min);
+        confinement_ = std::move(chain);
+      }
     }
     RockProfile rock = RockProfile::flat(height_);
     for (std::size_t k = 0; k < job_.passes.size(); ++k) {
@@ -330,8 +335,8 @@ class CutTest {
   void apply_confinement(Simulation<Dim>& sim, int cutter_wall) {
     if (!confinement_) return;
     ParticleArrays& p = sim.particles();
-    confinement_->compute(p.x, p.radius, cutter_wall >= 0 ? occluder(sim, cutter_wall) : Occluder{},
-                          pressure_);
+    confine_largest_fragment(*confinement_, p.x, p.radius, sim.fragments(),
+                             cutter_wall >= 0 ? occluder(sim, cutter_wall) : Occluder{}, pressure_);
     p.external = pressure_;
   }
 

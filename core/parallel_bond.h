@@ -13,19 +13,21 @@ namespace rockcut {
 enum class BondMode : unsigned char { Intact = 0, Tension = 1, Shear = 2 };
 
 // Mutable state of one bond; forces and moments act on ball j (i gets the opposite).
-struct BondState {
-  double normal_force = 0.0;        // Fn_b, compression positive
-  Vec3 shear_force = Vec3::Zero();  // Fs_b
-  double twist = 0.0;               // Mn_b about the normal
-  Vec3 bending = Vec3::Zero();      // Ms_b, perpendicular to the normal
+template <class V>
+struct BondStateOf {
+  double normal_force = 0.0;         // Fn_b, compression positive
+  V shear_force = zero_vector<V>();  // Fs_b
+  double twist = 0.0;                // Mn_b about the normal
+  V bending = zero_vector<V>();      // Ms_b, perpendicular to the normal
 };
+using BondState = BondStateOf<Vec3>;
 
 struct ParallelBond {
-  double kn_area;      // kn_b A, N/m
-  double ks_area;      // ks_b A, N/m
-  double kn_inertia;   // kn_b I, N m/rad (bending)
-  double ks_polar;     // ks_b J, N m/rad (twist; 0 in 2D)
-  double area;         // A
+  double kn_area;              // kn_b A, N/m
+  double ks_area;              // ks_b A, N/m
+  double kn_inertia;           // kn_b I, N m/rad (bending)
+  double ks_polar;             // ks_b J, N m/rad (twist; 0 in 2D)
+  double area;                 // A
   double radius_over_inertia;  // Rb / I
   double radius_over_polar;    // Rb / J (0 in 2D)
 
@@ -46,19 +48,20 @@ struct ParallelBond {
   }
 
   // Incremental update; returns the force on j and sets the pure moment on j.
-  [[gnu::always_inline]] Vec3 evaluate(const PairKinematics& k, double dt, BondState& st,
-                                       Vec3& moment_on_j) const {
-    const Vec3& n = k.normal;
+  template <class V>
+  [[gnu::always_inline]] V evaluate(const PairKinematicsOf<V>& k, double dt, BondStateOf<V>& st,
+                                    V& moment_on_j) const {
+    const V& n = k.normal;
     rotate_into_plane(st.shear_force, n, k.mean_spin_dt);
     rotate_into_plane(st.bending, n, k.mean_spin_dt);
-    const double vn = k.velocity.dot(n);
-    const Vec3 vs = k.velocity - vn * n;
+    const double vn = dot(k.velocity, n);
+    const V vs = k.velocity - vn * n;
     st.normal_force -= kn_area * vn * dt;  // approach (vn < 0) compresses the bond
-    st.shear_force -= ks_area * dt * vs;
-    const Vec3 dtheta = k.spin * dt;
-    const double dtwist = dtheta.dot(n);
+    st.shear_force = st.shear_force - (ks_area * dt) * vs;
+    const V dtheta = dt * k.spin;
+    const double dtwist = dot(dtheta, n);
     st.twist -= ks_polar * dtwist;
-    st.bending -= kn_inertia * (dtheta - dtwist * n);
+    st.bending = st.bending - kn_inertia * V(dtheta - dtwist * n);
     moment_on_j = st.twist * n + st.bending;
     return st.normal_force * n + st.shear_force;
   }
@@ -72,15 +75,26 @@ struct ParallelBond {
   }
 
   // Compares squares where it can: two square roots a bond a step add up.
-  BondMode failure(const BondState& st, double tensile_strength, double shear_strength) const {
+  template <class V>
+  [[gnu::always_inline]] bool breaks_in_tension(const BondStateOf<V>& st,
+                                                double tensile_strength) const {
     const double tension_left = tensile_strength + st.normal_force / area;
-    if (tension_left <= 0.0 ||
-        st.bending.squaredNorm() * radius_over_inertia * radius_over_inertia >=
-            tension_left * tension_left)
-      return BondMode::Tension;
+    return tension_left <= 0.0 ||
+           dot(st.bending, st.bending) * radius_over_inertia * radius_over_inertia >=
+               tension_left * tension_left;
+  }
+  template <class V>
+  [[gnu::always_inline]] bool breaks_in_shear(const BondStateOf<V>& st,
+                                              double shear_strength) const {
     const double shear_left = shear_strength - std::abs(st.twist) * radius_over_polar;
-    if (shear_left <= 0.0 || st.shear_force.squaredNorm() >= shear_left * shear_left * area * area)
-      return BondMode::Shear;
+    return shear_left <= 0.0 ||
+           dot(st.shear_force, st.shear_force) >= shear_left * shear_left * area * area;
+  }
+  // Tension is tested first: a bond over both limits breaks in tension.
+  template <class V>
+  BondMode failure(const BondStateOf<V>& st, double tensile_strength, double shear_strength) const {
+    if (breaks_in_tension(st, tensile_strength)) return BondMode::Tension;
+    if (breaks_in_shear(st, shear_strength)) return BondMode::Shear;
     return BondMode::Intact;
   }
 

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <numeric>
 
+#include "core/bond_lanes.h"
 #include "core/material.h"
 
 namespace rockcut {
@@ -326,9 +327,9 @@ void Simulation<Dim>::rebuild_lists() {
     return;
   }
   skin_ = params_.skin > 0.0 ? params_.skin : 0.25 * rmin;
-  // Cells half the largest cut-off, scanned two deep and only where a cell can hold a
-  // partner within this ball's reach: a fine ball next to the coarse zone's largest
-  // cut-off scans a quarter of the volume that 27 full-size cells cover.
+  // Cells half the largest cut-off, scanned two deep, and only those whose gap to this
+  // ball is below its radius + the cell's largest radius + skin: a fine ball among
+  // fine ones scans a fraction of what 27 cells sized by the coarse zone cover.
   const double cell = 0.5 * (2.0 * rmax + skin_);
   int dims[3];
   for (int a = 0; a < 3; ++a) {
@@ -361,6 +362,11 @@ void Simulation<Dim>::rebuild_lists() {
     ++cell_start[c + 1];
   }
   std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
+  // The largest ball of each cell bounds how far a partner in it can be.
+  std::vector<double> cell_rmax(ncells, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (cell_index[i] != kNoCell)
+      cell_rmax[cell_index[i]] = std::max(cell_rmax[cell_index[i]], p_.radius[i]);
   {
     std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
@@ -388,8 +394,9 @@ void Simulation<Dim>::rebuild_lists() {
         if (gz * gz + gy * gy >= reach2) continue;
         for (int x = std::max(0, ci[0] - 2); x <= std::min(dims[0] - 1, ci[0] + 2); ++x) {
           const double gx = gap(xi, 0, x);
-          if (gz * gz + gy * gy + gx * gx >= reach2) continue;
           const std::size_t c = (static_cast<std::size_t>(z) * dims[1] + y) * dims[0] + x;
+          const double cell_reach = p_.radius[i] + cell_rmax[c] + skin_;
+          if (gz * gz + gy * gy + gx * gx >= cell_reach * cell_reach * (1.0 + 1e-9)) continue;
           for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) {
             const std::uint32_t j = cell_balls[k];
             if (j <= i) continue;
@@ -405,12 +412,22 @@ void Simulation<Dim>::rebuild_lists() {
     }
   };
 
+  // One scan: each fixed block of balls collects its pairs, then they are laid out
+  // in ball order, sorted by partner, with the shear history carried over.
+  constexpr std::size_t kBlock = 256;
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  std::vector<std::vector<ContactPair>> found(blocks);
   std::vector<std::uint32_t> count(n + 1, 0);
   arena_->execute([&] {
-    parallel_range(n, 256, [&](std::size_t i) {
-      std::uint32_t c = 0;
-      for_neighbours(static_cast<std::uint32_t>(i), [&](std::uint32_t) { ++c; });
-      count[i + 1] = c;
+    parallel_range(blocks, 1, [&](std::size_t b) {
+      std::vector<ContactPair>& out = found[b];
+      for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
+        const std::size_t first = out.size();
+        for_neighbours(static_cast<std::uint32_t>(i), [&](std::uint32_t j) {
+          out.push_back(ContactPair{static_cast<std::uint32_t>(i), j, Vec3::Zero()});
+        });
+        count[i + 1] = static_cast<std::uint32_t>(out.size() - first);
+      }
     });
   });
   std::partial_sum(count.begin(), count.end(), count.begin());
@@ -424,22 +441,17 @@ void Simulation<Dim>::rebuild_lists() {
 
   contacts_.assign(count[n], ContactPair{});
   arena_->execute([&] {
-    parallel_range(n, 256, [&](std::size_t i) {
-      std::uint32_t k = count[i];
-      const std::uint32_t first = k;
-      for_neighbours(static_cast<std::uint32_t>(i), [&](std::uint32_t j) {
-        ContactPair& c = contacts_[k++];
-        c.i = static_cast<std::uint32_t>(i);
-        c.j = j;
-      });
-      std::sort(contacts_.begin() + first, contacts_.begin() + k,
-                [](const ContactPair& a, const ContactPair& b) { return a.j < b.j; });
-      std::uint32_t o = old_start[i];
-      for (std::uint32_t q = first; q < k; ++q) {
-        ContactPair& c = contacts_[q];
-        while (o < old_start[i + 1] && old[o].j < c.j) ++o;
-        if (o < old_start[i + 1] && old[o].j == c.j) {
-          c.shear = old[o].shear;
+    parallel_range(blocks, 1, [&](std::size_t b) {
+      const std::size_t i0 = b * kBlock, i1 = std::min(n, (b + 1) * kBlock);
+      std::copy(found[b].begin(), found[b].end(), contacts_.begin() + count[i0]);
+      for (std::size_t i = i0; i < i1; ++i) {
+        const auto first = contacts_.begin() + count[i], last = contacts_.begin() + count[i + 1];
+        std::sort(first, last,
+                  [](const ContactPair& a, const ContactPair& c) { return a.j < c.j; });
+        std::uint32_t o = old_start[i];
+        for (auto it = first; it != last; ++it) {
+          while (o < old_start[i + 1] && old[o].j < it->j) ++o;
+          if (o < old_start[i + 1] && old[o].j == it->j) it->shear = old[o].shear;
         }
       }
     });
@@ -631,31 +643,54 @@ template <class Dim>
 void Simulation<Dim>::compute_bond_forces() {
   const double dt = dt_;
   const double mu = params_.friction;
-  parallel_range(bonds_.size(), 512, [&](std::size_t k) {
-    BondedPair& b = bonds_[k];
-    const BondedLaws& laws = bonded_laws_[k];
-    const PairKinematics kin = pair_kinematics(p_.x[b.i], p_.x[b.j], p_.radius[b.i], p_.radius[b.j],
-                                               p_.v[b.i], p_.v[b.j], p_.w[b.i], p_.w[b.j], dt);
-    double fn;
-    const LinearContact contact{laws.contact_kn, laws.contact_ks, mu};
-    Vec3 f = contact.evaluate(kin, dt, b.contact_shear, fn);
-    Vec3 m = Vec3::Zero();
-    if (b.mode == BondMode::Intact) {
-      Vec3 mb;
+  const std::size_t nb = bonds_.size();
+  parallel_range((nb + kBondBatch - 1) / kBondBatch, 32, [&](std::size_t batch) {
+    const std::size_t k0 = batch * kBondBatch, n = std::min(kBondBatch, nb - k0);
+    BondLanes lanes;
+    for (std::size_t l = 0; l < kBondBatch; ++l) {
+      // Lanes past the last bond repeat it; their results are dropped.
+      const std::size_t k = k0 + std::min(l, n - 1);
+      const BondedPair& b = bonds_[k];
+      const BondedLaws& laws = bonded_laws_[k];
+      set_lane(lanes.xi, l, p_.x[b.i]);
+      set_lane(lanes.xj, l, p_.x[b.j]);
+      set_lane(lanes.vi, l, p_.v[b.i]);
+      set_lane(lanes.vj, l, p_.v[b.j]);
+      set_lane(lanes.wi, l, p_.w[b.i]);
+      set_lane(lanes.wj, l, p_.w[b.j]);
+      lanes.ri[l] = p_.radius[b.i];
+      lanes.rj[l] = p_.radius[b.j];
+      lanes.normal_force[l] = b.state.normal_force;
+      lanes.twist[l] = b.state.twist;
+      set_lane(lanes.shear_force, l, b.state.shear_force);
+      set_lane(lanes.bending, l, b.state.bending);
+      set_lane(lanes.contact_shear, l, b.contact_shear);
       const ParallelBond& law = laws.bond;
-      const Vec3 fb = law.evaluate(kin, dt, b.state, mb);
-      const BondMode failed = law.failure(b.state, b.tensile_strength, b.shear_strength);
-      if (failed == BondMode::Intact) {
-        f += fb;
-        m = mb;
-      } else {
-        b.mode = failed;
-        b.state = BondState{};
+      const double fields[7] = {law.kn_area,          law.ks_area, law.kn_inertia,
+                                law.ks_polar,         law.area,    law.radius_over_inertia,
+                                law.radius_over_polar};
+      for (int q = 0; q < 7; ++q) lanes.law[q][l] = fields[q];
+      lanes.contact_kn[l] = laws.contact_kn;
+      lanes.contact_ks[l] = laws.contact_ks;
+      lanes.tensile_strength[l] = b.tensile_strength;
+      lanes.shear_strength[l] = b.shear_strength;
+      lanes.intact[l] = b.mode == BondMode::Intact ? 1 : 0;
+    }
+    evaluate_bond_lanes(lanes, dt, mu);
+    for (std::size_t l = 0; l < n; ++l) {
+      BondedPair& b = bonds_[k0 + l];
+      b.contact_shear = to_vec3(lanes.contact_shear, l);
+      b.state.normal_force = lanes.normal_force[l];
+      b.state.twist = lanes.twist[l];
+      b.state.shear_force = to_vec3(lanes.shear_force, l);
+      b.state.bending = to_vec3(lanes.bending, l);
+      if (lanes.failed[l] != 0) {
+        b.mode = static_cast<BondMode>(lanes.failed[l]);
         step_flags_.fetch_or(kFlagBondBroke, std::memory_order_relaxed);
       }
+      out_[k0 + l] = PairOutput{to_vec3(lanes.force, l), to_vec3(lanes.moment_i, l),
+                                to_vec3(lanes.moment_j, l)};
     }
-    const Vec3 nxf = kin.normal.cross(f);
-    out_[k] = PairOutput{f, -kin.arm_i * nxf - m, -kin.arm_j * nxf + m};
   });
 }
 
@@ -888,6 +923,32 @@ std::size_t Simulation<Dim>::intact_bonds() const {
   return static_cast<std::size_t>(
       std::count_if(bonds_.begin(), bonds_.end(),
                     [](const BondedPair& b) { return b.mode == BondMode::Intact; }));
+}
+
+template <class Dim>
+std::vector<std::uint32_t> Simulation<Dim>::fragments() const {
+  const std::size_t n = p_.size();
+  std::vector<std::uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto root = [&](std::uint32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  auto join = [&](std::uint32_t i, std::uint32_t j) {
+    if (p_.frozen[i] || p_.frozen[j]) return;
+    const std::uint32_t a = root(i), b = root(j);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  };
+  auto touching = [&](std::uint32_t i, std::uint32_t j) {
+    const double reach = p_.radius[i] + p_.radius[j];
+    return (p_.x[j] - p_.x[i]).squaredNorm() < reach * reach;
+  };
+  for (const BondedPair& b : bonds_)
+    if (b.mode == BondMode::Intact || touching(b.i, b.j)) join(b.i, b.j);
+  for (const ContactPair& c : contacts_)
+    if (touching(c.i, c.j)) join(c.i, c.j);
+  for (std::uint32_t i = 0; i < n; ++i) parent[i] = root(i);
+  return parent;
 }
 
 template <class Dim>

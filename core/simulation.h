@@ -155,6 +155,10 @@ class Simulation {
   void freeze_ball(std::size_t i);
 
   std::size_t intact_bonds() const;
+  // The fragment each ball belongs to: balls joined by intact bonds or touching one
+  // another (walls join nothing) share a label, the smallest index among them; escaped
+  // debris is a fragment of its own.
+  std::vector<std::uint32_t> fragments() const;
   std::size_t cracks_of(BondMode m) const;
   double kinetic_energy() const;
   double strain_energy() const;

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "core/contact_linear.h"
 #include "core/dimension.h"
@@ -487,6 +489,37 @@ TEST(Bonds, DrawWithoutScatterIsTheMean) {
   EXPECT_EQ(draw_strength(rng, 50e6, 0.0, true), 50e6);
   // 2D sigma_c = 50 +- 35 MPa: 7.7 % negative; resampling still never gives a negative.
   for (int k = 0; k < 5000; ++k) ASSERT_GE(draw_strength(rng, 50e6, 35e6, true), 0.0);
+}
+
+TEST(Bonds, FragmentsAreJoinedByIntactBondsAndTouchingBalls) {
+  // 0-1 bonded across a 1 um gap, 2-3 overlapping without a bond, 4 alone, 5-6 bonded
+  // across a gap by a bond without tensile strength, which breaks in the first step:
+  // fragments {0, 1} {2, 3} {4} {5} {6}, each labelled by its smallest index.
+  Simulation<Space3D> sim(testing_support::hand_check_params(kEc, 3.0, 0.5));
+  const double r = 1e-3;
+  for (int k = 0; k < 7; ++k) sim.add_particle(Vec3(10e-3 * k, 0, 0), r);
+  auto& x = sim.particles().x;
+  x[1] = x[0] + Vec3(2 * r + 1e-6, 0, 0);
+  x[3] = x[2] + Vec3(0, 0, 1.9 * r);
+  x[6] = x[5] + Vec3(2 * r + 1e-6, 0, 0);
+  sim.add_bond(0, 1, r, 1e30, 1e30);
+  sim.add_bond(5, 6, r, 0.0, 1e30);
+  sim.step();
+  ASSERT_EQ(sim.intact_bonds(), 1u);
+  std::vector<std::uint32_t> at(7);  // storage index of each ball as added
+  for (std::uint32_t k = 0; k < 7; ++k) at[sim.particles().id[k]] = k;
+  const auto f = sim.fragments();
+  auto label = [&](int id) { return f[at[static_cast<std::size_t>(id)]]; };
+  EXPECT_EQ(label(0), label(1));
+  EXPECT_EQ(label(2), label(3));
+  EXPECT_NE(label(5), label(6));
+  EXPECT_EQ(std::set<std::uint32_t>(f.begin(), f.end()).size(), 5u);
+  for (std::uint32_t k = 0; k < 7; ++k) {
+    std::uint32_t smallest = k;
+    for (std::uint32_t q = 0; q < 7; ++q)
+      if (f[q] == f[k]) smallest = std::min(smallest, q);
+    EXPECT_EQ(f[k], smallest);
+  }
 }
 
 }  // namespace

@@ -251,6 +251,35 @@ TEST(ShiningLamp, RaisedHeapIsLoadedAndShadesTheSurfaceBeneath) {
   EXPECT_GT(heap_side, 0.5 * kP * (layers * s) * ((j1 - j0 - 2) * s));
 }
 
+TEST(ShiningLamp, OnlyTheBodyIsLoadedNotALooseGrainAboveIt) {
+  // An fcc box (one fragment) and a grain hovering 2 R above the middle of its top (a
+  // fragment of its own): the grain gets nothing and hides nothing, so the box gets
+  // exactly what it gets alone, and the top still carries p x its area.
+  const int ni = 20, nj = 20, nk = 6;
+  Body b = fcc_box(ni, nj, nk);
+  const double s = kR * std::numbers::sqrt2;
+  std::vector<std::uint32_t> fragment(b.x.size(), 0);
+  ShiningLamp lamp(kP);
+  std::vector<Vec3> alone;
+  confine_largest_fragment(lamp, b.x, b.r, fragment, Occluder{}, alone);
+  b.x.emplace_back(0.5 * ni * s, 0.5 * nj * s, nk * s + 3 * kR);
+  b.r.push_back(kR);
+  fragment.push_back(static_cast<std::uint32_t>(b.x.size() - 1));
+  std::vector<Vec3> f;
+  confine_largest_fragment(lamp, b.x, b.r, fragment, Occluder{}, f);
+  ASSERT_EQ(f.size(), b.x.size());
+  EXPECT_EQ(f.back(), Vec3::Zero());
+  for (std::size_t q = 0; q + 1 < f.size(); ++q) EXPECT_EQ(f[q], alone[q]) << "ball " << q;
+  const double top = kP * (ni * s + 2 * kR) * (nj * s + 2 * kR);
+  EXPECT_NEAR(-signed_sums(f).neg[2], top, 0.03 * top);
+  // Given to the lamp as it is, the grain is lit from above and the sides and shades
+  // the top beneath it: loaded downwards by about p pi R^2.
+  std::vector<Vec3> raw;
+  lamp.compute(b.x, b.r, Occluder{}, raw);
+  EXPECT_NEAR(-raw.back().z(), kP * std::numbers::pi * kR * kR,
+              0.1 * kP * std::numbers::pi * kR * kR);
+}
+
 TEST(ShiningLamp, CutterShadowsTheFaceBehindItForTheLampItBlocks) {
   // A groove cut along +x up to a step; the cutter (a vertical plate, two triangles)
   // stands against the step. Without it the lamp shining along +x loads the step

@@ -1,0 +1,96 @@
+// The bonded-pair kernel's lanes: a batch of bonded pairs (bond + linear contact) in
+// structure-of-arrays form, and the loop that runs the pair laws over them.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+#include "core/contact_linear.h"
+#include "core/parallel_bond.h"
+
+namespace rockcut {
+
+// Bonded pairs are evaluated kBondBatch at a time: gathered into lanes, the laws run
+// once per lane in a loop the compiler vectorises (4 or 8 pairs an instruction), then
+// scattered back. Batches are cut by bond index, never by thread, so the results do
+// not depend on the thread count.
+constexpr std::size_t kBondBatch = 16;
+using Lanes3 = double[3][kBondBatch];
+
+[[gnu::always_inline]] inline Triple lane(const Lanes3& a, std::size_t l) {
+  return {a[0][l], a[1][l], a[2][l]};
+}
+template <class V>
+[[gnu::always_inline]] inline void set_lane(Lanes3& a, std::size_t l, const V& v) {
+  if constexpr (std::is_same_v<V, Triple>) {
+    a[0][l] = v.x;
+    a[1][l] = v.y;
+    a[2][l] = v.z;
+  } else {
+    a[0][l] = v.x();
+    a[1][l] = v.y();
+    a[2][l] = v.z();
+  }
+}
+inline Vec3 to_vec3(const Lanes3& a, std::size_t l) { return Vec3(a[0][l], a[1][l], a[2][l]); }
+
+struct BondLanes {
+  Lanes3 xi, xj, vi, vj, wi, wj;
+  double ri[kBondBatch], rj[kBondBatch];
+  // the bond's state and the contact's shear history
+  double normal_force[kBondBatch], twist[kBondBatch];
+  Lanes3 shear_force, bending, contact_shear;
+  // the laws (ParallelBond's fields in order, then the contact's stiffnesses)
+  double law[7][kBondBatch], contact_kn[kBondBatch], contact_ks[kBondBatch];
+  double tensile_strength[kBondBatch], shear_strength[kBondBatch];
+  std::int64_t intact[kBondBatch];
+  // results
+  Lanes3 force, moment_i, moment_j;
+  std::int64_t failed[kBondBatch];  // BondMode of a bond that broke in this step, else Intact
+};
+
+// Same laws, same order of operations as evaluating each pair with Vec3 (test:
+// BondLanes.MatchTheScalarLawsPairByPair); only the compiler's fused multiply-adds
+// may differ, at rounding level.
+inline void evaluate_bond_lanes(BondLanes& b, double dt, double mu) {
+  for (std::size_t l = 0; l < kBondBatch; ++l) {
+    const PairKinematicsOf<Triple> kin =
+        pair_kinematics_of<Triple>(lane(b.xi, l), lane(b.xj, l), b.ri[l], b.rj[l], lane(b.vi, l),
+                                   lane(b.vj, l), lane(b.wi, l), lane(b.wj, l), dt);
+    Triple contact_shear = lane(b.contact_shear, l);
+    double fn;
+    const LinearContact contact{b.contact_kn[l], b.contact_ks[l], mu};
+    const Triple fc = contact.evaluate(kin, dt, contact_shear, fn);
+    const ParallelBond law{b.law[0][l], b.law[1][l], b.law[2][l], b.law[3][l],
+                           b.law[4][l], b.law[5][l], b.law[6][l]};
+    BondStateOf<Triple> st{b.normal_force[l], lane(b.shear_force, l), b.twist[l],
+                           lane(b.bending, l)};
+    Triple mb;
+    const Triple fb = law.evaluate(kin, dt, st, mb);
+    // BondMode's values, as 64-bit lanes (a byte-wide enum here would stop the loop
+    // vectorising): tension is tested first, as ParallelBond::failure does.
+    const bool tension = law.breaks_in_tension(st, b.tensile_strength[l]);
+    const bool shear = law.breaks_in_shear(st, b.shear_strength[l]);
+    const std::int64_t failed = tension ? static_cast<std::int64_t>(BondMode::Tension)
+                                : shear ? static_cast<std::int64_t>(BondMode::Shear)
+                                        : 0;
+    // A bond that breaks now carries nothing from this step on; its state resets.
+    const bool carries = b.intact[l] != 0 && failed == 0;
+    const Triple none{0.0, 0.0, 0.0};
+    const Triple f = select(carries, fc + fb, fc);
+    const Triple m = select(carries, mb, none);
+    set_lane(b.contact_shear, l, contact_shear);
+    b.normal_force[l] = carries ? st.normal_force : 0.0;
+    b.twist[l] = carries ? st.twist : 0.0;
+    set_lane(b.shear_force, l, select(carries, st.shear_force, none));
+    set_lane(b.bending, l, select(carries, st.bending, none));
+    const Triple nxf = cross(kin.normal, f);
+    set_lane(b.force, l, f);
+    set_lane(b.moment_i, l, (-kin.arm_i) * nxf - m);
+    set_lane(b.moment_j, l, (-kin.arm_j) * nxf + m);
+    b.failed[l] = b.intact[l] != 0 ? failed : 0;
+  }
+}
+
+}  // namespace rockcut
