@@ -35,29 +35,37 @@ template <class V>
 }
 inline Vec3 to_vec3(const Lanes3& a, std::size_t l) { return Vec3(a[0][l], a[1][l], a[2][l]); }
 
-struct BondLanes {
-  Lanes3 xi, xj, vi, vj, wi, wj;
-  double ri[kBondBatch], rj[kBondBatch];
-  // the bond's state and the contact's shear history
+// The bonded pairs of one batch as the engine keeps them while it runs: which balls,
+// the bond's state and the contact's shear history, the laws, the strengths. Lanes
+// past the last bond repeat a real pair with `intact` 0 and are never read back.
+struct BondBlock {
+  std::uint32_t i[kBondBatch], j[kBondBatch];
   double normal_force[kBondBatch], twist[kBondBatch];
   Lanes3 shear_force, bending, contact_shear;
   // the laws (ParallelBond's fields in order, then the contact's stiffnesses)
   double law[7][kBondBatch], contact_kn[kBondBatch], contact_ks[kBondBatch];
   double tensile_strength[kBondBatch], shear_strength[kBondBatch];
   std::int64_t intact[kBondBatch];
-  // results
-  Lanes3 force, moment_i, moment_j;
-  std::int64_t failed[kBondBatch];  // BondMode of a bond that broke in this step, else Intact
 };
 
-// Same laws, same order of operations as evaluating each pair with Vec3 (test:
+// The balls' motion at each lane's two ends, and what the step gives back.
+struct PairLanes {
+  Lanes3 xi, xj, vi, vj, wi, wj;
+  double ri[kBondBatch], rj[kBondBatch];
+  Lanes3 force, moment_i, moment_j;  // on j; moments on i and j
+  std::int64_t failed[kBondBatch];   // BondMode of a bond that broke in this step, else Intact
+};
+
+// One step of every lane: the state in `b` advances, the forces go to `p`. Same laws,
+// same order of operations as evaluating each pair with Vec3 (test:
 // BondLanes.MatchTheScalarLawsPairByPair); only the compiler's fused multiply-adds
 // may differ, at rounding level.
-inline void evaluate_bond_lanes(BondLanes& b, double dt, double mu) {
+inline void evaluate_bond_lanes(BondBlock& __restrict b, PairLanes& __restrict p, double dt,
+                                double mu) {
   for (std::size_t l = 0; l < kBondBatch; ++l) {
     const PairKinematicsOf<Triple> kin =
-        pair_kinematics_of<Triple>(lane(b.xi, l), lane(b.xj, l), b.ri[l], b.rj[l], lane(b.vi, l),
-                                   lane(b.vj, l), lane(b.wi, l), lane(b.wj, l), dt);
+        pair_kinematics_of<Triple>(lane(p.xi, l), lane(p.xj, l), p.ri[l], p.rj[l], lane(p.vi, l),
+                                   lane(p.vj, l), lane(p.wi, l), lane(p.wj, l), dt);
     Triple contact_shear = lane(b.contact_shear, l);
     double fn;
     const LinearContact contact{b.contact_kn[l], b.contact_ks[l], mu};
@@ -85,11 +93,12 @@ inline void evaluate_bond_lanes(BondLanes& b, double dt, double mu) {
     b.twist[l] = carries ? st.twist : 0.0;
     set_lane(b.shear_force, l, select(carries, st.shear_force, none));
     set_lane(b.bending, l, select(carries, st.bending, none));
+    p.failed[l] = b.intact[l] != 0 ? failed : 0;
+    b.intact[l] = carries ? 1 : 0;
     const Triple nxf = cross(kin.normal, f);
-    set_lane(b.force, l, f);
-    set_lane(b.moment_i, l, (-kin.arm_i) * nxf - m);
-    set_lane(b.moment_j, l, (-kin.arm_j) * nxf + m);
-    b.failed[l] = b.intact[l] != 0 ? failed : 0;
+    set_lane(p.force, l, f);
+    set_lane(p.moment_i, l, (-kin.arm_i) * nxf - m);
+    set_lane(p.moment_j, l, (-kin.arm_j) * nxf + m);
   }
 }
 

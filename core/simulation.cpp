@@ -104,6 +104,7 @@ std::size_t Simulation<Dim>::add_bond(std::uint32_t i, std::uint32_t j, double r
                                       double tensile_strength, double shear_strength) {
   if (i == j || i >= p_.size() || j >= p_.size())
     throw std::invalid_argument(fmt::format("bond between invalid balls {} and {}", i, j));
+  sync_bond_state();  // the blocks are rebuilt from bonds_
   BondedPair b;
   b.i = std::min(i, j);
   b.j = std::max(i, j);
@@ -111,6 +112,7 @@ std::size_t Simulation<Dim>::add_bond(std::uint32_t i, std::uint32_t j, double r
   b.tensile_strength = tensile_strength;
   b.shear_strength = shear_strength;
   bonds_.push_back(b);
+  bond_blocks_stale_ = true;
   bond_partners_dirty_ = true;
   rebuild_needed_ = true;
   return bonds_.size() - 1;
@@ -162,6 +164,8 @@ void Simulation<Dim>::load_specimen(const Specimen& s) {
         fmt::format("a {}D specimen cannot be loaded into a {}D run", s.dim, Dim::kDim));
   p_ = ParticleArrays{};
   bonds_.clear();
+  bond_state_in_blocks_ = false;
+  bond_blocks_stale_ = true;
   contacts_.clear();
   wall_contacts_.clear();
   const std::vector<std::uint32_t> order = spatial_order(s);
@@ -276,18 +280,70 @@ void Simulation<Dim>::set_friction(double mu) {
 // --- neighbour search -------------------------------------------------------
 
 template <class Dim>
-void Simulation<Dim>::refresh_bonded_laws() {
-  bonded_laws_.resize(bonds_.size());
-  for (std::size_t k = 0; k < bonds_.size(); ++k) {
-    const LinearContact c = ball_contact(bonds_[k].i, bonds_[k].j);
-    bonded_laws_[k] = BondedLaws{bond_law(bonds_[k]), c.kn, c.ks};
+void Simulation<Dim>::build_bond_blocks() {
+  const std::size_t nb = bonds_.size();
+  bond_blocks_.assign((nb + kBondBatch - 1) / kBondBatch, BondBlock{});
+  for (std::size_t blk = 0; blk < bond_blocks_.size(); ++blk) {
+    BondBlock& out = bond_blocks_[blk];
+    for (std::size_t l = 0; l < kBondBatch; ++l) {
+      const std::size_t k = blk * kBondBatch + l;
+      const BondedPair& b = bonds_[std::min(k, nb - 1)];
+      const bool real = k < nb;
+      out.i[l] = b.i;
+      out.j[l] = b.j;
+      const BondState st = real ? b.state : BondState{};
+      out.normal_force[l] = st.normal_force;
+      out.twist[l] = st.twist;
+      set_lane(out.shear_force, l, st.shear_force);
+      set_lane(out.bending, l, st.bending);
+      set_lane(out.contact_shear, l, real ? b.contact_shear : Vec3::Zero());
+      out.tensile_strength[l] = b.tensile_strength;
+      out.shear_strength[l] = b.shear_strength;
+      out.intact[l] = real && b.mode == BondMode::Intact ? 1 : 0;
+    }
   }
+  bond_blocks_stale_ = false;
+  bond_state_in_blocks_ = false;
+}
+
+template <class Dim>
+void Simulation<Dim>::refresh_bonded_laws() {
+  for (std::size_t k = 0; k < bond_blocks_.size() * kBondBatch; ++k) {
+    BondBlock& blk = bond_blocks_[k / kBondBatch];
+    const std::size_t l = k % kBondBatch;
+    const BondedPair& b = bonds_[std::min(k, bonds_.size() - 1)];
+    const ParallelBond law = bond_law(b);
+    const double fields[7] = {law.kn_area,          law.ks_area, law.kn_inertia,
+                              law.ks_polar,         law.area,    law.radius_over_inertia,
+                              law.radius_over_polar};
+    for (int q = 0; q < 7; ++q) blk.law[q][l] = fields[q];
+    const LinearContact c = ball_contact(b.i, b.j);
+    blk.contact_kn[l] = c.kn;
+    blk.contact_ks[l] = c.ks;
+  }
+}
+
+template <class Dim>
+void Simulation<Dim>::sync_bond_state() const {
+  if (!bond_state_in_blocks_) return;
+  for (std::size_t k = 0; k < bonds_.size(); ++k) {
+    const BondBlock& blk = bond_blocks_[k / kBondBatch];
+    const std::size_t l = k % kBondBatch;
+    BondedPair& b = bonds_[k];
+    b.state.normal_force = blk.normal_force[l];
+    b.state.twist = blk.twist[l];
+    b.state.shear_force = to_vec3(blk.shear_force, l);
+    b.state.bending = to_vec3(blk.bending, l);
+    b.contact_shear = to_vec3(blk.contact_shear, l);
+  }
+  bond_state_in_blocks_ = false;
 }
 
 template <class Dim>
 void Simulation<Dim>::rebuild_lists() {
   const std::size_t n = p_.size();
   ++rebuilds_;
+  if (bond_blocks_stale_) build_bond_blocks();
   refresh_bonded_laws();
   if (bond_partners_dirty_) {
     std::vector<std::uint32_t> count(n + 1, 0);
@@ -596,16 +652,17 @@ void Simulation<Dim>::update_timestep() {
   // The rebuild that calls this has just renewed the bonded pairs' laws.
   for (std::size_t kb = 0; kb < bonds_.size(); ++kb) {
     const BondedPair& b = bonds_[kb];
-    const ParallelBond& law = bonded_laws_[kb].bond;
-    double k = bonded_laws_[kb].contact_kn, r = bonded_laws_[kb].contact_ks;
-    if (b.mode == BondMode::Intact) {
-      k += law.kn_area;
-      r += law.ks_area;
-    }
+    const BondBlock& blk = bond_blocks_[kb / kBondBatch];
+    const std::size_t l = kb % kBondBatch;
+    const bool intact = b.mode == BondMode::Intact;
+    // Contact, plus the bond while it holds: kn_area and ks_area (law fields 0, 1).
+    const double k = blk.contact_kn[l] + (intact ? blk.law[0][l] : 0.0);
+    const double r = blk.contact_ks[l] + (intact ? blk.law[1][l] : 0.0);
     // Each pair counts with its stiffest direction, as kn (not kn + ks) does for the
     // translation: a bond bends about the axes across its normal and twists about the
-    // normal, so it stiffens any one axis of rotation by the larger of the two only.
-    const double rot = b.mode == BondMode::Intact ? std::max(law.kn_inertia, law.ks_polar) : 0.0;
+    // normal, so it stiffens any one axis of rotation by the larger of the two only
+    // (kn_inertia and ks_polar, law fields 2, 3).
+    const double rot = intact ? std::max(blk.law[2][l], blk.law[3][l]) : 0.0;
     kt[b.i] += k;
     kt[b.j] += k;
     kr[b.i] += r * p_.radius[b.i] * p_.radius[b.i] + rot;
@@ -644,54 +701,32 @@ void Simulation<Dim>::compute_bond_forces() {
   const double dt = dt_;
   const double mu = params_.friction;
   const std::size_t nb = bonds_.size();
-  parallel_range((nb + kBondBatch - 1) / kBondBatch, 32, [&](std::size_t batch) {
-    const std::size_t k0 = batch * kBondBatch, n = std::min(kBondBatch, nb - k0);
-    BondLanes lanes;
+  parallel_range(bond_blocks_.size(), 32, [&](std::size_t batch) {
+    BondBlock& blk = bond_blocks_[batch];
+    PairLanes lanes;
     for (std::size_t l = 0; l < kBondBatch; ++l) {
-      // Lanes past the last bond repeat it; their results are dropped.
-      const std::size_t k = k0 + std::min(l, n - 1);
-      const BondedPair& b = bonds_[k];
-      const BondedLaws& laws = bonded_laws_[k];
-      set_lane(lanes.xi, l, p_.x[b.i]);
-      set_lane(lanes.xj, l, p_.x[b.j]);
-      set_lane(lanes.vi, l, p_.v[b.i]);
-      set_lane(lanes.vj, l, p_.v[b.j]);
-      set_lane(lanes.wi, l, p_.w[b.i]);
-      set_lane(lanes.wj, l, p_.w[b.j]);
-      lanes.ri[l] = p_.radius[b.i];
-      lanes.rj[l] = p_.radius[b.j];
-      lanes.normal_force[l] = b.state.normal_force;
-      lanes.twist[l] = b.state.twist;
-      set_lane(lanes.shear_force, l, b.state.shear_force);
-      set_lane(lanes.bending, l, b.state.bending);
-      set_lane(lanes.contact_shear, l, b.contact_shear);
-      const ParallelBond& law = laws.bond;
-      const double fields[7] = {law.kn_area,          law.ks_area, law.kn_inertia,
-                                law.ks_polar,         law.area,    law.radius_over_inertia,
-                                law.radius_over_polar};
-      for (int q = 0; q < 7; ++q) lanes.law[q][l] = fields[q];
-      lanes.contact_kn[l] = laws.contact_kn;
-      lanes.contact_ks[l] = laws.contact_ks;
-      lanes.tensile_strength[l] = b.tensile_strength;
-      lanes.shear_strength[l] = b.shear_strength;
-      lanes.intact[l] = b.mode == BondMode::Intact ? 1 : 0;
+      const std::uint32_t i = blk.i[l], j = blk.j[l];
+      set_lane(lanes.xi, l, p_.x[i]);
+      set_lane(lanes.xj, l, p_.x[j]);
+      set_lane(lanes.vi, l, p_.v[i]);
+      set_lane(lanes.vj, l, p_.v[j]);
+      set_lane(lanes.wi, l, p_.w[i]);
+      set_lane(lanes.wj, l, p_.w[j]);
+      lanes.ri[l] = p_.radius[i];
+      lanes.rj[l] = p_.radius[j];
     }
-    evaluate_bond_lanes(lanes, dt, mu);
-    for (std::size_t l = 0; l < n; ++l) {
-      BondedPair& b = bonds_[k0 + l];
-      b.contact_shear = to_vec3(lanes.contact_shear, l);
-      b.state.normal_force = lanes.normal_force[l];
-      b.state.twist = lanes.twist[l];
-      b.state.shear_force = to_vec3(lanes.shear_force, l);
-      b.state.bending = to_vec3(lanes.bending, l);
+    evaluate_bond_lanes(blk, lanes, dt, mu);
+    const std::size_t k0 = batch * kBondBatch;
+    for (std::size_t l = 0; l < std::min(kBondBatch, nb - k0); ++l) {
       if (lanes.failed[l] != 0) {
-        b.mode = static_cast<BondMode>(lanes.failed[l]);
+        bonds_[k0 + l].mode = static_cast<BondMode>(lanes.failed[l]);
         step_flags_.fetch_or(kFlagBondBroke, std::memory_order_relaxed);
       }
       out_[k0 + l] = PairOutput{to_vec3(lanes.force, l), to_vec3(lanes.moment_i, l),
                                 to_vec3(lanes.moment_j, l)};
     }
   });
+  bond_state_in_blocks_ = true;
 }
 
 template <class Dim>
@@ -967,6 +1002,7 @@ double Simulation<Dim>::kinetic_energy() const {
 
 template <class Dim>
 double Simulation<Dim>::strain_energy() const {
+  sync_bond_state();
   double e = 0.0;
   for (const BondedPair& b : bonds_) {
     const double overlap = p_.radius[b.i] + p_.radius[b.j] - (p_.x[b.j] - p_.x[b.i]).norm();

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/bond_lanes.h"
 #include "core/contact_linear.h"
 #include "core/dimension.h"
 #include "core/parallel_bond.h"
@@ -132,7 +133,10 @@ class Simulation {
   const WallSet& walls() const { return walls_; }
   ParticleArrays& particles() { return p_; }
   const ParticleArrays& particles() const { return p_; }
-  const std::vector<BondedPair>& bonds() const { return bonds_; }
+  const std::vector<BondedPair>& bonds() const {
+    sync_bond_state();
+    return bonds_;
+  }
   const std::vector<ContactPair>& contacts() const { return contacts_; }
   const std::vector<WallContact>& wall_contacts() const { return wall_contacts_; }
   const std::vector<Crack>& cracks() const { return cracks_; }
@@ -179,15 +183,13 @@ class Simulation {
   void finish_step();
   LinearContact ball_contact(std::uint32_t i, std::uint32_t j) const;
   ParallelBond bond_law(const BondedPair& b) const;
-  // The laws of every bonded pair, from the radii, kept beside the bonds and renewed
-  // at each neighbour rebuild (a radius change always asks for one): the divisions
-  // that make them cost a bonded step more than reading them does (+12 % on a cut
-  // specimen of 30,000 balls and 88,000 bonds).
-  struct BondedLaws {
-    ParallelBond bond;
-    double contact_kn, contact_ks;
-  };
+  // The bonded pairs' state and laws live in batches of lanes (core/bond_lanes.h)
+  // while the run goes on; bonds_ keeps what identifies each pair, its mode, and gets
+  // its state back when someone looks. The laws are renewed from the radii at each
+  // neighbour rebuild (a radius change always asks for one).
+  void build_bond_blocks();
   void refresh_bonded_laws();
+  void sync_bond_state() const;
 
   struct PairOutput {
     Vec3 force_j, moment_i, moment_j;
@@ -197,8 +199,10 @@ class Simulation {
   int threads_ = 1;
   std::unique_ptr<tbb::task_arena> arena_;
   ParticleArrays p_;
-  std::vector<BondedPair> bonds_;
-  std::vector<BondedLaws> bonded_laws_;
+  mutable std::vector<BondedPair> bonds_;  // state synced from the blocks on demand
+  std::vector<BondBlock> bond_blocks_;
+  bool bond_blocks_stale_ = true;              // bonds_ changed: rebuild the blocks
+  mutable bool bond_state_in_blocks_ = false;  // bonds_'s state is behind the blocks'
   std::vector<ContactPair> contacts_;
   std::vector<WallContact> wall_contacts_;
   WallSet walls_;

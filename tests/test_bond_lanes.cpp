@@ -103,7 +103,8 @@ TEST(BondLanes, MatchTheScalarLawsPairByPair) {
   int broke = 0, slipped = 0, apart = 0;
   for (int batch = 0; batch < 200; ++batch) {
     PairInput in[kBondBatch];
-    BondLanes lanes;
+    BondBlock block;
+    PairLanes lanes;
     for (std::size_t l = 0; l < kBondBatch; ++l) {
       PairInput& p = in[l];
       p = random_pair(rng, l % 2 == 1);
@@ -117,22 +118,22 @@ TEST(BondLanes, MatchTheScalarLawsPairByPair) {
       lanes.rj[l] = p.rj;
       // A broken bond's state is zero, as the engine keeps it.
       const BondState st = p.intact ? p.state : BondState{};
-      lanes.normal_force[l] = st.normal_force;
-      lanes.twist[l] = st.twist;
-      set_lane(lanes.shear_force, l, st.shear_force);
-      set_lane(lanes.bending, l, st.bending);
-      set_lane(lanes.contact_shear, l, p.contact_shear);
+      block.normal_force[l] = st.normal_force;
+      block.twist[l] = st.twist;
+      set_lane(block.shear_force, l, st.shear_force);
+      set_lane(block.bending, l, st.bending);
+      set_lane(block.contact_shear, l, p.contact_shear);
       const double fields[7] = {p.law.kn_area,          p.law.ks_area, p.law.kn_inertia,
                                 p.law.ks_polar,         p.law.area,    p.law.radius_over_inertia,
                                 p.law.radius_over_polar};
-      for (int q = 0; q < 7; ++q) lanes.law[q][l] = fields[q];
-      lanes.contact_kn[l] = p.kn;
-      lanes.contact_ks[l] = p.ks;
-      lanes.tensile_strength[l] = p.tensile;
-      lanes.shear_strength[l] = p.shear;
-      lanes.intact[l] = p.intact ? 1 : 0;
+      for (int q = 0; q < 7; ++q) block.law[q][l] = fields[q];
+      block.contact_kn[l] = p.kn;
+      block.contact_ks[l] = p.ks;
+      block.tensile_strength[l] = p.tensile;
+      block.shear_strength[l] = p.shear;
+      block.intact[l] = p.intact ? 1 : 0;
     }
-    evaluate_bond_lanes(lanes, dt, mu);
+    evaluate_bond_lanes(block, lanes, dt, mu);
     for (std::size_t l = 0; l < kBondBatch; ++l) {
       const int lane_id = static_cast<int>(l);
       const PairResult want = scalar_pair(in[l], dt, mu);
@@ -140,6 +141,7 @@ TEST(BondLanes, MatchTheScalarLawsPairByPair) {
                                     ? static_cast<BondMode>(lanes.failed[l])
                                     : (in[l].intact ? BondMode::Intact : BondMode::Tension);
       EXPECT_EQ(got_mode, want.mode) << "lane " << l;
+      EXPECT_EQ(block.intact[l] != 0, want.mode == BondMode::Intact) << "lane " << l;
       if (in[l].intact && want.mode != BondMode::Intact) ++broke;
       if (in[l].xj.norm() > 0 && (in[l].xj - in[l].xi).norm() > in[l].ri + in[l].rj) ++apart;
       if (want.contact_shear.norm() < 0.999 * in[l].contact_shear.norm()) ++slipped;
@@ -149,15 +151,15 @@ TEST(BondLanes, MatchTheScalarLawsPairByPair) {
       expect_close(to_vec3(lanes.force, l), want.force, fscale, "force", lane_id);
       expect_close(to_vec3(lanes.moment_i, l), want.moment_i, mscale, "moment on i", lane_id);
       expect_close(to_vec3(lanes.moment_j, l), want.moment_j, mscale, "moment on j", lane_id);
-      expect_close(to_vec3(lanes.contact_shear, l), want.contact_shear, fscale, "contact shear",
+      expect_close(to_vec3(block.contact_shear, l), want.contact_shear, fscale, "contact shear",
                    lane_id);
-      expect_close(to_vec3(lanes.shear_force, l), want.state.shear_force, fscale, "bond shear",
+      expect_close(to_vec3(block.shear_force, l), want.state.shear_force, fscale, "bond shear",
                    lane_id);
-      expect_close(to_vec3(lanes.bending, l), want.state.bending, mscale, "bending", lane_id);
-      EXPECT_NEAR(lanes.normal_force[l], want.state.normal_force,
+      expect_close(to_vec3(block.bending, l), want.state.bending, mscale, "bending", lane_id);
+      EXPECT_NEAR(block.normal_force[l], want.state.normal_force,
                   1e-11 * (fscale + std::abs(want.state.normal_force)))
           << "lane " << l;
-      EXPECT_NEAR(lanes.twist[l], want.state.twist, 1e-11 * (mscale + std::abs(want.state.twist)))
+      EXPECT_NEAR(block.twist[l], want.state.twist, 1e-11 * (mscale + std::abs(want.state.twist)))
           << "lane " << l;
     }
   }

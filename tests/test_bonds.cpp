@@ -222,6 +222,35 @@ std::unique_ptr<Simulation<Dim>> spin_pair(const Vec3& n, const Vec3& spin_axis,
   return sim;
 }
 
+TEST(Bonds, AStateCarriedInTheKernelsLanesSurvivesABondAddedMidRun) {
+  // The bending of a spun pair (kept in the kernel's lanes between steps) is what the
+  // pair reports, and a bond added to two other balls half-way leaves it as it is.
+  const Vec3 n = Vec3(1, 1, 0).normalized(), axis = Vec3(0, 0, 1);
+  const auto reference = spin_pair<Space3D>(n, axis, 1e-4, 100);
+  const Vec3 expected = reference->bonds()[0].state.bending;
+  ASSERT_GT(expected.norm(), 0.0);
+  const double r = 1e-3;
+  auto sim = std::make_unique<Simulation<Space3D>>(clean_params());
+  const Vec3 xi = Vec3::Zero(), xj = (2 * r + 1e-9) * n;
+  sim->add_particle(xi, r);
+  sim->add_particle(xj, r);
+  sim->add_particle(Vec3(0, 0, 10e-3), r);
+  sim->add_particle(Vec3(2 * r + 1e-9, 0, 10e-3), r);
+  sim->add_bond(0, 1, r, kHuge, kHuge);
+  sim->step();
+  const double dt = reference->dt();
+  ASSERT_EQ(sim->dt(), dt);
+  const double w = 1e-4 / (2.0 * dt * 100);
+  for (int k = 0; k < 100; ++k) {
+    if (k == 50) sim->add_bond(2, 3, r, kHuge, kHuge);
+    prescribe(*sim, 0, xi, Vec3::Zero(), -w * axis);
+    prescribe(*sim, 1, xj, Vec3::Zero(), w * axis);
+    sim->step();
+  }
+  EXPECT_EQ(sim->bonds()[0].state.bending, expected);
+  EXPECT_EQ(sim->bonds()[1].state.bending, Vec3::Zero());
+}
+
 TEST(Bonds, BendingMomentIsKnTimesInertiaTimesRotation3D) {
   // Relative rotation theta = 1e-4 rad about b perpendicular to n:
   // Ms on j = -kn_b I theta b, kn_b = 16e9 / 2e-3 = 8e12 Pa/m, I = pi Rb^4 / 4.

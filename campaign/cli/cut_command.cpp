@@ -1,9 +1,9 @@
 // `rockcut cut`: one linear cutting test from flags or a job file. A job file holds the
 // same parameters as a study's jobs (the flag names with '_'), resolved by the same code.
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <memory>
-
-#include <fmt/format.h>
 
 #include "campaign/cli/commands.h"
 #include "campaign/job.h"
@@ -35,7 +35,8 @@ Params job_params(const CutArgs& a, YamlDocument* doc) {
     } catch (const InputError& e) {
       throw UsageError(e.what());
     }
-    if (!doc->json.is_object()) throw UsageError(a.job_file + ": a job file is a map of parameters");
+    if (!doc->json.is_object())
+      throw UsageError(a.job_file + ": a job file is a map of parameters");
     for (const auto& [k, v] : doc->json.items()) {
       if (k == "snapshots" || k == "out") continue;  // outputs, not parameters
       p[k] = v;
@@ -71,15 +72,25 @@ void run(const CutArgs& a) {
                       job.confinement * 1e-6, job.fidelity, job.seed);
   job.threads = a.threads;
   if (snapshots) job.snapshot_dir = dir + "/snapshots";
-  std::shared_ptr<Progress> progress;
+  // One bar a pass, in mm of cutter travel.
+  struct PassProgress {
+    std::unique_ptr<Progress> bar;
+    int pass = 0;
+  };
+  auto progress = std::make_shared<PassProgress>();
   if (!a.quiet) {
-    progress = std::make_shared<Progress>("cut", 1.0, "of the cut");
     job.on_progress = [progress](int pass, double done, double total) {
-      progress->update(done / total, fmt::format("pass {}, {:.2f} of {:.2f} mm", pass, done * 1e3, total * 1e3));
+      if (pass != progress->pass) {
+        if (progress->bar) progress->bar->finish();
+        progress->bar =
+            std::make_unique<Progress>(fmt::format("cut, pass {}", pass), total * 1e3, "mm");
+        progress->pass = pass;
+      }
+      progress->bar->update(done * 1e3);
     };
   }
   const CutResult r = run_cut(job);
-  if (progress) progress->finish();
+  if (progress->bar) progress->bar->finish();
   nlohmann::ordered_json j = cut_record(job, r);
   j["job_id"] = job_id(resolved);
   if (!a.no_files) {
@@ -95,7 +106,8 @@ void param_flag(CLI::App* c, const std::shared_ptr<CutArgs>& a, const std::strin
                 const std::string& help) {
   std::string key = name;
   for (char& ch : key) ch = ch == '-' ? '_' : ch;
-  c->add_option_function<T>("--" + name, [a, key](const T& v) { a->flags[key] = v; }, help);
+  c->add_option_function<T>(
+      "--" + name, [a, key](const T& v) { a->flags[key] = v; }, help);
 }
 
 }  // namespace
@@ -119,13 +131,17 @@ void add_cut_command(CLI::App& app) {
   param_flag<double>(c, a, "velocity-m-s", "cutting velocity (default 1)");
   param_flag<double>(c, a, "confinement-mpa", "mud pressure (default 0)");
   param_flag<double>(c, a, "cut-length-mm", "cut length (default: the profile's)");
-  param_flag<double>(c, a, "block-width-mm", "3D block width (default 2.5 x groove; slab: the groove)");
-  param_flag<std::string>(c, a, "setup", "block | slab (3D slab test: sample as wide as the groove, half-height side walls)");
+  param_flag<double>(c, a, "block-width-mm",
+                     "3D block width (default 2.5 x groove; slab: the groove)");
+  param_flag<std::string>(
+      c, a, "setup",
+      "block | slab (3D slab test: sample as wide as the groove, half-height side walls)");
   param_flag<std::string>(c, a, "fidelity", "thesis | standard | quick | test (default quick)");
   param_flag<std::uint64_t>(c, a, "seed", "specimen seed (default 1)");
   c->add_option("--threads", a->threads, "threads (default: all cores)");
   c->add_option("--out", a->out, "folder for signals, plots, snapshots");
-  c->add_flag("--snapshots", a->snapshots, "write VTK snapshots (ParaView) at the end of each pass");
+  c->add_flag("--snapshots", a->snapshots,
+              "write VTK snapshots (ParaView) at the end of each pass");
   c->add_flag("--no-files", a->no_files, "write no signal or plot files");
   c->add_flag("--quiet", a->quiet, "no progress output");
   c->add_option("--format", a->format, "table | json | csv")->capture_default_str();
