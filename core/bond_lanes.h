@@ -48,6 +48,21 @@ struct BondBlock {
   std::int64_t intact[kBondBatch];
 };
 
+// A lane's laws as the pair type the laws are written for, and back.
+[[gnu::always_inline]] inline ParallelBond lane_law(const BondBlock& b, std::size_t l) {
+  return {b.law[0][l], b.law[1][l], b.law[2][l], b.law[3][l],
+          b.law[4][l], b.law[5][l], b.law[6][l]};
+}
+inline void set_lane_law(BondBlock& b, std::size_t l, const ParallelBond& law,
+                         const LinearContact& contact) {
+  const double fields[7] = {law.kn_area,          law.ks_area, law.kn_inertia,
+                            law.ks_polar,         law.area,    law.radius_over_inertia,
+                            law.radius_over_polar};
+  for (int q = 0; q < 7; ++q) b.law[q][l] = fields[q];
+  b.contact_kn[l] = contact.kn;
+  b.contact_ks[l] = contact.ks;
+}
+
 // The balls' motion at each lane's two ends, and what the step gives back.
 struct PairLanes {
   Lanes3 xi, xj, vi, vj, wi, wj;
@@ -70,8 +85,7 @@ inline void evaluate_bond_lanes(BondBlock& __restrict b, PairLanes& __restrict p
     double fn;
     const LinearContact contact{b.contact_kn[l], b.contact_ks[l], mu};
     const Triple fc = contact.evaluate(kin, dt, contact_shear, fn);
-    const ParallelBond law{b.law[0][l], b.law[1][l], b.law[2][l], b.law[3][l],
-                           b.law[4][l], b.law[5][l], b.law[6][l]};
+    const ParallelBond law = lane_law(b, l);
     BondStateOf<Triple> st{b.normal_force[l], lane(b.shear_force, l), b.twist[l],
                            lane(b.bending, l)};
     Triple mb;

@@ -312,14 +312,7 @@ void Simulation<Dim>::refresh_bonded_laws() {
     BondBlock& blk = bond_blocks_[k / kBondBatch];
     const std::size_t l = k % kBondBatch;
     const BondedPair& b = bonds_[std::min(k, bonds_.size() - 1)];
-    const ParallelBond law = bond_law(b);
-    const double fields[7] = {law.kn_area,          law.ks_area, law.kn_inertia,
-                              law.ks_polar,         law.area,    law.radius_over_inertia,
-                              law.radius_over_polar};
-    for (int q = 0; q < 7; ++q) blk.law[q][l] = fields[q];
-    const LinearContact c = ball_contact(b.i, b.j);
-    blk.contact_kn[l] = c.kn;
-    blk.contact_ks[l] = c.ks;
+    set_lane_law(blk, l, bond_law(b), ball_contact(b.i, b.j));
   }
 }
 
@@ -655,14 +648,13 @@ void Simulation<Dim>::update_timestep() {
     const BondBlock& blk = bond_blocks_[kb / kBondBatch];
     const std::size_t l = kb % kBondBatch;
     const bool intact = b.mode == BondMode::Intact;
-    // Contact, plus the bond while it holds: kn_area and ks_area (law fields 0, 1).
-    const double k = blk.contact_kn[l] + (intact ? blk.law[0][l] : 0.0);
-    const double r = blk.contact_ks[l] + (intact ? blk.law[1][l] : 0.0);
+    const ParallelBond law = lane_law(blk, l);
+    const double k = blk.contact_kn[l] + (intact ? law.kn_area : 0.0);
+    const double r = blk.contact_ks[l] + (intact ? law.ks_area : 0.0);
     // Each pair counts with its stiffest direction, as kn (not kn + ks) does for the
     // translation: a bond bends about the axes across its normal and twists about the
-    // normal, so it stiffens any one axis of rotation by the larger of the two only
-    // (kn_inertia and ks_polar, law fields 2, 3).
-    const double rot = intact ? std::max(blk.law[2][l], blk.law[3][l]) : 0.0;
+    // normal, so it stiffens any one axis of rotation by the larger of the two only.
+    const double rot = intact ? std::max(law.kn_inertia, law.ks_polar) : 0.0;
     kt[b.i] += k;
     kt[b.j] += k;
     kr[b.i] += r * p_.radius[b.i] * p_.radius[b.i] + rot;

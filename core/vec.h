@@ -22,7 +22,6 @@ struct Triple {
 [[gnu::always_inline]] inline Triple operator-(const Triple& a, const Triple& b) {
   return {a.x - b.x, a.y - b.y, a.z - b.z};
 }
-[[gnu::always_inline]] inline Triple operator-(const Triple& a) { return {-a.x, -a.y, -a.z}; }
 [[gnu::always_inline]] inline Triple operator*(double s, const Triple& a) {
   return {s * a.x, s * a.y, s * a.z};
 }

@@ -123,12 +123,7 @@ TEST(BondLanes, MatchTheScalarLawsPairByPair) {
       set_lane(block.shear_force, l, st.shear_force);
       set_lane(block.bending, l, st.bending);
       set_lane(block.contact_shear, l, p.contact_shear);
-      const double fields[7] = {p.law.kn_area,          p.law.ks_area, p.law.kn_inertia,
-                                p.law.ks_polar,         p.law.area,    p.law.radius_over_inertia,
-                                p.law.radius_over_polar};
-      for (int q = 0; q < 7; ++q) block.law[q][l] = fields[q];
-      block.contact_kn[l] = p.kn;
-      block.contact_ks[l] = p.ks;
+      set_lane_law(block, l, p.law, LinearContact{p.kn, p.ks, mu});
       block.tensile_strength[l] = p.tensile;
       block.shear_strength[l] = p.shear;
       block.intact[l] = p.intact ? 1 : 0;
