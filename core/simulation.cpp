@@ -40,7 +40,88 @@ double sign(double v) { return (v > 0.0) - (v < 0.0); }
               f.z() - alpha * std::abs(f.z()) * sign(v.z()));
 }
 
+// Bounding boxes of the active walls and of each of their faces (planes are unbounded).
+struct FaceBox {
+  Vec3 lo, hi;
+  bool bounded;
+  bool excludes(const Vec3& x, double reach) const {
+    return bounded &&
+           ((x.array() < lo.array() - reach).any() || (x.array() > hi.array() + reach).any());
+  }
+};
+struct WallBoxes {
+  FaceBox box;
+  std::vector<std::pair<int, FaceBox>> faces;
+};
+
+std::vector<WallBoxes> active_wall_boxes(const WallSet& walls) {
+  std::vector<WallBoxes> active;
+  for (const Wall& w : walls.walls()) {
+    if (!w.active || w.faces.empty()) continue;
+    WallBoxes wf;
+    wf.box = {Vec3::Constant(std::numeric_limits<double>::max()),
+              Vec3::Constant(-std::numeric_limits<double>::max()), true};
+    for (int fi : w.faces) {
+      const WallFace& f = walls.faces()[static_cast<std::size_t>(fi)];
+      FaceBox b{f.a, f.a, f.kind != FaceKind::Plane};
+      if (f.kind != FaceKind::Plane) {
+        b.lo = b.lo.cwiseMin(f.b);
+        b.hi = b.hi.cwiseMax(f.b);
+      }
+      if (f.kind == FaceKind::Triangle) {
+        b.lo = b.lo.cwiseMin(f.c);
+        b.hi = b.hi.cwiseMax(f.c);
+      }
+      wf.box.bounded = wf.box.bounded && b.bounded;
+      wf.box.lo = wf.box.lo.cwiseMin(b.lo);
+      wf.box.hi = wf.box.hi.cwiseMax(b.hi);
+      wf.faces.emplace_back(fi, b);
+    }
+    active.push_back(std::move(wf));
+  }
+  return active;
+}
+
+// Whether a face is a ball's wall candidate: within its radius + skin (a plane also
+// from behind, down to that depth).
+bool wall_candidate(const WallFace& f, const FaceDistance& d, double reach) {
+  return d.distance < reach && !(f.kind == FaceKind::Plane && d.distance < -reach);
+}
+
 }  // namespace
+
+// The cells of a neighbour rebuild: half the largest cut-off wide at least, balls
+// listed cell by cell.
+struct NeighbourGrid {
+  Vec3 lo = Vec3::Zero();
+  int dims[3] = {1, 1, 1};
+  double inv[3] = {1.0, 1.0, 1.0}, width[3] = {1.0, 1.0, 1.0};
+  std::vector<std::uint32_t> cell_start, cell_balls;
+  std::vector<double> cell_rmax;  // the largest ball of each cell
+
+  int cell_of(const Vec3& x, int a) const {
+    return std::clamp(static_cast<int>((x[a] - lo[a]) * inv[a]), 0, dims[a] - 1);
+  }
+  std::size_t index(int x, int y, int z) const {
+    return (static_cast<std::size_t>(z) * dims[1] + y) * dims[0] + x;
+  }
+  // Gap from x to cell c along axis a (0 inside it).
+  double gap(const Vec3& x, int a, int c) const {
+    const double c_lo = lo[a] + c * width[a];
+    return std::max({0.0, c_lo - x[a], x[a] - (c_lo + width[a])});
+  }
+  // How far from x a ball's centre can be and still lie outside the cells within two
+  // of x's: the distance to the nearest cell beyond them (no balls lie off the grid).
+  double scanned_reach(const Vec3& x) const {
+    double reach = std::numeric_limits<double>::max();
+    for (int a = 0; a < 3; ++a) {
+      const int c = cell_of(x, a);
+      if (c - 2 > 0) reach = std::min(reach, x[a] - (lo[a] + (c - 2) * width[a]));
+      if (c + 2 < dims[a] - 1) reach = std::min(reach, lo[a] + (c + 3) * width[a] - x[a]);
+    }
+    return reach;
+  }
+};
 
 SimulationParams simulation_params(const Material& m) {
   SimulationParams p;
@@ -380,7 +461,9 @@ void Simulation<Dim>::rebuild_lists() {
   // ball is below its radius + the cell's largest radius + skin: a fine ball among
   // fine ones scans a fraction of what 27 cells sized by the coarse zone cover.
   const double cell = 0.5 * (2.0 * rmax + skin_);
-  int dims[3];
+  NeighbourGrid grid;
+  grid.lo = lo;
+  int* dims = grid.dims;
   for (int a = 0; a < 3; ++a) {
     const double extent = hi[a] - lo[a];
     // floor, not floor + 1: every cell must be at least half the largest cut-off wide,
@@ -391,69 +474,61 @@ void Simulation<Dim>::rebuild_lists() {
   // Cap the grid for scattered balls; blow-up detection catches the runaways.
   while (static_cast<double>(dims[0]) * dims[1] * dims[2] > 8.0 * static_cast<double>(n) + 64)
     for (int a = 0; a < 3; ++a) dims[a] = std::max(1, dims[a] / 2);
-  const double inv[3] = {dims[0] / (hi[0] - lo[0] + 1e-300), dims[1] / (hi[1] - lo[1] + 1e-300),
-                         dims[2] / (hi[2] - lo[2] + 1e-300)};
-  auto cell_of = [&](const Vec3& x, int a) {
-    return std::clamp(static_cast<int>((x[a] - lo[a]) * inv[a]), 0, dims[a] - 1);
-  };
+  for (int a = 0; a < 3; ++a) {
+    grid.inv[a] = dims[a] / (hi[a] - lo[a] + 1e-300);
+    grid.width[a] = 1.0 / grid.inv[a];
+  }
   const std::size_t ncells = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
-  std::vector<std::uint32_t> cell_start(ncells + 1, 0), cell_index(n), cell_balls(n);
+  grid.cell_start.assign(ncells + 1, 0);
+  grid.cell_balls.resize(n);
+  std::vector<std::uint32_t> cell_index(n);
   constexpr std::uint32_t kNoCell = std::numeric_limits<std::uint32_t>::max();
   for (std::size_t i = 0; i < n; ++i) {
     if (p_.frozen[i]) {
       cell_index[i] = kNoCell;
       continue;
     }
-    const std::size_t c =
-        (static_cast<std::size_t>(cell_of(p_.x[i], 2)) * dims[1] + cell_of(p_.x[i], 1)) * dims[0] +
-        cell_of(p_.x[i], 0);
+    const Vec3& x = p_.x[i];
+    const std::size_t c = grid.index(grid.cell_of(x, 0), grid.cell_of(x, 1), grid.cell_of(x, 2));
     cell_index[i] = static_cast<std::uint32_t>(c);
-    ++cell_start[c + 1];
+    ++grid.cell_start[c + 1];
   }
-  std::partial_sum(cell_start.begin(), cell_start.end(), cell_start.begin());
-  // The largest ball of each cell bounds how far a partner in it can be.
-  std::vector<double> cell_rmax(ncells, 0.0);
+  std::partial_sum(grid.cell_start.begin(), grid.cell_start.end(), grid.cell_start.begin());
+  grid.cell_rmax.assign(ncells, 0.0);
   for (std::size_t i = 0; i < n; ++i)
     if (cell_index[i] != kNoCell)
-      cell_rmax[cell_index[i]] = std::max(cell_rmax[cell_index[i]], p_.radius[i]);
+      grid.cell_rmax[cell_index[i]] = std::max(grid.cell_rmax[cell_index[i]], p_.radius[i]);
   {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    std::vector<std::uint32_t> fill(grid.cell_start.begin(), grid.cell_start.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
       if (cell_index[i] != kNoCell)
-        cell_balls[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
+        grid.cell_balls[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
   }
 
   // Scan the neighbour cells of ball i; j > i only, bonded pairs excluded.
-  const double width[3] = {1.0 / inv[0], 1.0 / inv[1], 1.0 / inv[2]};
-  auto gap = [&](const Vec3& x, int a, int c) {
-    const double c_lo = lo[a] + c * width[a];
-    return std::max({0.0, c_lo - x[a], x[a] - (c_lo + width[a])});
-  };
   auto for_neighbours = [&](std::uint32_t i, auto&& emit) {
     if (p_.frozen[i]) return;
     const Vec3& xi = p_.x[i];
     const double reach = p_.radius[i] + rmax + skin_;
     const double reach2 = reach * reach * (1.0 + 1e-9);
-    const int ci[3] = {cell_of(xi, 0), cell_of(xi, 1), cell_of(xi, 2)};
+    const int ci[3] = {grid.cell_of(xi, 0), grid.cell_of(xi, 1), grid.cell_of(xi, 2)};
     for (int z = std::max(0, ci[2] - 2); z <= std::min(dims[2] - 1, ci[2] + 2); ++z) {
-      const double gz = gap(xi, 2, z);
+      const double gz = grid.gap(xi, 2, z);
       if (gz * gz >= reach2) continue;
       for (int y = std::max(0, ci[1] - 2); y <= std::min(dims[1] - 1, ci[1] + 2); ++y) {
-        const double gy = gap(xi, 1, y);
+        const double gy = grid.gap(xi, 1, y);
         if (gz * gz + gy * gy >= reach2) continue;
         for (int x = std::max(0, ci[0] - 2); x <= std::min(dims[0] - 1, ci[0] + 2); ++x) {
-          const double gx = gap(xi, 0, x);
-          const std::size_t c = (static_cast<std::size_t>(z) * dims[1] + y) * dims[0] + x;
-          const double cell_reach = p_.radius[i] + cell_rmax[c] + skin_;
+          const double gx = grid.gap(xi, 0, x);
+          const std::size_t c = grid.index(x, y, z);
+          const double cell_reach = p_.radius[i] + grid.cell_rmax[c] + skin_;
           if (gz * gz + gy * gy + gx * gx >= cell_reach * cell_reach * (1.0 + 1e-9)) continue;
-          for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k) {
-            const std::uint32_t j = cell_balls[k];
+          for (std::uint32_t k = grid.cell_start[c]; k < grid.cell_start[c + 1]; ++k) {
+            const std::uint32_t j = grid.cell_balls[k];
             if (j <= i) continue;
             const double cut = p_.radius[i] + p_.radius[j] + skin_;
             if ((p_.x[j] - xi).squaredNorm() >= cut * cut) continue;
-            const auto b0 = bond_partners_.begin() + bond_partner_start_[i];
-            const auto b1 = bond_partners_.begin() + bond_partner_start_[i + 1];
-            if (std::binary_search(b0, b1, j)) continue;
+            if (bonded(i, j)) continue;
             emit(j);
           }
         }
@@ -513,6 +588,7 @@ void Simulation<Dim>::rebuild_lists() {
   for (const Wall& w : walls_.walls()) wall_disp_at_build_.push_back(w.displacement);
   build_gather();
   update_timestep();
+  set_move_allowances(grid, rmax);
   rebuild_needed_ = false;
 }
 
@@ -524,55 +600,17 @@ template <class Dim>
 void Simulation<Dim>::find_wall_contacts() {
   const std::size_t n = p_.size();
   const auto& faces = walls_.faces();
-  struct Box {
-    Vec3 lo, hi;
-    bool bounded;
-    bool excludes(const Vec3& x, double reach) const {
-      return bounded &&
-             ((x.array() < lo.array() - reach).any() || (x.array() > hi.array() + reach).any());
-    }
-  };
-  struct WallFaces {
-    Box box;
-    std::vector<std::pair<int, Box>> faces;
-  };
-  std::vector<WallFaces> active;
-  for (const Wall& w : walls_.walls()) {
-    if (!w.active || w.faces.empty()) continue;
-    WallFaces wf;
-    wf.box = {Vec3::Constant(std::numeric_limits<double>::max()),
-              Vec3::Constant(-std::numeric_limits<double>::max()), true};
-    for (int fi : w.faces) {
-      const WallFace& f = faces[static_cast<std::size_t>(fi)];
-      Box b{f.a, f.a, f.kind != FaceKind::Plane};
-      if (f.kind != FaceKind::Plane) {
-        b.lo = b.lo.cwiseMin(f.b);
-        b.hi = b.hi.cwiseMax(f.b);
-      }
-      if (f.kind == FaceKind::Triangle) {
-        b.lo = b.lo.cwiseMin(f.c);
-        b.hi = b.hi.cwiseMax(f.c);
-      }
-      wf.box.bounded = wf.box.bounded && b.bounded;
-      wf.box.lo = wf.box.lo.cwiseMin(b.lo);
-      wf.box.hi = wf.box.hi.cwiseMax(b.hi);
-      wf.faces.emplace_back(fi, b);
-    }
-    active.push_back(std::move(wf));
-  }
+  const std::vector<WallBoxes> active = active_wall_boxes(walls_);
   auto for_candidates = [&](std::uint32_t i, auto&& emit) {
     if (p_.frozen[i]) return;
     const Vec3& x = p_.x[i];
     const double reach = p_.radius[i] + skin_;
-    for (const WallFaces& w : active) {
+    for (const WallBoxes& w : active) {
       if (w.box.excludes(x, reach)) continue;
       for (const auto& [fi, box] : w.faces) {
         if (box.excludes(x, reach)) continue;
         const WallFace& f = faces[static_cast<std::size_t>(fi)];
-        const FaceDistance d = face_distance(f, x);
-        if (d.distance >= reach) continue;
-        if (f.kind == FaceKind::Plane && d.distance < -reach) continue;
-        emit(fi);
+        if (wall_candidate(f, face_distance(f, x), reach)) emit(fi);
       }
     }
   };
@@ -605,6 +643,67 @@ void Simulation<Dim>::find_wall_contacts() {
     });
   });
   wall_contact_start_ = std::move(count);
+}
+
+// Between rebuilds a ball may move half the skin: any pair left off the lists is at
+// least a skin apart. A fast ball with room around it (a grain thrown off the crushed
+// zone) may move half its real clearance c instead: two balls moving c_i / 2 and c_j / 2
+// close a gap of at least max(c_i, c_j) by less than that, and so do a ball and a wall
+// that moves at most half a skin. Grains in free flight asked for a full rebuild every
+// ~15 steps of a thesis cut before.
+template <class Dim>
+void Simulation<Dim>::set_move_allowances(const NeighbourGrid& grid, double rmax) {
+  const std::size_t n = p_.size();
+  move_allowance2_.assign(n, 0.25 * skin_ * skin_);
+  // Only a ball that would use up the skin within this many steps is worth the search.
+  constexpr double kSteps = 100.0;
+  const double fast = 0.5 * skin_ / (kSteps * dt_);
+  std::vector<std::uint32_t> movers;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!p_.frozen[i] && p_.v[i].squaredNorm() > fast * fast)
+      movers.push_back(static_cast<std::uint32_t>(i));
+  if (movers.empty()) return;
+  const std::vector<WallBoxes> walls = active_wall_boxes(walls_);
+  const int* dims = grid.dims;
+  arena_->execute([&] {
+    parallel_range(movers.size(), 8, [&](std::size_t k) {
+      const std::uint32_t i = movers[k];
+      const Vec3& xi = p_.x[i];
+      const double ri = p_.radius[i];
+      // Balls beyond the cells scanned are at least this far.
+      double clear = grid.scanned_reach(xi) - ri - rmax;
+      const int ci[3] = {grid.cell_of(xi, 0), grid.cell_of(xi, 1), grid.cell_of(xi, 2)};
+      for (int z = std::max(0, ci[2] - 2); z <= std::min(dims[2] - 1, ci[2] + 2); ++z) {
+        for (int y = std::max(0, ci[1] - 2); y <= std::min(dims[1] - 1, ci[1] + 2); ++y) {
+          for (int x = std::max(0, ci[0] - 2); x <= std::min(dims[0] - 1, ci[0] + 2); ++x) {
+            const std::size_t c = grid.index(x, y, z);
+            const double g = std::hypot(grid.gap(xi, 0, x), grid.gap(xi, 1, y), grid.gap(xi, 2, z));
+            if (g - ri - grid.cell_rmax[c] >= clear) continue;
+            for (std::uint32_t e = grid.cell_start[c]; e < grid.cell_start[c + 1]; ++e) {
+              const std::uint32_t j = grid.cell_balls[e];
+              if (j == i || bonded(i, j)) continue;
+              const double cut = ri + p_.radius[j] + skin_;
+              const double d2 = (p_.x[j] - xi).squaredNorm();
+              if (d2 < cut * cut) continue;  // on the list
+              clear = std::min(clear, std::sqrt(d2) - ri - p_.radius[j]);
+            }
+          }
+        }
+      }
+      for (const WallBoxes& w : walls) {
+        if (w.box.excludes(xi, ri + clear)) continue;
+        for (const auto& [fi, box] : w.faces) {
+          if (box.excludes(xi, ri + clear)) continue;
+          const WallFace& f = walls_.faces()[static_cast<std::size_t>(fi)];
+          const FaceDistance d = face_distance(f, xi);
+          if (wall_candidate(f, d, ri + skin_)) continue;
+          clear = std::min(clear, std::abs(d.distance) - ri);
+        }
+      }
+      clear = std::max(clear, skin_);  // what every gap off the lists is at least
+      move_allowance2_[i] = 0.25 * clear * clear;
+    });
+  });
 }
 
 template <class Dim>
@@ -788,7 +887,6 @@ void Simulation<Dim>::integrate() {
   const double dt = dt_;
   const double alpha = params_.local_damping;
   const Vec3 g = params_.gravity;
-  const double half_skin2 = 0.25 * skin_ * skin_;
   const double vmax2 = params_.max_speed * params_.max_speed;
   const Vec3 span = params_.domain_hi - params_.domain_lo;
   const Vec3 dom_lo = params_.domain_lo - span, dom_hi = params_.domain_hi + span;
@@ -824,7 +922,7 @@ void Simulation<Dim>::integrate() {
     if (!(v2 <= vmax2) || !std::isfinite(x.sum()) || (x.array() < dom_lo.array()).any() ||
         (x.array() > dom_hi.array()).any())
       step_flags_.fetch_or(kFlagBlowup, std::memory_order_relaxed);
-    if ((x - x_at_build_[i]).squaredNorm() > half_skin2)
+    if ((x - x_at_build_[i]).squaredNorm() > move_allowance2_[i])
       step_flags_.fetch_or(kFlagRebuild, std::memory_order_relaxed);
   });
 }

@@ -8,6 +8,7 @@
 
 #include <oneapi/tbb/task_arena.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -103,6 +104,8 @@ struct ParticleArrays {
   std::size_t size() const { return radius.size(); }
 };
 
+struct NeighbourGrid;  // the cells of a neighbour rebuild (simulation.cpp)
+
 template <class Dim>
 class Simulation {
  public:
@@ -174,6 +177,12 @@ class Simulation {
  private:
   void rebuild_lists();
   void find_wall_contacts();
+  void set_move_allowances(const NeighbourGrid& grid, double rmax);
+  bool bonded(std::uint32_t i, std::uint32_t j) const {
+    const auto b0 = bond_partners_.begin() + bond_partner_start_[i];
+    const auto b1 = bond_partners_.begin() + bond_partner_start_[i + 1];
+    return std::binary_search(b0, b1, j);
+  }
   void build_gather();
   void update_timestep();
   void compute_bond_forces();
@@ -218,6 +227,7 @@ class Simulation {
   std::vector<std::uint32_t> wall_contact_start_;
   std::vector<PairOutput> out_;
   std::vector<Vec3> x_at_build_;
+  std::vector<double> move_allowance2_;  // squared, per ball (set_move_allowances)
   std::vector<Vec3> wall_disp_at_build_;
 
   double skin_ = 0.0;

@@ -13,6 +13,7 @@
 #include "core/pair_kinematics.h"
 #include "core/random.h"
 #include "core/simulation.h"
+#include "core/walls.h"
 #include "tests/support.h"
 
 namespace rockcut {
@@ -362,6 +363,119 @@ TEST(ContactLaws, NeighbourListIsCompleteAcrossSizeZones3D) {
 }
 TEST(ContactLaws, NeighbourListIsCompleteAcrossSizeZones2D) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed) check_neighbour_list_is_complete<Plane2D>(seed);
+}
+
+// --- rebuilds and balls in free flight ------------------------------------------------
+
+// Every touching ball pair and ball-face pair is on the lists at every step, also when
+// balls in free flight move by half their real clearance between rebuilds rather than
+// half the skin: balls shot at a resting cluster, head-on pairs, and a wall coming up
+// to meet them. Fails when a ball may use its whole clearance.
+template <class Dim>
+void check_flying_balls_never_miss_a_contact(std::uint64_t seed) {
+  Rng rng(seed);
+  SimulationParams params = clean_params(0.3);
+  params.local_damping = 0.0;
+  Simulation<Dim> sim(params);
+  const double r = 0.1e-3;
+  const int side = Dim::kDim == 3 ? 3 : 5;
+  for (int a = 0; a < side; ++a)
+    for (int b = 0; b < (Dim::kDim == 3 ? side : 1); ++b)
+      for (int c = 0; c < side; ++c) sim.add_particle(2.0 * r * Vec3(a, b, c), r);
+  const Vec3 centre = r * (side - 1) * Vec3(1.0, Dim::kDim == 3 ? 1.0 : 0.0, 1.0);
+  auto random_direction = [&] {  // upwards: the floor below holds balls in front of it
+    Vec3 d(rng.normal(), Dim::kDim == 3 ? rng.normal() : 0.0, 0.3 + std::abs(rng.normal()));
+    return d.normalized();
+  };
+  std::vector<std::pair<std::uint32_t, Vec3>> launch;
+  std::vector<Vec3> starts;
+  while (starts.size() < 12) {  // at the cluster, from 1-4 mm apart, at 5-60 m/s
+    const Vec3 from = centre + rng.uniform(1e-3, 4e-3) * random_direction();
+    if (std::any_of(starts.begin(), starts.end(),
+                    [&](const Vec3& o) { return (o - from).norm() < 0.7e-3; }))
+      continue;
+    starts.push_back(from);
+    const std::uint32_t i = sim.add_particle(from, rng.uniform(0.1e-3, 0.3e-3));
+    launch.emplace_back(i, rng.uniform(5.0, 60.0) * (centre - from).normalized());
+  }
+  for (int k = 0; k < 6; ++k) {  // head on, meeting away from everything
+    const Vec3 meet = centre + Vec3(0.0, 0.0, 6e-3 + 2e-3 * k);
+    const Vec3 d = random_direction();
+    const double half = rng.uniform(0.5e-3, 2e-3), speed = rng.uniform(5.0, 60.0);
+    launch.emplace_back(sim.add_particle(meet + half * d, r), -speed * d);
+    launch.emplace_back(sim.add_particle(meet - half * d, r), speed * d);
+  }
+  const int floor = sim.walls().add_wall("floor", 1e8, kKnKs, 0.3);
+  sim.walls().add_plane(floor, "floor", centre - Vec3(0.0, 0.0, 1.5e-3), Vec3::UnitZ());
+  sim.walls().walls()[static_cast<std::size_t>(floor)].velocity = Vec3(0.0, 0.0, 20.0);
+  sim.step();
+  for (const auto& [i, v] : launch) sim.particles().v[i] = v;
+
+  // A pair may be off the lists after a step that asks for a rebuild: the next step
+  // renews them before it computes any force. It counts when no rebuild follows.
+  int touching = 0, missed = 0, pending = 0;
+  for (int s = 0; s < 2000; ++s) {
+    const std::int64_t rebuilds = sim.rebuilds();
+    sim.step();
+    if (sim.rebuilds() == rebuilds) missed += pending;
+    pending = 0;
+    const auto& p = sim.particles();
+    std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
+    for (const ContactPair& c : sim.contacts()) listed.emplace(c.i, c.j);
+    std::set<std::pair<std::uint32_t, int>> on_walls;
+    for (const WallContact& wc : sim.wall_contacts()) on_walls.emplace(wc.particle, wc.face);
+    for (std::uint32_t i = 0; i < p.size(); ++i) {
+      if (p.frozen[i]) continue;
+      for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+        const double reach = p.radius[i] + p.radius[j];
+        if (p.frozen[j] || (p.x[j] - p.x[i]).squaredNorm() >= reach * reach) continue;
+        ++touching;
+        pending += listed.count({i, j}) == 0;
+      }
+      for (std::size_t f = 0; f < sim.walls().faces().size(); ++f) {
+        const double d = face_distance(sim.walls().faces()[f], p.x[i]).distance;
+        if (std::abs(d) >= p.radius[i]) continue;
+        ++touching;
+        pending += on_walls.count({i, static_cast<int>(f)}) == 0;
+      }
+    }
+  }
+  EXPECT_GT(touching, 1000) << "seed " << seed << ": the flying balls met nothing";
+  EXPECT_EQ(missed, 0) << "seed " << seed << ": " << missed << " of " << touching
+                       << " touching pairs were off the lists";
+}
+
+TEST(ContactLaws, BallsInFreeFlightNeverMissAContact3D) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed)
+    check_flying_balls_never_miss_a_contact<Space3D>(seed);
+}
+TEST(ContactLaws, BallsInFreeFlightNeverMissAContact2D) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed)
+    check_flying_balls_never_miss_a_contact<Plane2D>(seed);
+}
+
+// A grain flying off at 30 m/s with nothing near it asks for far fewer rebuilds than one
+// per half skin of travel (skin = Rmin / 4 = 25 um): its clearance is what it may use.
+TEST(ContactLaws, ABallInFreeFlightRebuildsTheListsRarely) {
+  SimulationParams params = clean_params(0.3);
+  params.local_damping = 0.0;
+  Simulation<Space3D> sim(params);
+  const double r = 0.1e-3;
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b)
+      for (int c = 0; c < 4; ++c) sim.add_particle(2.0 * r * Vec3(a, b, c), r);
+  const std::uint32_t grain = sim.add_particle(Vec3(0.3e-3, 0.3e-3, 1.2e-3), r);
+  sim.step();
+  sim.particles().v[grain] = Vec3(0.0, 0.0, 30.0);
+  const std::int64_t before = sim.rebuilds();
+  std::int64_t steps = 0;
+  while (sim.particles().x[grain].z() < 6e-3) {
+    sim.step();
+    ++steps;
+  }
+  const double half_skins = (6e-3 - 1.2e-3) / (0.5 * 0.25 * r);
+  EXPECT_LT(static_cast<double>(sim.rebuilds() - before), half_skins / 5.0)
+      << steps << " steps, " << sim.rebuilds() - before << " rebuilds";
 }
 
 TEST(ContactLaws, EveryOverlappingPairIsFound3D) {
