@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -26,7 +27,8 @@ Specimen read_packing(const std::string& path, const Material& m) {
     std::istringstream ss(line);
     double x, y, z, r;
     if (!(ss >> x >> y >> z >> r) || !(r > 0.0))
-      throw std::runtime_error(path + ":" + std::to_string(lineno) + ": expected 'x y z r' in metres");
+      throw std::runtime_error(path + ":" + std::to_string(lineno) +
+                               ": expected 'x y z r' in metres");
     s.position.emplace_back(x, y, z);
     s.radius.push_back(r);
     s.zone.push_back(0);
@@ -48,7 +50,8 @@ Specimen read_packing(const std::string& path, const Material& m) {
   for (const ContactPair& c : sim.contacts()) {
     const double gap = (balls.x[c.j] - balls.x[c.i]).norm() - balls.radius[c.i] - balls.radius[c.j];
     if (gap <= 0.0)
-      pairs.emplace_back(std::min(balls.id[c.i], balls.id[c.j]), std::max(balls.id[c.i], balls.id[c.j]));
+      pairs.emplace_back(std::min(balls.id[c.i], balls.id[c.j]),
+                         std::max(balls.id[c.i], balls.id[c.j]));
   }
   std::sort(pairs.begin(), pairs.end());
   const bool resample = m.negative_draw == NegativeDrawRule::Resample;
@@ -83,7 +86,22 @@ BenchResult bench(const Specimen& s, const Material& m, std::int64_t steps, int 
   const auto t0 = std::chrono::steady_clock::now();
   sim.run(steps);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // Rebuilds forced by a radius "change" to the same value: the quickest step with a
+  // rebuild less the quickest without, over a few of each (robust to a busy machine).
+  const std::int64_t forced = std::max<std::int64_t>(5, std::min<std::int64_t>(steps / 20, 50));
+  double with_rebuild = std::numeric_limits<double>::max(), without = with_rebuild;
+  auto timed_step = [&] {
+    const auto t = std::chrono::steady_clock::now();
+    sim.step();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  for (std::int64_t k = 0; k < forced; ++k) {
+    sim.set_radius(0, sim.particles().radius[0]);
+    with_rebuild = std::min(with_rebuild, timed_step());
+    without = std::min(without, timed_step());
+  }
   BenchResult r;
+  r.rebuild_s = std::max(0.0, with_rebuild - without);
   r.specimen = label;
   r.dim = Dim::kDim;
   r.particles = sim.particles().size();

@@ -20,6 +20,9 @@ struct BenchResult {
   double wall_s = 0.0;
   double particle_steps_per_s = 0.0;
   double bytes_per_step = 0.0;  // estimated memory traffic of one step
+  // One neighbour rebuild (cells, lists, wall candidates, time step), timed apart from
+  // the steps: a cut that throws grains off rebuilds every few tens of steps.
+  double rebuild_s = 0.0;
 };
 
 // The common benchmark specimen (shared/bench): "x y z r" lines in metres.

@@ -97,10 +97,40 @@ struct NeighbourGrid {
   int dims[3] = {1, 1, 1};
   double inv[3] = {1.0, 1.0, 1.0}, width[3] = {1.0, 1.0, 1.0};
   std::vector<std::uint32_t> cell_start, cell_balls;
+  // Centre and radius of each of cell_balls, in the same order: a scan reads its
+  // cells' balls as one run of memory.
+  struct Ball {
+    double x, y, z, r;
+  };
+  std::vector<Ball> balls;
   std::vector<double> cell_rmax;  // the largest ball of each cell
+  std::vector<double> near_rmax;  // the largest ball within two cells of each cell
 
-  int cell_of(const Vec3& x, int a) const {
-    return std::clamp(static_cast<int>((x[a] - lo[a]) * inv[a]), 0, dims[a] - 1);
+  // near_rmax from cell_rmax: a 5-wide running maximum along each axis in turn.
+  void find_near_rmax() {
+    near_rmax = cell_rmax;
+    for (int a = 0; a < 3; ++a) {
+      if (dims[a] == 1) continue;
+      const std::vector<double> in = near_rmax;
+      const std::size_t stride = a == 0 ? 1 : a == 1 ? dims[0] : std::size_t(dims[0]) * dims[1];
+      for (int z = 0; z < dims[2]; ++z)
+        for (int y = 0; y < dims[1]; ++y)
+          for (int x = 0; x < dims[0]; ++x) {
+            const int at = a == 0 ? x : a == 1 ? y : z;
+            const std::size_t c = index(x, y, z);
+            double m = 0.0;
+            for (int d = std::max(0, at - 2) - at; d <= std::min(dims[a] - 1, at + 2) - at; ++d)
+              m = std::max(m,
+                           in[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(c) +
+                                                       d * static_cast<std::ptrdiff_t>(stride))]);
+            near_rmax[c] = m;
+          }
+    }
+  }
+
+  int cell_of(const Vec3& x, int a) const { return cell_at(x[a], a); }
+  int cell_at(double coordinate, int a) const {
+    return std::clamp(static_cast<int>((coordinate - lo[a]) * inv[a]), 0, dims[a] - 1);
   }
   std::size_t index(int x, int y, int z) const {
     return (static_cast<std::size_t>(z) * dims[1] + y) * dims[0] + x;
@@ -504,31 +534,56 @@ void Simulation<Dim>::rebuild_lists() {
       if (cell_index[i] != kNoCell)
         grid.cell_balls[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
   }
+  grid.find_near_rmax();
+  grid.balls.resize(grid.cell_start[ncells]);
+  for (std::size_t k = 0; k < grid.balls.size(); ++k) {
+    const std::uint32_t j = grid.cell_balls[k];
+    grid.balls[k] = {p_.x[j].x(), p_.x[j].y(), p_.x[j].z(), p_.radius[j]};
+  }
 
-  // Scan the neighbour cells of ball i; j > i only, bonded pairs excluded.
+  // Scan the neighbour cells of ball i; j > i only, bonded pairs excluded. Raw
+  // pointers, so that emitting a pair does not make the compiler reload them.
+  const std::uint32_t* cell_balls = grid.cell_balls.data();
+  const NeighbourGrid::Ball* cell_ball = grid.balls.data();
+  const std::uint32_t* partners = bond_partners_.data();
+  const std::uint32_t* partner_start = bond_partner_start_.data();
+  const std::uint32_t* cell_start = grid.cell_start.data();
+  const double* cell_rmax = grid.cell_rmax.data();
   auto for_neighbours = [&](std::uint32_t i, auto&& emit) {
     if (p_.frozen[i]) return;
-    const Vec3& xi = p_.x[i];
-    const double reach = p_.radius[i] + rmax + skin_;
-    const double reach2 = reach * reach * (1.0 + 1e-9);
+    const Vec3 xi = p_.x[i];
+    const double ri = p_.radius[i], skin = skin_;
+    const std::uint32_t *b0 = partners + partner_start[i], *b1 = partners + partner_start[i + 1];
     const int ci[3] = {grid.cell_of(xi, 0), grid.cell_of(xi, 1), grid.cell_of(xi, 2)};
-    for (int z = std::max(0, ci[2] - 2); z <= std::min(dims[2] - 1, ci[2] + 2); ++z) {
+    // Every partner lies within two cells, so no farther than the largest ball there.
+    const double reach = ri + grid.near_rmax[grid.index(ci[0], ci[1], ci[2])] + skin;
+    const double reach2 = reach * reach * (1.0 + 1e-9);
+    int from[3], to[3];
+    for (int a = 0; a < 3; ++a) {
+      from[a] = std::max(ci[a] - 2, grid.cell_at(xi[a] - reach, a));
+      to[a] = std::min(ci[a] + 2, grid.cell_at(xi[a] + reach, a));
+    }
+    for (int z = from[2]; z <= to[2]; ++z) {
       const double gz = grid.gap(xi, 2, z);
       if (gz * gz >= reach2) continue;
-      for (int y = std::max(0, ci[1] - 2); y <= std::min(dims[1] - 1, ci[1] + 2); ++y) {
+      for (int y = from[1]; y <= to[1]; ++y) {
         const double gy = grid.gap(xi, 1, y);
         if (gz * gz + gy * gy >= reach2) continue;
-        for (int x = std::max(0, ci[0] - 2); x <= std::min(dims[0] - 1, ci[0] + 2); ++x) {
+        for (int x = from[0]; x <= to[0]; ++x) {
           const double gx = grid.gap(xi, 0, x);
           const std::size_t c = grid.index(x, y, z);
-          const double cell_reach = p_.radius[i] + grid.cell_rmax[c] + skin_;
+          const double cell_reach = ri + cell_rmax[c] + skin;
           if (gz * gz + gy * gy + gx * gx >= cell_reach * cell_reach * (1.0 + 1e-9)) continue;
-          for (std::uint32_t k = grid.cell_start[c]; k < grid.cell_start[c + 1]; ++k) {
-            const std::uint32_t j = grid.cell_balls[k];
-            if (j <= i) continue;
-            const double cut = p_.radius[i] + p_.radius[j] + skin_;
-            if ((p_.x[j] - xi).squaredNorm() >= cut * cut) continue;
-            if (bonded(i, j)) continue;
+          // A cell lists its balls in index order: those after i are a suffix.
+          const std::uint32_t end = cell_start[c + 1];
+          for (std::uint32_t k = static_cast<std::uint32_t>(
+                   std::upper_bound(cell_balls + cell_start[c], cell_balls + end, i) - cell_balls);
+               k < end; ++k) {
+            const NeighbourGrid::Ball& b = cell_ball[k];
+            const double cut = ri + b.r + skin;
+            if ((Vec3(b.x, b.y, b.z) - xi).squaredNorm() >= cut * cut) continue;
+            const std::uint32_t j = cell_balls[k];
+            if (std::binary_search(b0, b1, j)) continue;
             emit(j);
           }
         }
