@@ -130,7 +130,10 @@ struct NeighbourGrid {
 
   int cell_of(const Vec3& x, int a) const { return cell_at(x[a], a); }
   int cell_at(double coordinate, int a) const {
-    return std::clamp(static_cast<int>((coordinate - lo[a]) * inv[a]), 0, dims[a] - 1);
+    // Clamped before the conversion: a flat extent makes inv huge, and a double beyond
+    // int's range has no int value.
+    const double c = (coordinate - lo[a]) * inv[a];
+    return c <= 0.0 ? 0 : c >= dims[a] - 1 ? dims[a] - 1 : static_cast<int>(c);
   }
   std::size_t index(int x, int y, int z) const {
     return (static_cast<std::size_t>(z) * dims[1] + y) * dims[0] + x;
