@@ -40,6 +40,8 @@ double sign(double v) { return (v > 0.0) - (v < 0.0); }
               f.z() - alpha * std::abs(f.z()) * sign(v.z()));
 }
 
+}  // namespace
+
 // Bounding boxes of the active walls and of each of their faces (planes are unbounded).
 struct FaceBox {
   Vec3 lo, hi;
@@ -53,6 +55,8 @@ struct WallBoxes {
   FaceBox box;
   std::vector<std::pair<int, FaceBox>> faces;
 };
+
+namespace {
 
 std::vector<WallBoxes> active_wall_boxes(const WallSet& walls) {
   std::vector<WallBoxes> active;
@@ -154,6 +158,32 @@ struct NeighbourGrid {
     }
     return reach;
   }
+  // visit(c, g2) for each cell within two of x's own along every axis whose squared gap
+  // g2 to x is below reach squared.
+  template <class Visit>
+  void for_cells_near(const Vec3& x, double reach, Visit&& visit) const {
+    const double reach2 = reach * reach * (1.0 + 1e-9);
+    int from[3], to[3];
+    for (int a = 0; a < 3; ++a) {
+      const int c = cell_of(x, a);
+      from[a] = std::max(c - 2, cell_at(x[a] - reach, a));
+      to[a] = std::min(c + 2, cell_at(x[a] + reach, a));
+    }
+    for (int z = from[2]; z <= to[2]; ++z) {
+      const double gz = gap(x, 2, z);
+      if (gz * gz >= reach2) continue;
+      for (int y = from[1]; y <= to[1]; ++y) {
+        const double gy = gap(x, 1, y);
+        const double gzy2 = gz * gz + gy * gy;
+        if (gzy2 >= reach2) continue;
+        for (int xc = from[0]; xc <= to[0]; ++xc) {
+          const double gx = gap(x, 0, xc);
+          const double g2 = gzy2 + gx * gx;
+          if (g2 < reach2) visit(index(xc, y, z), g2);
+        }
+      }
+    }
+  }
 };
 
 SimulationParams simulation_params(const Material& m) {
@@ -197,6 +227,7 @@ std::uint32_t Simulation<Dim>::add_particle(const Vec3& x, double r, int zone) {
   p_.zone.push_back(zone);
   p_.id.push_back(static_cast<std::uint32_t>(p_.id.size()));
   p_.frozen.push_back(0);
+  bond_partners_dirty_ = true;  // the partner index has one entry per ball
   rebuild_needed_ = true;
   return static_cast<std::uint32_t>(p_.size() - 1);
 }
@@ -452,7 +483,7 @@ void Simulation<Dim>::rebuild_lists() {
   ++rebuilds_;
   if (bond_blocks_stale_) build_bond_blocks();
   refresh_bonded_laws();
-  if (bond_partners_dirty_) {
+  if (bond_partners_dirty_ || bond_partner_start_.size() != n + 1) {
     std::vector<std::uint32_t> count(n + 1, 0);
     for (const BondedPair& b : bonds_) {
       ++count[b.i + 1];
@@ -548,50 +579,30 @@ void Simulation<Dim>::rebuild_lists() {
   // pointers, so that emitting a pair does not make the compiler reload them.
   const std::uint32_t* cell_balls = grid.cell_balls.data();
   const NeighbourGrid::Ball* cell_ball = grid.balls.data();
-  const std::uint32_t* partners = bond_partners_.data();
-  const std::uint32_t* partner_start = bond_partner_start_.data();
   const std::uint32_t* cell_start = grid.cell_start.data();
   const double* cell_rmax = grid.cell_rmax.data();
   auto for_neighbours = [&](std::uint32_t i, auto&& emit) {
     if (p_.frozen[i]) return;
     const Vec3 xi = p_.x[i];
     const double ri = p_.radius[i], skin = skin_;
-    const std::uint32_t *b0 = partners + partner_start[i], *b1 = partners + partner_start[i + 1];
-    const int ci[3] = {grid.cell_of(xi, 0), grid.cell_of(xi, 1), grid.cell_of(xi, 2)};
     // Every partner lies within two cells, so no farther than the largest ball there.
-    const double reach = ri + grid.near_rmax[grid.index(ci[0], ci[1], ci[2])] + skin;
-    const double reach2 = reach * reach * (1.0 + 1e-9);
-    int from[3], to[3];
-    for (int a = 0; a < 3; ++a) {
-      from[a] = std::max(ci[a] - 2, grid.cell_at(xi[a] - reach, a));
-      to[a] = std::min(ci[a] + 2, grid.cell_at(xi[a] + reach, a));
-    }
-    for (int z = from[2]; z <= to[2]; ++z) {
-      const double gz = grid.gap(xi, 2, z);
-      if (gz * gz >= reach2) continue;
-      for (int y = from[1]; y <= to[1]; ++y) {
-        const double gy = grid.gap(xi, 1, y);
-        if (gz * gz + gy * gy >= reach2) continue;
-        for (int x = from[0]; x <= to[0]; ++x) {
-          const double gx = grid.gap(xi, 0, x);
-          const std::size_t c = grid.index(x, y, z);
-          const double cell_reach = ri + cell_rmax[c] + skin;
-          if (gz * gz + gy * gy + gx * gx >= cell_reach * cell_reach * (1.0 + 1e-9)) continue;
-          // A cell lists its balls in index order: those after i are a suffix.
-          const std::uint32_t end = cell_start[c + 1];
-          for (std::uint32_t k = static_cast<std::uint32_t>(
-                   std::upper_bound(cell_balls + cell_start[c], cell_balls + end, i) - cell_balls);
-               k < end; ++k) {
-            const NeighbourGrid::Ball& b = cell_ball[k];
-            const double cut = ri + b.r + skin;
-            if ((Vec3(b.x, b.y, b.z) - xi).squaredNorm() >= cut * cut) continue;
-            const std::uint32_t j = cell_balls[k];
-            if (std::binary_search(b0, b1, j)) continue;
-            emit(j);
-          }
-        }
+    const std::size_t own =
+        grid.index(grid.cell_of(xi, 0), grid.cell_of(xi, 1), grid.cell_of(xi, 2));
+    grid.for_cells_near(xi, ri + grid.near_rmax[own] + skin, [&](std::size_t c, double g2) {
+      const double cell_reach = ri + cell_rmax[c] + skin;
+      if (g2 >= cell_reach * cell_reach * (1.0 + 1e-9)) return;
+      // A cell lists its balls in index order: those after i are a suffix.
+      const std::uint32_t end = cell_start[c + 1];
+      for (std::uint32_t k = static_cast<std::uint32_t>(
+               std::upper_bound(cell_balls + cell_start[c], cell_balls + end, i) - cell_balls);
+           k < end; ++k) {
+        const NeighbourGrid::Ball& b = cell_ball[k];
+        const double cut = ri + b.r + skin;
+        if ((Vec3(b.x, b.y, b.z) - xi).squaredNorm() >= cut * cut) continue;
+        const std::uint32_t j = cell_balls[k];
+        if (!bonded(i, j)) emit(j);
       }
-    }
+    });
   };
 
   // One scan: each fixed block of balls collects its pairs, then they are laid out
@@ -639,14 +650,15 @@ void Simulation<Dim>::rebuild_lists() {
     });
   });
 
-  find_wall_contacts();
+  const std::vector<WallBoxes> wall_boxes = active_wall_boxes(walls_);
+  find_wall_contacts(wall_boxes);
 
   x_at_build_ = p_.x;
   wall_disp_at_build_.clear();
   for (const Wall& w : walls_.walls()) wall_disp_at_build_.push_back(w.displacement);
   build_gather();
   update_timestep();
-  set_move_allowances(grid, rmax);
+  set_move_allowances(grid, rmax, wall_boxes);
   rebuild_needed_ = false;
 }
 
@@ -655,10 +667,9 @@ void Simulation<Dim>::rebuild_lists() {
 // of them, lets almost every ball skip a cutter mesh with a few comparisons: the
 // closest-point search over every face was most of a rebuild while cutting.
 template <class Dim>
-void Simulation<Dim>::find_wall_contacts() {
+void Simulation<Dim>::find_wall_contacts(const std::vector<WallBoxes>& active) {
   const std::size_t n = p_.size();
   const auto& faces = walls_.faces();
-  const std::vector<WallBoxes> active = active_wall_boxes(walls_);
   auto for_candidates = [&](std::uint32_t i, auto&& emit) {
     if (p_.frozen[i]) return;
     const Vec3& x = p_.x[i];
@@ -710,7 +721,8 @@ void Simulation<Dim>::find_wall_contacts() {
 // that moves at most half a skin. Grains in free flight asked for a full rebuild every
 // ~15 steps of a thesis cut before.
 template <class Dim>
-void Simulation<Dim>::set_move_allowances(const NeighbourGrid& grid, double rmax) {
+void Simulation<Dim>::set_move_allowances(const NeighbourGrid& grid, double rmax,
+                                          const std::vector<WallBoxes>& walls) {
   const std::size_t n = p_.size();
   move_allowance2_.assign(n, 0.25 * skin_ * skin_);
   // Only a ball that would use up the skin within this many steps is worth the search.
@@ -721,8 +733,6 @@ void Simulation<Dim>::set_move_allowances(const NeighbourGrid& grid, double rmax
     if (!p_.frozen[i] && p_.v[i].squaredNorm() > fast * fast)
       movers.push_back(static_cast<std::uint32_t>(i));
   if (movers.empty()) return;
-  const std::vector<WallBoxes> walls = active_wall_boxes(walls_);
-  const int* dims = grid.dims;
   arena_->execute([&] {
     parallel_range(movers.size(), 8, [&](std::size_t k) {
       const std::uint32_t i = movers[k];
@@ -730,24 +740,20 @@ void Simulation<Dim>::set_move_allowances(const NeighbourGrid& grid, double rmax
       const double ri = p_.radius[i];
       // Balls beyond the cells scanned are at least this far.
       double clear = grid.scanned_reach(xi) - ri - rmax;
-      const int ci[3] = {grid.cell_of(xi, 0), grid.cell_of(xi, 1), grid.cell_of(xi, 2)};
-      for (int z = std::max(0, ci[2] - 2); z <= std::min(dims[2] - 1, ci[2] + 2); ++z) {
-        for (int y = std::max(0, ci[1] - 2); y <= std::min(dims[1] - 1, ci[1] + 2); ++y) {
-          for (int x = std::max(0, ci[0] - 2); x <= std::min(dims[0] - 1, ci[0] + 2); ++x) {
-            const std::size_t c = grid.index(x, y, z);
-            const double g = std::hypot(grid.gap(xi, 0, x), grid.gap(xi, 1, y), grid.gap(xi, 2, z));
-            if (g - ri - grid.cell_rmax[c] >= clear) continue;
-            for (std::uint32_t e = grid.cell_start[c]; e < grid.cell_start[c + 1]; ++e) {
-              const std::uint32_t j = grid.cell_balls[e];
-              if (j == i || bonded(i, j)) continue;
-              const double cut = ri + p_.radius[j] + skin_;
-              const double d2 = (p_.x[j] - xi).squaredNorm();
-              if (d2 < cut * cut) continue;  // on the list
-              clear = std::min(clear, std::sqrt(d2) - ri - p_.radius[j]);
-            }
-          }
+      const std::size_t own =
+          grid.index(grid.cell_of(xi, 0), grid.cell_of(xi, 1), grid.cell_of(xi, 2));
+      grid.for_cells_near(xi, ri + clear + grid.near_rmax[own], [&](std::size_t c, double g2) {
+        if (std::sqrt(g2) - ri - grid.cell_rmax[c] >= clear) return;
+        for (std::uint32_t e = grid.cell_start[c]; e < grid.cell_start[c + 1]; ++e) {
+          const std::uint32_t j = grid.cell_balls[e];
+          if (j == i || bonded(i, j)) continue;
+          const NeighbourGrid::Ball& b = grid.balls[e];
+          const double cut = ri + b.r + skin_;
+          const double d2 = (Vec3(b.x, b.y, b.z) - xi).squaredNorm();
+          if (d2 < cut * cut) continue;  // on the list
+          clear = std::min(clear, std::sqrt(d2) - ri - b.r);
         }
-      }
+      });
       for (const WallBoxes& w : walls) {
         if (w.box.excludes(xi, ri + clear)) continue;
         for (const auto& [fi, box] : w.faces) {

@@ -105,6 +105,7 @@ struct ParticleArrays {
 };
 
 struct NeighbourGrid;  // the cells of a neighbour rebuild (simulation.cpp)
+struct WallBoxes;      // the bounding boxes of a wall and its faces (simulation.cpp)
 
 template <class Dim>
 class Simulation {
@@ -176,8 +177,9 @@ class Simulation {
 
  private:
   void rebuild_lists();
-  void find_wall_contacts();
-  void set_move_allowances(const NeighbourGrid& grid, double rmax);
+  void find_wall_contacts(const std::vector<WallBoxes>& active);
+  void set_move_allowances(const NeighbourGrid& grid, double rmax,
+                           const std::vector<WallBoxes>& walls);
   bool bonded(std::uint32_t i, std::uint32_t j) const {
     const auto b0 = bond_partners_.begin() + bond_partner_start_[i];
     const auto b1 = bond_partners_.begin() + bond_partner_start_[i + 1];
