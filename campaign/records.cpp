@@ -1,8 +1,8 @@
 #include "campaign/records.h"
 
-#include <filesystem>
-
 #include <fmt/format.h>
+
+#include <filesystem>
 
 #include "core/material.h"
 #include "core/table_io.h"
@@ -17,8 +17,10 @@ nlohmann::ordered_json pass_json(const PassResult& p, int dim) {
   // 2D: the area of the 1 m thick slice the forces act on (doc x 1000 mm).
   j["ac_mm2"] = p.ac * 1e6;
   j["ac_nominal_mm2"] = p.ac_nominal * 1e6;
-  j["ac_convention"] = "ac_mm2: exact projection of the cutter below the rock left by earlier passes; "
-                       "e_mpa, s_mpa on it; e_nominal_mpa on the sharp cutter's closed form (the study's convention)";
+  j["ac_convention"] =
+      "ac_mm2: exact projection of the cutter below the rock left by earlier passes; "
+      "e_mpa, s_mpa on it; e_nominal_mpa on the sharp cutter's closed form (the study's "
+      "convention)";
   nlohmann::ordered_json faces;
   for (const auto& [n, v] : p.ac_per_face) faces[n] = v * 1e6;
   j["ac_per_face_mm2"] = faces;
@@ -53,6 +55,7 @@ nlohmann::ordered_json pass_json(const PassResult& p, int dim) {
   j["steady_window_method"] = p.window.method;
   if (!p.window.note.empty()) j["steady_window_note"] = p.window.note;
   j["steps"] = p.steps;
+  j["neighbour_rebuilds"] = p.neighbour_rebuilds;
   j["wall_s"] = p.wall_s;
   return j;
 }
@@ -93,33 +96,36 @@ nlohmann::ordered_json cut_record(const CutJob& job, const CutResult& r) {
   return j;
 }
 
-nlohmann::ordered_json write_cut_files(const CutJob& job, const CutResult& r, const std::string& dir) {
-    std::filesystem::create_directories(dir);
-    nlohmann::ordered_json files = nlohmann::ordered_json::array();
-    for (const PassResult& p : r.passes) {
-      Table t = p.signals;
-      t.attributes["material"] = job.material.name;
-      t.attributes["confinement_mpa"] = fmt::format("{}", job.confinement * 1e-6);
-      t.attributes["doc_mm"] = fmt::format("{}", p.doc * 1e3);
-      t.attributes["steady_window_mm"] = fmt::format("{} {}", p.window.x_begin * 1e3, p.window.x_end * 1e3);
-      const std::string base = fmt::format("{}/pass{}", dir, p.pass);
-      write_hdf5(t, base + "_signals.h5");
-      write_csv(t, base + "_signals.csv");
-      PlotSpec plot;
-      plot.title = fmt::format("pass {}: DOC {:g} mm, p {:g} MPa, E {:.0f} MPa", p.pass, p.doc * 1e3,
-                               job.confinement * 1e-6, p.metrics.e * 1e-6);
-      plot.x_label = "cutter position (mm)";
-      plot.y_label = r.dim == 2 ? "force per m of thickness (N)" : "force (N)";
-      plot.series = {{"x", r.dim == 2 ? "ft_smoothed" : "ft", "Ft (tangential)"},
-                     {"x", r.dim == 2 ? "fn_smoothed" : "fn", "Fn (normal)"}};
-      plot.y2_label = "cracks";
-      plot.series_y2 = {{"x", "cracks_tension", "tension cracks"}, {"x", "cracks_shear", "shear cracks"}};
-      nlohmann::ordered_json pf;
-      pf["signals"] = base + "_signals.h5";
-      pf["signals_csv"] = base + "_signals.csv";
-      if (write_plot(t, plot, base + "_forces.png")) pf["plot"] = base + "_forces.png";
-      files.push_back(pf);
-    }
+nlohmann::ordered_json write_cut_files(const CutJob& job, const CutResult& r,
+                                       const std::string& dir) {
+  std::filesystem::create_directories(dir);
+  nlohmann::ordered_json files = nlohmann::ordered_json::array();
+  for (const PassResult& p : r.passes) {
+    Table t = p.signals;
+    t.attributes["material"] = job.material.name;
+    t.attributes["confinement_mpa"] = fmt::format("{}", job.confinement * 1e-6);
+    t.attributes["doc_mm"] = fmt::format("{}", p.doc * 1e3);
+    t.attributes["steady_window_mm"] =
+        fmt::format("{} {}", p.window.x_begin * 1e3, p.window.x_end * 1e3);
+    const std::string base = fmt::format("{}/pass{}", dir, p.pass);
+    write_hdf5(t, base + "_signals.h5");
+    write_csv(t, base + "_signals.csv");
+    PlotSpec plot;
+    plot.title = fmt::format("pass {}: DOC {:g} mm, p {:g} MPa, E {:.0f} MPa", p.pass, p.doc * 1e3,
+                             job.confinement * 1e-6, p.metrics.e * 1e-6);
+    plot.x_label = "cutter position (mm)";
+    plot.y_label = r.dim == 2 ? "force per m of thickness (N)" : "force (N)";
+    plot.series = {{"x", r.dim == 2 ? "ft_smoothed" : "ft", "Ft (tangential)"},
+                   {"x", r.dim == 2 ? "fn_smoothed" : "fn", "Fn (normal)"}};
+    plot.y2_label = "cracks";
+    plot.series_y2 = {{"x", "cracks_tension", "tension cracks"},
+                      {"x", "cracks_shear", "shear cracks"}};
+    nlohmann::ordered_json pf;
+    pf["signals"] = base + "_signals.h5";
+    pf["signals_csv"] = base + "_signals.csv";
+    if (write_plot(t, plot, base + "_forces.png")) pf["plot"] = base + "_forces.png";
+    files.push_back(pf);
+  }
   return files;
 }
 
@@ -175,6 +181,5 @@ nlohmann::ordered_json write_lab_files(const LabResult& r, const std::string& di
   if (write_plot(t, p, dir + "/stress_strain.png")) files["plot"] = dir + "/stress_strain.png";
   return files;
 }
-
 
 }  // namespace rockcut

@@ -418,12 +418,12 @@ class CutTest {
     std::vector<std::string> names;
     for (const CutterFace& f : g.faces)
       if (std::find(names.begin(), names.end(), f.name) == names.end()) names.push_back(f.name);
-    std::vector<double> xs, ft, fn, fl, ct, cs;
+    std::vector<double> xs, ft, fn, fl, ct, cs, steps, rebuilds, dts;
     std::map<std::string, std::vector<double>> face_f[3];
     const double travel = cut_length_ - x0;  // lowest point from x0 to cut_length
     double next_sample = 0.0;
     const int every = confinement_interval();
-    const std::int64_t steps0 = sim.steps();
+    const std::int64_t steps0 = sim.steps(), rebuilds0 = sim.rebuilds();
     for (std::int64_t s = 0;; ++s) {
       if (confinement_ && s % every == 0) apply_confinement(sim, wall);
       sim.step();
@@ -445,6 +445,9 @@ class CutTest {
         fl.push_back(sum.y());
         ct.push_back(static_cast<double>(sim.cracks_of(BondMode::Tension) - t_before));
         cs.push_back(static_cast<double>(sim.cracks_of(BondMode::Shear) - s_before));
+        steps.push_back(static_cast<double>(sim.steps() - steps0));
+        rebuilds.push_back(static_cast<double>(sim.rebuilds() - rebuilds0));
+        dts.push_back(sim.dt());
         for (const std::string& n : names) {
           const Vec3 v = per.count(n) ? per[n] : Vec3::Zero();
           for (int a = 0; a < 3; ++a) face_f[a][n].push_back(v[a]);
@@ -456,6 +459,7 @@ class CutTest {
     cutter.velocity.setZero();
     cutter.active = false;  // the next pass brings its own cutter
     pr.steps = sim.steps() - steps0;
+    pr.neighbour_rebuilds = sim.rebuilds() - rebuilds0;
     pr.cracks_tension = sim.cracks_of(BondMode::Tension) - t_before;
     pr.cracks_shear = sim.cracks_of(BondMode::Shear) - s_before;
 
@@ -497,7 +501,10 @@ class CutTest {
                           {"ft_smoothed", "N", fts},
                           {"fn_smoothed", "N", fns},
                           {"cracks_tension", "-", ct},
-                          {"cracks_shear", "-", cs}};
+                          {"cracks_shear", "-", cs},
+                          {"steps", "-", steps},
+                          {"neighbour_rebuilds", "-", rebuilds},
+                          {"dt", "s", dts}};
     for (const std::string& n : names) {
       pr.signals.columns.push_back({"fx_" + n, "N", face_f[0][n]});
       pr.signals.columns.push_back({"fy_" + n, "N", face_f[1][n]});

@@ -81,6 +81,7 @@ struct PassResult {
   Table signals;                                 // x_mm, ft_n, fn_n, fl_n, per-face forces, cracks
   std::map<std::string, std::string> snapshots;  // particles, cracks, cutter -> VTK file
   std::int64_t steps = 0;
+  std::int64_t neighbour_rebuilds = 0;  // what a debris cloud costs: see the signals' column
   double wall_s = 0.0;
 };
 

@@ -707,7 +707,10 @@ void Simulation<Dim>::find_wall_contacts(const std::vector<WallBoxes>& active) {
         wc.particle = static_cast<std::uint32_t>(i);
         wc.face = fi;
         for (std::uint32_t o = old_start[i]; o < old_start[i + 1]; ++o)
-          if (old[o].face == fi) wc.shear = old[o].shear;
+          if (old[o].face == fi) {
+            wc.shear = old[o].shear;
+            wc.touching = old[o].touching;
+          }
       });
     });
   });
@@ -830,8 +833,14 @@ void Simulation<Dim>::update_timestep() {
     kr[c.i] += contact.ks * p_.radius[c.i] * p_.radius[c.i];
     kr[c.j] += contact.ks * p_.radius[c.j] * p_.radius[c.j];
   }
-  for (const WallContact& wc : wall_contacts_) {
-    const Wall& w = walls_.walls()[static_cast<std::size_t>(walls_.faces()[wc.face].wall)];
+  // One contact per ball and wall, however many of its faces are near.
+  for (std::size_t e = 0; e < wall_contacts_.size(); ++e) {
+    const WallContact& wc = wall_contacts_[e];
+    const int wall = walls_.faces()[static_cast<std::size_t>(wc.face)].wall;
+    if (e > 0 && wall_contacts_[e - 1].particle == wc.particle &&
+        walls_.faces()[static_cast<std::size_t>(wall_contacts_[e - 1].face)].wall == wall)
+      continue;
+    const Wall& w = walls_.walls()[static_cast<std::size_t>(wall)];
     const double kn = LinearContact::series(p_.kn_ball[wc.particle], w.normal_stiffness);
     kt[wc.particle] += kn;
     kr[wc.particle] += kn / w.kn_ks * p_.radius[wc.particle] * p_.radius[wc.particle];
@@ -906,43 +915,70 @@ void Simulation<Dim>::compute_contact_forces() {
   });
 }
 
+// A wall is a convex body, so a ball touches it at one point: that of its nearest face
+// (ties to the first). Faces side by side all reach a ball near their shared edge or
+// vertex, and each counting its own overlap multiplied the force there (a grain at
+// the centre of a cutter's 96-triangle face got 96 contacts). The shear spring stays
+// with the ball and wall when the nearest face changes: sliding across a facet edge is
+// not a new contact.
 template <class Dim>
 void Simulation<Dim>::compute_wall_forces() {
   const double dt = dt_;
   const auto& faces = walls_.faces();
   const auto& walls = walls_.walls();
-  parallel_range(wall_contacts_.size(), 256, [&](std::size_t k) {
-    WallContact& wc = wall_contacts_[k];
-    const WallFace& face = faces[static_cast<std::size_t>(wc.face)];
-    const Wall& wall = walls[static_cast<std::size_t>(face.wall)];
-    const std::uint32_t i = wc.particle;
-    // A ball farther from a triangle's plane than its radius cannot touch the
-    // triangle: most of a cutter mesh's candidates end here, before the closest point.
-    const bool clear = face.kind == FaceKind::Triangle &&
-                       std::abs((p_.x[i] - face.a).dot(face.normal)) > p_.radius[i];
-    const FaceDistance d = clear ? FaceDistance{} : face_distance(face, p_.x[i]);
-    const double overlap = clear ? 0.0 : p_.radius[i] - d.distance;
-    if (overlap <= 0.0 || !wall.active) {
-      wc.shear.setZero();
-      wc.force.setZero();
-      wc.moment.setZero();
-      return;
+  parallel_range(p_.size(), 256, [&](std::size_t i) {
+    const std::uint32_t end = wall_contact_start_[i + 1];
+    for (std::uint32_t g0 = wall_contact_start_[i], g1; g0 < end; g0 = g1) {
+      const int wall_index = faces[static_cast<std::size_t>(wall_contacts_[g0].face)].wall;
+      g1 = g0 + 1;
+      while (g1 < end &&
+             faces[static_cast<std::size_t>(wall_contacts_[g1].face)].wall == wall_index)
+        ++g1;
+      const Wall& wall = walls[static_cast<std::size_t>(wall_index)];
+      std::uint32_t nearest = end;
+      FaceDistance d;
+      Vec3 shear = Vec3::Zero();
+      for (std::uint32_t e = g0; e < g1; ++e) {
+        WallContact& wc = wall_contacts_[e];
+        if (wc.touching) shear = wc.shear;
+        wc.touching = false;
+        wc.shear.setZero();
+        wc.force.setZero();
+        wc.moment.setZero();
+        if (!wall.active) continue;
+        const WallFace& face = faces[static_cast<std::size_t>(wc.face)];
+        // A ball farther from a triangle's plane than its radius cannot touch the
+        // triangle: most of a cutter mesh's candidates end here, before the closest point.
+        if (face.kind == FaceKind::Triangle &&
+            std::abs((p_.x[i] - face.a).dot(face.normal)) > p_.radius[i])
+          continue;
+        const FaceDistance fd = face_distance(face, p_.x[i]);
+        if (fd.distance < p_.radius[i] && (nearest == end || fd.distance < d.distance)) {
+          nearest = e;
+          d = fd;
+        }
+      }
+      if (nearest == end) continue;
+      WallContact& wc = wall_contacts_[nearest];
+      const double overlap = p_.radius[i] - d.distance;
+      const double kn = LinearContact::series(p_.kn_ball[i], wall.normal_stiffness);
+      const double ks = LinearContact::series(p_.kn_ball[i] / params_.contact_kn_ks,
+                                              wall.normal_stiffness / wall.kn_ks);
+      const double mu = std::min(params_.friction, wall.friction);
+      const Vec3& n = d.normal;  // from the face to the ball
+      const Vec3 arm = -(p_.radius[i] - 0.5 * overlap) * n;
+      const Vec3 v = p_.v[i] + p_.w[i].cross(arm) - wall.velocity;
+      const Vec3 vs = v - v.dot(n) * n;
+      rotate_into_plane(shear, n, p_.w[i] * dt);
+      shear -= ks * dt * vs;
+      const double fn = kn * overlap;
+      const double s2 = shear.squaredNorm();
+      if (s2 > mu * mu * fn * fn) shear *= mu * fn / std::sqrt(s2);
+      wc.touching = true;
+      wc.shear = shear;
+      wc.force = fn * n + shear;
+      wc.moment = arm.cross(wc.force);
     }
-    const double kn = LinearContact::series(p_.kn_ball[i], wall.normal_stiffness);
-    const double ks = LinearContact::series(p_.kn_ball[i] / params_.contact_kn_ks,
-                                            wall.normal_stiffness / wall.kn_ks);
-    const double mu = std::min(params_.friction, wall.friction);
-    const Vec3& n = d.normal;  // from the face to the ball
-    const Vec3 arm = -(p_.radius[i] - 0.5 * overlap) * n;
-    const Vec3 v = p_.v[i] + p_.w[i].cross(arm) - wall.velocity;
-    const Vec3 vs = v - v.dot(n) * n;
-    rotate_into_plane(wc.shear, n, p_.w[i] * dt);
-    wc.shear -= ks * dt * vs;
-    const double fn = kn * overlap;
-    const double s2 = wc.shear.squaredNorm();
-    if (s2 > mu * mu * fn * fn) wc.shear *= mu * fn / std::sqrt(s2);
-    wc.force = fn * n + wc.shear;
-    wc.moment = arm.cross(wc.force);
   });
 }
 
@@ -1171,7 +1207,7 @@ double Simulation<Dim>::strain_energy() const {
     const WallFace& face = walls_.faces()[static_cast<std::size_t>(wc.face)];
     const Wall& w = walls_.walls()[static_cast<std::size_t>(face.wall)];
     const double overlap = p_.radius[wc.particle] - face_distance(face, p_.x[wc.particle]).distance;
-    if (overlap > 0.0) {
+    if (wc.touching && overlap > 0.0) {
       const double kn = LinearContact::series(p_.kn_ball[wc.particle], w.normal_stiffness);
       const double ks = LinearContact::series(p_.kn_ball[wc.particle] / params_.contact_kn_ks,
                                               w.normal_stiffness / w.kn_ks);

@@ -91,6 +91,7 @@ struct WallContact {
   Vec3 shear = Vec3::Zero();
   Vec3 force = Vec3::Zero();   // on the ball
   Vec3 moment = Vec3::Zero();  // on the ball
+  bool touching = false;       // the face of its wall the ball touches (one per wall)
 };
 
 struct ParticleArrays {

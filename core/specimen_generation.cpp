@@ -1,28 +1,31 @@
 #include "core/specimen_generation.h"
 
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 
-#include <fmt/format.h>
-#include <spdlog/spdlog.h>
-
 #include "core/material.h"
 #include "core/random.h"
 #include "core/simulation.h"
 #include "core/specimen_io.h"
+#include "core/version.h"
 
 namespace rockcut {
 
 // The packing is geometry: only what shapes it enters the key, so materials that
-// differ in stiffness or cement (calibration iterations, say) share one packing.
+// differ in stiffness or cement (calibration iterations, say) share one packing. The
+// physics version too: the packing is a DEM run, and a cached one from an older engine
+// is not what this code builds (a fresh clone would get another specimen).
 std::string SpecimenSpec::fingerprint(const Material& m) const {
   std::string s = fmt::format(
-      "packing-v3 dim={} lo={},{},{} hi={},{},{} seed={} seat={} rmin={} rmax={} porosity={} "
-      "gap={} density={} packing_modulus={}",
-      dim, box_lo.x(), box_lo.y(), box_lo.z(), box_hi.x(), box_hi.y(), box_hi.z(), seed,
-      seating_stress, m.radius_min, m.radius_max, m.porosity, m.bond_gap_tolerance, m.density,
+      "packing-v3 physics={} dim={} lo={},{},{} hi={},{},{} seed={} seat={} rmin={} rmax={} "
+      "porosity={} gap={} density={} packing_modulus={}",
+      kPhysicsVersion, dim, box_lo.x(), box_lo.y(), box_lo.z(), box_hi.x(), box_hi.y(), box_hi.z(),
+      seed, seating_stress, m.radius_min, m.radius_max, m.porosity, m.bond_gap_tolerance, m.density,
       kPackingModulus);
   for (const SizeZone& z : zones)
     s += fmt::format(" zone={},{},{}", z.z_min, z.z_max, z.radius_multiplier);
@@ -75,7 +78,8 @@ template <class Dim>
 class SequentialPlacement {
  public:
   SequentialPlacement(const Vec3& lo, const Vec3& hi, double cell) : lo_(lo), cell_(cell) {
-    for (int a = 0; a < 3; ++a) dims_[a] = std::max(1, static_cast<int>((hi[a] - lo[a]) / cell) + 1);
+    for (int a = 0; a < 3; ++a)
+      dims_[a] = std::max(1, static_cast<int>((hi[a] - lo[a]) / cell) + 1);
     if constexpr (Dim::kDim == 2) dims_[1] = 1;
     cells_.resize(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2]);
   }
@@ -98,7 +102,8 @@ class SequentialPlacement {
     return std::clamp(static_cast<int>((x[a] - lo_[a]) / cell_), 0, dims_[a] - 1);
   }
   std::size_t index(const Vec3& x) const {
-    return (static_cast<std::size_t>(coord(x, 2)) * dims_[1] + coord(x, 1)) * dims_[0] + coord(x, 0);
+    return (static_cast<std::size_t>(coord(x, 2)) * dims_[1] + coord(x, 1)) * dims_[0] +
+           coord(x, 0);
   }
   bool free(const Vec3& x, double r) const {
     for (int dz = -1; dz <= 1; ++dz)
@@ -108,7 +113,8 @@ class SequentialPlacement {
           if (c[0] < 0 || c[1] < 0 || c[2] < 0 || c[0] >= dims_[0] || c[1] >= dims_[1] ||
               c[2] >= dims_[2])
             continue;
-          for (const auto& [y, ry] : cells_[(static_cast<std::size_t>(c[2]) * dims_[1] + c[1]) * dims_[0] + c[0]])
+          for (const auto& [y, ry] :
+               cells_[(static_cast<std::size_t>(c[2]) * dims_[1] + c[1]) * dims_[0] + c[0]])
             if ((y - x).squaredNorm() < (r + ry) * (r + ry)) return false;
         }
     return true;
@@ -230,7 +236,8 @@ Specimen generate(const Material& m, const SpecimenSpec& spec, int threads,
   constexpr int kStages = 10;
   for (int s = 1; s <= kStages; ++s) {
     const double f = kStartFraction + (1.0 - kStartFraction) * s / kStages;
-    for (std::uint32_t i = 0; i < sim.particles().size(); ++i) sim.set_radius(i, final_radius[i] * f);
+    for (std::uint32_t i = 0; i < sim.particles().size(); ++i)
+      sim.set_radius(i, final_radius[i] * f);
     steps += settle(sim, 1e-2, 200, 600);
   }
   steps += settle(sim, 5e-3, 500, 20000);
@@ -292,8 +299,8 @@ Specimen generate(const Material& m, const SpecimenSpec& spec, int threads,
   out.zone = sim.particles().zone;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   for (const ContactPair& c : sim.contacts()) {
-    const double gap = (out.position[c.j] - out.position[c.i]).norm() - out.radius[c.i] -
-                       out.radius[c.j];
+    const double gap =
+        (out.position[c.j] - out.position[c.i]).norm() - out.radius[c.i] - out.radius[c.j];
     if (gap <= m.bond_gap_tolerance) pairs.emplace_back(c.i, c.j);
   }
   std::sort(pairs.begin(), pairs.end());

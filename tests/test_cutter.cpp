@@ -226,6 +226,37 @@ TEST(CutterFaces, TrianglesAreWoundOutwardAndClose) {
   }
 }
 
+// A wall touches a ball at one point, that of its nearest face (core/simulation.cpp):
+// exact for a convex body only, so every shape must be one. Each vertex lies on or
+// behind the plane of every triangle (3D) or the line of every segment (2D).
+TEST(CutterFaces, EveryShapeIsConvex) {
+  std::vector<CutterParams> cases;
+  for (const char* edge : {"sharp", "chamfered"}) cases.push_back(params("circular", edge, 25, 10));
+  for (const char* edge : {"sharp", "chamfered", "blunt"}) {
+    cases.push_back(params("rectangular", edge, 15, 20));
+    cases.push_back(params("polyline2d", edge, 20, 0));
+  }
+  for (const CutterParams& p : cases) {
+    SCOPED_TRACE(p.shape + " " + p.edge);
+    const CutterGeometry g = place_cutter(p, 1e-3, 1e-3, 2e-3, 5e-3);
+    int planes = 0;
+    for (const auto& f : g.faces) {
+      for (const auto& tr : f.triangles) {
+        const Vec3 n = (tr[1] - tr[0]).cross(tr[2] - tr[0]).normalized();
+        for_each_vertex(g, [&](const Vec3& v) { ASSERT_LE((v - tr[0]).dot(n), 1e-12) << f.name; });
+        ++planes;
+      }
+      for (const auto& sg : f.segments) {
+        const Vec3 t = sg[1] - sg[0];
+        const Vec3 n = Vec3(-t.z(), 0.0, t.x()).normalized();  // the outward left normal
+        for_each_vertex(g, [&](const Vec3& v) { ASSERT_LE((v - sg[0]).dot(n), 1e-12) << f.name; });
+        ++planes;
+      }
+    }
+    EXPECT_GE(planes, 2);  // a 2D polyline is open: two segments at least
+  }
+}
+
 TEST(CutterFaces, NamesPerShapeAndEdge) {
   using S = std::set<std::string>;
   EXPECT_EQ(face_names(place_cutter(params("circular", "sharp", 15, 0), 1e-3, 0, 0, 0)),

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <set>
 #include <string>
 #include <vector>
@@ -130,6 +131,104 @@ INSTANTIATE_TEST_SUITE_P(
         TriangleCase{"vertex_b", Vec3(4, 0, 0), Vec3(1, -0.5, 0.5)},
         TriangleCase{"vertex_c", Vec3(0, 4, 0), Vec3(-0.5, 1, -1)}),
     [](const ::testing::TestParamInfo<TriangleCase>& info) { return info.param.name; });
+
+// --- one contact per ball and wall ------------------------------------------------------
+
+// Faces side by side all reach a ball near their shared edge or vertex; a wall is a
+// convex body, so it touches the ball once, through its nearest face.
+TEST(Walls, ABallOverAFanCentreTouchesTheWallOnce) {
+  // 96 triangles round the origin in the plane z = 0 (a cutter's face): a ball above the
+  // shared vertex, and one above the edge between two of them, each get K overlap along
+  // z, reported by one face, and the time step of a single plane.
+  const double overlap = 1e-6, k = 1.6e7 * 1e7 / 2.6e7;
+  const int n = 96;
+  const double phi = 2.0 * std::numbers::pi / n;
+  const std::vector<Vec3> ball_above = {
+      Vec3::Zero(), Vec3(2e-3 * std::cos(5 * phi), 2e-3 * std::sin(5 * phi), 0)};
+  for (const Vec3& above : ball_above) {
+    Simulation<Space3D> sim(clean_params());
+    sim.add_particle(above + Vec3(0, 0, kR - overlap), kR);
+    const int w = sim.walls().add_wall("cutter", 1e7, 1.0, 0.5);
+    for (int f = 0; f < n; ++f)
+      sim.walls().add_triangle(w, "face", Vec3::Zero(),
+                               4e-3 * Vec3(std::cos(f * phi), std::sin(f * phi), 0),
+                               4e-3 * Vec3(std::cos((f + 1) * phi), std::sin((f + 1) * phi), 0));
+    sim.step();
+    const Vec3 expected = k * overlap * Vec3::UnitZ();
+    EXPECT_LT((sim.particles().force[0] - expected).norm(), 1e-9 * expected.norm());
+    EXPECT_LT((sim.walls().wall_force(w) + expected).norm(), 1e-9 * expected.norm());
+    int loaded = 0;
+    for (const WallFace& f : sim.walls().faces()) loaded += f.force.norm() > 0.0;
+    EXPECT_EQ(loaded, 1);
+
+    Simulation<Space3D> plane(clean_params());
+    plane.add_particle(above + Vec3(0, 0, kR - overlap), kR);
+    plane.walls().add_plane(plane.walls().add_wall("floor", 1e7, 1.0, 0.5), "floor", Vec3::Zero(),
+                            Vec3::UnitZ());
+    plane.step();
+    EXPECT_DOUBLE_EQ(sim.dt(), plane.dt());
+  }
+}
+
+TEST(Walls, ABallAtAConvexEdgeTouchesItOnce) {
+  // Faces z = 0 (x <= 0) and x = 0 (z <= 0) of one wall meet at the y axis. A ball in
+  // the edge's region, at R - overlap from (0, 0, 0) along (1, 0, 1) / sqrt 2, is pushed
+  // once along that direction; one in face z = 0's region only by that face.
+  const double overlap = 1e-6, k = 1.6e7 * 1e7 / 2.6e7;
+  const Vec3 m = Vec3(1, 0, 1).normalized();
+  const std::vector<std::pair<Vec3, Vec3>> cases = {
+      {(kR - overlap) * m, k * overlap * m},
+      {Vec3(-0.2e-3, 0, kR - overlap), k * overlap * Vec3::UnitZ()}};
+  for (const auto& [x, force] : cases) {
+    Simulation<Space3D> sim(clean_params());
+    sim.add_particle(x, kR);
+    const int w = sim.walls().add_wall("cutter", 1e7, 1.0, 0.5);
+    sim.walls().add_triangle(w, "top", Vec3(-4e-3, -4e-3, 0), Vec3(0, -4e-3, 0), Vec3(0, 4e-3, 0));
+    sim.walls().add_triangle(w, "top", Vec3(-4e-3, -4e-3, 0), Vec3(0, 4e-3, 0),
+                             Vec3(-4e-3, 4e-3, 0));
+    sim.walls().add_triangle(w, "front", Vec3(0, -4e-3, 0), Vec3(0, -4e-3, -4e-3),
+                             Vec3(0, 4e-3, 0));
+    sim.step();
+    EXPECT_LT((sim.particles().force[0] - force).norm(), 1e-9 * force.norm());
+    EXPECT_LT((sim.walls().wall_force(w) + force).norm(), 1e-9 * force.norm());
+  }
+}
+
+TEST(Walls, FrictionCarriesAcrossAFacetEdge) {
+  // A ball pressed on a rectangle made of two triangles slides along x across their
+  // diagonal (at step ~50): its shear spring is the wall's, not a face's, so the
+  // friction grows as ks u dt s through the crossing and slips at mu Fn after step 100
+  // (the numbers of FrictionalWallSlipsAtSmallerFriction).
+  const double overlap = 1e-6, k = 1.6e7 * 1e7 / 2.6e7;
+  const double ks = (1.6e7 / 3) * (1e7 / 2) / (1.6e7 / 3 + 1e7 / 2), mu = 0.3;
+  Simulation<Space3D> sim(clean_params(0.5));
+  const int w = sim.walls().add_wall("floor", 1e7, 2.0, mu);
+  const int lower = sim.walls().add_triangle(w, "floor", Vec3(-4e-3, -4e-3, 0),
+                                             Vec3(4e-3, -4e-3, 0), Vec3(4e-3, 4e-3, 0));
+  const int upper = sim.walls().add_triangle(w, "floor", Vec3(-4e-3, -4e-3, 0), Vec3(4e-3, 4e-3, 0),
+                                             Vec3(-4e-3, 4e-3, 0));
+  sim.add_particle(Vec3(-1e-3, 0, kR - overlap), kR);
+  sim.step();  // the time step, from the ball alone on the wall
+  const double dt = sim.dt(), fn = k * overlap;
+  const double speed = mu * fn / (ks * dt * 100.5);
+  const Vec3 x0(-speed * dt * 50.5, 0, kR - overlap), dir = Vec3::UnitX();
+  prescribe(sim, 0, x0, Vec3::Zero());
+  sim.step();  // at rest: no shear yet
+  bool crossed = false;
+  for (int s = 1; s <= 150; ++s) {
+    prescribe(sim, 0, x0 + speed * dt * s * dir, speed * dir);
+    sim.step();
+    const Vec3 f = sim.particles().force[0];
+    ASSERT_NEAR(f.z(), fn, 1e-9 * fn) << "step " << s;
+    const double expected = s <= 100 ? ks * speed * dt * s : mu * fn;
+    ASSERT_NEAR(std::hypot(f.x(), f.y()), expected, 1e-9 * fn) << "step " << s;
+    const auto& faces = sim.walls().faces();
+    const bool on_lower = faces[static_cast<std::size_t>(lower)].force.norm() > 0.0;
+    ASSERT_NE(on_lower, faces[static_cast<std::size_t>(upper)].force.norm() > 0.0) << "step " << s;
+    crossed = crossed || on_lower;
+  }
+  EXPECT_TRUE(crossed);
+}
 
 TEST(Walls, TriangleFaceIsItsOwnSensor) {
   // Two triangles of one wall, one ball on each: each face reports its own ball's force,
