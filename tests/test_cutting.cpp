@@ -2,8 +2,10 @@
 // the grooves and the refusals. The physics runs live in docs/validation.md.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include "core/cutting.h"
 #include "core/material.h"
@@ -91,7 +93,22 @@ TEST(Cutting, SecondPassInTheSameGrooveMeetsLessRock) {
   EXPECT_NEAR(r.passes[0].ac, 1e-3, 1e-12);
   EXPECT_NEAR(r.passes[1].ac, 0.0, 1e-12);   // same path, same depth: nothing left
   EXPECT_NEAR(r.passes[2].ac, 1e-3, 1e-12);  // the deeper second millimetre
-  EXPECT_LT(r.passes[1].metrics.ft_mean, r.passes[0].metrics.ft_mean);
+  // What the second cutter meets is the rubble of the first: fewer bonds to break, and
+  // along most of the groove nothing to push. The median of Ft, not its mean: the
+  // rubble piled where the first cutter stopped can jam against the rock in 2D, and the
+  // size of that jam is chaos (it differs between builds).
+  EXPECT_LT(r.passes[1].cracks_tension + r.passes[1].cracks_shear,
+            r.passes[0].cracks_tension + r.passes[0].cracks_shear);
+  auto median_ft_in_block = [](const PassResult& p) {
+    const auto& x = p.signals.col("x").values;
+    const auto& ft = p.signals.col("ft").values;
+    std::vector<double> in;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (x[i] >= 0.0) in.push_back(ft[i]);
+    std::nth_element(in.begin(), in.begin() + static_cast<std::ptrdiff_t>(in.size() / 2), in.end());
+    return in.at(in.size() / 2);
+  };
+  EXPECT_LT(median_ft_in_block(r.passes[1]), 0.5 * median_ft_in_block(r.passes[0]));
 }
 
 // The scheduler's estimate counts the coarser depth zones: it must be near the block's
