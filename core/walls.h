@@ -25,6 +25,9 @@ struct WallFace {
   Vec3 force = Vec3::Zero();  // received from balls during the last step, N
 };
 
+// A wall is a convex rigid body (a plane, a flat polygon, a cutter): it touches a ball
+// at one point, through the nearest of its faces (Simulation::compute_wall_forces). A
+// concave fixture is built from several walls.
 struct Wall {
   std::string name;
   Vec3 velocity = Vec3::Zero();  // m/s, translation only
