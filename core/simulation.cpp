@@ -133,6 +133,9 @@ struct NeighbourGrid {
   }
 
   int cell_of(const Vec3& x, int a) const { return cell_at(x[a], a); }
+  std::size_t cell_index_of(const Vec3& x) const {
+    return index(cell_of(x, 0), cell_of(x, 1), cell_of(x, 2));
+  }
   int cell_at(double coordinate, int a) const {
     // Clamped before the conversion: a flat extent makes inv huge, and a double beyond
     // int's range has no int value.
@@ -553,7 +556,7 @@ void Simulation<Dim>::rebuild_lists() {
       continue;
     }
     const Vec3& x = p_.x[i];
-    const std::size_t c = grid.index(grid.cell_of(x, 0), grid.cell_of(x, 1), grid.cell_of(x, 2));
+    const std::size_t c = grid.cell_index_of(x);
     cell_index[i] = static_cast<std::uint32_t>(c);
     ++grid.cell_start[c + 1];
   }
@@ -586,8 +589,7 @@ void Simulation<Dim>::rebuild_lists() {
     const Vec3 xi = p_.x[i];
     const double ri = p_.radius[i], skin = skin_;
     // Every partner lies within two cells, so no farther than the largest ball there.
-    const std::size_t own =
-        grid.index(grid.cell_of(xi, 0), grid.cell_of(xi, 1), grid.cell_of(xi, 2));
+    const std::size_t own = grid.cell_index_of(xi);
     grid.for_cells_near(xi, ri + grid.near_rmax[own] + skin, [&](std::size_t c, double g2) {
       const double cell_reach = ri + cell_rmax[c] + skin;
       if (g2 >= cell_reach * cell_reach * (1.0 + 1e-9)) return;
@@ -743,8 +745,7 @@ void Simulation<Dim>::set_move_allowances(const NeighbourGrid& grid, double rmax
       const double ri = p_.radius[i];
       // Balls beyond the cells scanned are at least this far.
       double clear = grid.scanned_reach(xi) - ri - rmax;
-      const std::size_t own =
-          grid.index(grid.cell_of(xi, 0), grid.cell_of(xi, 1), grid.cell_of(xi, 2));
+      const std::size_t own = grid.cell_index_of(xi);
       grid.for_cells_near(xi, ri + clear + grid.near_rmax[own], [&](std::size_t c, double g2) {
         if (std::sqrt(g2) - ri - grid.cell_rmax[c] >= clear) return;
         for (std::uint32_t e = grid.cell_start[c]; e < grid.cell_start[c + 1]; ++e) {
