@@ -837,9 +837,9 @@ void Simulation<Dim>::update_timestep() {
   // One contact per ball and wall, however many of its faces are near.
   for (std::size_t e = 0; e < wall_contacts_.size(); ++e) {
     const WallContact& wc = wall_contacts_[e];
-    const int wall = walls_.faces()[static_cast<std::size_t>(wc.face)].wall;
+    const int wall = wall_of(wc);
     if (e > 0 && wall_contacts_[e - 1].particle == wc.particle &&
-        walls_.faces()[static_cast<std::size_t>(wall_contacts_[e - 1].face)].wall == wall)
+        wall_of(wall_contacts_[e - 1]) == wall)
       continue;
     const Wall& w = walls_.walls()[static_cast<std::size_t>(wall)];
     const double kn = LinearContact::series(p_.kn_ball[wc.particle], w.normal_stiffness);
@@ -930,11 +930,9 @@ void Simulation<Dim>::compute_wall_forces() {
   parallel_range(p_.size(), 256, [&](std::size_t i) {
     const std::uint32_t end = wall_contact_start_[i + 1];
     for (std::uint32_t g0 = wall_contact_start_[i], g1; g0 < end; g0 = g1) {
-      const int wall_index = faces[static_cast<std::size_t>(wall_contacts_[g0].face)].wall;
+      const int wall_index = wall_of(wall_contacts_[g0]);
       g1 = g0 + 1;
-      while (g1 < end &&
-             faces[static_cast<std::size_t>(wall_contacts_[g1].face)].wall == wall_index)
-        ++g1;
+      while (g1 < end && wall_of(wall_contacts_[g1]) == wall_index) ++g1;
       const Wall& wall = walls[static_cast<std::size_t>(wall_index)];
       std::uint32_t nearest = end;
       FaceDistance d;

@@ -186,6 +186,9 @@ class Simulation {
     const auto b1 = bond_partners_.begin() + bond_partner_start_[i + 1];
     return std::binary_search(b0, b1, j);
   }
+  int wall_of(const WallContact& wc) const {
+    return walls_.faces()[static_cast<std::size_t>(wc.face)].wall;
+  }
   void build_gather();
   void update_timestep();
   void compute_bond_forces();
