@@ -12,6 +12,7 @@
 #include <numeric>
 
 #include "core/bond_lanes.h"
+#include "core/lane_transpose.h"
 #include "core/material.h"
 
 namespace rockcut {
@@ -778,7 +779,7 @@ template <class Dim>
 void Simulation<Dim>::build_gather() {
   const std::size_t n = p_.size();
   const std::size_t nb = bonds_.size();
-  out_.assign(nb + contacts_.size(), PairOutput{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+  out_.assign(nb + contacts_.size(), PairOutput{Vec3::Zero(), {Vec3::Zero(), Vec3::Zero()}});
   gather_start_.assign(n + 1, 0);
   for (const BondedPair& b : bonds_) {
     ++gather_start_[b.i + 1];
@@ -862,6 +863,59 @@ void Simulation<Dim>::update_timestep() {
 // --- forces -------------------------------------------------------------------
 
 template <class Dim>
+void Simulation<Dim>::pack_motion() {
+  motion_.resize(p_.size());
+  parallel_range(p_.size(), 2048, [&](std::size_t i) {
+    const Vec3 &x = p_.x[i], &v = p_.v[i], &w = p_.w[i];
+    motion_[i] = BallMotion{
+        {x.x(), x.y(), x.z()}, {v.x(), v.y(), v.z()}, {w.x(), w.y(), w.z()}, p_.radius[i]};
+  });
+}
+
+static_assert(kBondBatch % 8 == 0, "the lanes move in groups of eight");
+
+template <class Dim>
+void Simulation<Dim>::gather_motion(const BondBlock& blk, PairLanes& lanes) const {
+  for (std::size_t l0 = 0; l0 < kBondBatch; l0 += 8) {
+    const double* at_i[8];
+    const double* at_j[8];
+    for (std::size_t k = 0; k < 8; ++k) {
+      at_i[k] = reinterpret_cast<const double*>(&motion_[blk.i[l0 + k]]);
+      at_j[k] = reinterpret_cast<const double*>(&motion_[blk.j[l0 + k]]);
+    }
+    gather_columns8(at_i, {&lanes.xi[0][l0], &lanes.xi[1][l0], &lanes.xi[2][l0], &lanes.vi[0][l0],
+                           &lanes.vi[1][l0], &lanes.vi[2][l0], &lanes.wi[0][l0], &lanes.wi[1][l0]});
+    gather_columns8(at_j, {&lanes.xj[0][l0], &lanes.xj[1][l0], &lanes.xj[2][l0], &lanes.vj[0][l0],
+                           &lanes.vj[1][l0], &lanes.vj[2][l0], &lanes.wj[0][l0], &lanes.wj[1][l0]});
+    for (std::size_t k = 0; k < 8; ++k) {
+      const BallMotion& a = motion_[blk.i[l0 + k]];
+      const BallMotion& b = motion_[blk.j[l0 + k]];
+      lanes.wi[2][l0 + k] = a.w[2];
+      lanes.wj[2][l0 + k] = b.w[2];
+      lanes.ri[l0 + k] = a.radius;
+      lanes.rj[l0 + k] = b.radius;
+    }
+  }
+}
+
+template <class Dim>
+void Simulation<Dim>::put_bond_outputs(const PairLanes& lanes, std::size_t k0, std::size_t real) {
+  std::size_t l0 = 0;
+  for (; l0 + 8 <= real; l0 += 8) {
+    double* rows[8];
+    for (std::size_t k = 0; k < 8; ++k) rows[k] = reinterpret_cast<double*>(&out_[k0 + l0 + k]);
+    scatter_columns8({&lanes.force[0][l0], &lanes.force[1][l0], &lanes.force[2][l0],
+                      &lanes.moment_i[0][l0], &lanes.moment_i[1][l0], &lanes.moment_i[2][l0],
+                      &lanes.moment_j[0][l0], &lanes.moment_j[1][l0]},
+                     rows);
+    for (std::size_t k = 0; k < 8; ++k) out_[k0 + l0 + k].moment[1].z() = lanes.moment_j[2][l0 + k];
+  }
+  for (std::size_t l = l0; l < real; ++l)  // the last bonds, fewer than eight
+    out_[k0 + l] = PairOutput{to_vec3(lanes.force, l),
+                              {to_vec3(lanes.moment_i, l), to_vec3(lanes.moment_j, l)}};
+}
+
+template <class Dim>
 void Simulation<Dim>::compute_bond_forces() {
   const double dt = dt_;
   const double mu = params_.friction;
@@ -869,27 +923,17 @@ void Simulation<Dim>::compute_bond_forces() {
   parallel_range(bond_blocks_.size(), 32, [&](std::size_t batch) {
     BondBlock& blk = bond_blocks_[batch];
     PairLanes lanes;
-    for (std::size_t l = 0; l < kBondBatch; ++l) {
-      const std::uint32_t i = blk.i[l], j = blk.j[l];
-      set_lane(lanes.xi, l, p_.x[i]);
-      set_lane(lanes.xj, l, p_.x[j]);
-      set_lane(lanes.vi, l, p_.v[i]);
-      set_lane(lanes.vj, l, p_.v[j]);
-      set_lane(lanes.wi, l, p_.w[i]);
-      set_lane(lanes.wj, l, p_.w[j]);
-      lanes.ri[l] = p_.radius[i];
-      lanes.rj[l] = p_.radius[j];
-    }
+    gather_motion(blk, lanes);
     evaluate_bond_lanes(blk, lanes, dt, mu);
     const std::size_t k0 = batch * kBondBatch;
-    for (std::size_t l = 0; l < std::min(kBondBatch, nb - k0); ++l) {
+    const std::size_t real = std::min(kBondBatch, nb - k0);
+    for (std::size_t l = 0; l < real; ++l) {
       if (lanes.failed[l] != 0) {
         bonds_[k0 + l].mode = static_cast<BondMode>(lanes.failed[l]);
         step_flags_.fetch_or(kFlagBondBroke, std::memory_order_relaxed);
       }
-      out_[k0 + l] = PairOutput{to_vec3(lanes.force, l), to_vec3(lanes.moment_i, l),
-                                to_vec3(lanes.moment_j, l)};
     }
+    put_bond_outputs(lanes, k0, real);
   });
   bond_state_in_blocks_ = true;
 }
@@ -904,7 +948,7 @@ void Simulation<Dim>::compute_contact_forces() {
     const double reach = p_.radius[c.i] + p_.radius[c.j];
     if (d.squaredNorm() >= reach * reach) {
       c.shear.setZero();
-      out_[nb + k] = PairOutput{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+      out_[nb + k] = PairOutput{Vec3::Zero(), {Vec3::Zero(), Vec3::Zero()}};
       return;
     }
     const PairKinematics kin = pair_kinematics(p_.x[c.i], p_.x[c.j], p_.radius[c.i], p_.radius[c.j],
@@ -912,7 +956,7 @@ void Simulation<Dim>::compute_contact_forces() {
     double fn;
     const Vec3 f = ball_contact(c.i, c.j).evaluate(kin, dt, c.shear, fn);
     const Vec3 nxf = kin.normal.cross(f);
-    out_[nb + k] = PairOutput{f, -kin.arm_i * nxf, -kin.arm_j * nxf};
+    out_[nb + k] = PairOutput{f, {-kin.arm_i * nxf, -kin.arm_j * nxf}};
   });
 }
 
@@ -993,15 +1037,14 @@ void Simulation<Dim>::integrate() {
     Vec3 f = p_.external[i] + p_.mass[i] * g;
     Vec3 m = Vec3::Zero();
     for (std::uint32_t e = gather_start_[i]; e < gather_start_[i + 1]; ++e) {
+      // Branch-free: which side a ball is on follows no pattern a predictor learns.
+      // sign * force is exactly +-force, so the sums are those of f += / f -=.
       const std::uint32_t code = gather_entry_[e];
+      const std::uint32_t side = code & 1u;
       const PairOutput& o = out_[code >> 1];
-      if (code & 1u) {
-        f += o.force_j;
-        m += o.moment_j;
-      } else {
-        f -= o.force_j;
-        m += o.moment_i;
-      }
+      const double sign = static_cast<double>(2 * static_cast<int>(side) - 1);
+      f += sign * o.force_j;
+      m += o.moment[side];
     }
     for (std::uint32_t e = wall_contact_start_[i]; e < wall_contact_start_[i + 1]; ++e) {
       f += wall_contacts_[e].force;
@@ -1127,6 +1170,7 @@ void Simulation<Dim>::step() {
   if (walls_.walls().size() != wall_disp_at_build_.size()) rebuild_needed_ = true;
   if (rebuild_needed_) rebuild_lists();
   arena_->execute([&] {
+    pack_motion();
     compute_bond_forces();
     compute_contact_forces();
     compute_wall_forces();

@@ -207,8 +207,21 @@ class Simulation {
   void sync_bond_state() const;
 
   struct PairOutput {
-    Vec3 force_j, moment_i, moment_j;
+    Vec3 force_j;
+    Vec3 moment[2];  // on i, on j
   };
+  // A ball's motion in one record, for the bonded lanes' transposing gather
+  // (core/lane_transpose.h): x, v and the first two of w in its first 8 doubles.
+  struct BallMotion {
+    double x[3], v[3], w[3], radius;
+  };
+  static_assert(sizeof(BallMotion) == 10 * sizeof(double) &&
+                    sizeof(PairOutput) == 9 * sizeof(double),
+                "the transposing gather and scatter read and write these records as doubles");
+  void pack_motion();
+  void gather_motion(const BondBlock& blk, PairLanes& lanes) const;
+  void put_bond_outputs(const PairLanes& lanes, std::size_t k0, std::size_t real);
+  std::vector<BallMotion> motion_;
 
   SimulationParams params_;
   int threads_ = 1;
