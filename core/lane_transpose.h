@@ -37,32 +37,16 @@ using Index8 = long long __attribute__((vector_size(64)));
   }
 }
 
-[[gnu::always_inline]] inline Row8 load8(const double* p) {
-  Row8 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-[[gnu::always_inline]] inline void store8(double* p, const Row8& v) {
-  std::memcpy(p, &v, sizeof v);
-}
-
-// Eight records of at least 8 doubles each (record k at rows[k]) into 8 columns:
-// column c gets element c of each record, in record order.
-[[gnu::always_inline]] inline void gather_columns8(const double* const (&rows)[8],
-                                                   double* const (&columns)[8]) {
+// Eight runs of 8 doubles (at from[0..7]) into eight runs (at to[0..7]), transposed:
+// to[c][k] = from[k][c]. Records to lanes (a ball's motion at from[k], lane columns at
+// to[c]) and lanes to records (the other way round) are the same move.
+[[gnu::always_inline]] inline void transpose8x8(const double* const (&from)[8],
+                                                double* const (&to)[8]) {
+  // memcpy, not a vector return: that would change the ABI where AVX-512 is off.
   Row8 r[8];
-  for (int k = 0; k < 8; ++k) r[k] = load8(rows[k]);
+  for (int k = 0; k < 8; ++k) std::memcpy(&r[k], from[k], sizeof(Row8));
   transpose8(r);
-  for (int c = 0; c < 8; ++c) store8(columns[c], r[c]);
-}
-
-// The inverse: element k of each of 8 columns into record k (8 doubles at rows[k]).
-[[gnu::always_inline]] inline void scatter_columns8(const double* const (&columns)[8],
-                                                    double* const (&rows)[8]) {
-  Row8 r[8];
-  for (int c = 0; c < 8; ++c) r[c] = load8(columns[c]);
-  transpose8(r);
-  for (int k = 0; k < 8; ++k) store8(rows[k], r[k]);
+  for (int c = 0; c < 8; ++c) std::memcpy(to[c], &r[c], sizeof(Row8));
 }
 
 }  // namespace rockcut

@@ -883,10 +883,10 @@ void Simulation<Dim>::gather_motion(const BondBlock& blk, PairLanes& lanes) cons
       at_i[k] = reinterpret_cast<const double*>(&motion_[blk.i[l0 + k]]);
       at_j[k] = reinterpret_cast<const double*>(&motion_[blk.j[l0 + k]]);
     }
-    gather_columns8(at_i, {&lanes.xi[0][l0], &lanes.xi[1][l0], &lanes.xi[2][l0], &lanes.vi[0][l0],
-                           &lanes.vi[1][l0], &lanes.vi[2][l0], &lanes.wi[0][l0], &lanes.wi[1][l0]});
-    gather_columns8(at_j, {&lanes.xj[0][l0], &lanes.xj[1][l0], &lanes.xj[2][l0], &lanes.vj[0][l0],
-                           &lanes.vj[1][l0], &lanes.vj[2][l0], &lanes.wj[0][l0], &lanes.wj[1][l0]});
+    transpose8x8(at_i, {&lanes.xi[0][l0], &lanes.xi[1][l0], &lanes.xi[2][l0], &lanes.vi[0][l0],
+                        &lanes.vi[1][l0], &lanes.vi[2][l0], &lanes.wi[0][l0], &lanes.wi[1][l0]});
+    transpose8x8(at_j, {&lanes.xj[0][l0], &lanes.xj[1][l0], &lanes.xj[2][l0], &lanes.vj[0][l0],
+                        &lanes.vj[1][l0], &lanes.vj[2][l0], &lanes.wj[0][l0], &lanes.wj[1][l0]});
     for (std::size_t k = 0; k < 8; ++k) {
       const BallMotion& a = motion_[blk.i[l0 + k]];
       const BallMotion& b = motion_[blk.j[l0 + k]];
@@ -904,10 +904,10 @@ void Simulation<Dim>::put_bond_outputs(const PairLanes& lanes, std::size_t k0, s
   for (; l0 + 8 <= real; l0 += 8) {
     double* rows[8];
     for (std::size_t k = 0; k < 8; ++k) rows[k] = reinterpret_cast<double*>(&out_[k0 + l0 + k]);
-    scatter_columns8({&lanes.force[0][l0], &lanes.force[1][l0], &lanes.force[2][l0],
-                      &lanes.moment_i[0][l0], &lanes.moment_i[1][l0], &lanes.moment_i[2][l0],
-                      &lanes.moment_j[0][l0], &lanes.moment_j[1][l0]},
-                     rows);
+    transpose8x8({&lanes.force[0][l0], &lanes.force[1][l0], &lanes.force[2][l0],
+                  &lanes.moment_i[0][l0], &lanes.moment_i[1][l0], &lanes.moment_i[2][l0],
+                  &lanes.moment_j[0][l0], &lanes.moment_j[1][l0]},
+                 rows);
     for (std::size_t k = 0; k < 8; ++k) out_[k0 + l0 + k].moment[1].z() = lanes.moment_j[2][l0 + k];
   }
   for (std::size_t l = l0; l < real; ++l)  // the last bonds, fewer than eight

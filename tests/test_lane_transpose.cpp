@@ -7,7 +7,7 @@
 namespace rockcut {
 namespace {
 
-TEST(LaneTranspose, GatherPutsElementCOfRecordKAtColumnCRowK) {
+TEST(LaneTranspose, RecordsToLanesPutElementCOfRecordKAtColumnCRowK) {
   // Records of 10 doubles (a ball's motion), read from scattered places.
   double records[20][10];
   for (int k = 0; k < 20; ++k)
@@ -18,7 +18,7 @@ TEST(LaneTranspose, GatherPutsElementCOfRecordKAtColumnCRowK) {
   double columns[8][16] = {};
   double* out[8];
   for (int c = 0; c < 8; ++c) out[c] = &columns[c][4];  // at a lane offset, as the kernel does
-  gather_columns8(rows, out);
+  transpose8x8(rows, out);
   for (int c = 0; c < 8; ++c)
     for (int k = 0; k < 8; ++k) EXPECT_EQ(columns[c][4 + k], records[pick[k]][c]) << c << "," << k;
   for (int c = 0; c < 8; ++c) {
@@ -27,7 +27,7 @@ TEST(LaneTranspose, GatherPutsElementCOfRecordKAtColumnCRowK) {
   }
 }
 
-TEST(LaneTranspose, ScatterWritesTheFirstEightOfEachRecordAndNothingElse) {
+TEST(LaneTranspose, LanesToRecordsWriteTheFirstEightOfEachRecordAndNothingElse) {
   double columns[8][8];
   for (int c = 0; c < 8; ++c)
     for (int k = 0; k < 8; ++k) columns[c][k] = -(10.0 * c + k) - 0.5;
@@ -38,7 +38,7 @@ TEST(LaneTranspose, ScatterWritesTheFirstEightOfEachRecordAndNothingElse) {
   double* rows[8];
   for (int c = 0; c < 8; ++c) in[c] = columns[c];
   for (int k = 0; k < 8; ++k) rows[k] = &records[9 * k];
-  scatter_columns8(in, rows);
+  transpose8x8(in, rows);
   for (int k = 0; k < 8; ++k) {
     for (int c = 0; c < 8; ++c) EXPECT_EQ(records[9 * k + c], columns[c][k]) << k << "," << c;
     EXPECT_EQ(records[9 * k + 8], 7.0) << k;
