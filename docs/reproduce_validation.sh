@@ -2,7 +2,7 @@
 # Reproduces docs/validation.md: protocol 1 (brief section 7.1) in 3D and 2D, the tables
 # (docs/data/validation-*.csv) and the plots (docs/validation/*.png) next to the study's
 # shared/reference/sharp_circular_sr0_br15.csv. On the 2-core development machine:
-# about 6 min for 3D (quick profile) and 8 min for 2D (standard profile).
+# about 1 min for 3D (quick profile) and 3.5 min for 2D (standard profile).
 # ROCKCUT_NO_RUN=1: tables and plots from the databases already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
