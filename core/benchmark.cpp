@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "core/random.h"
 #include "core/simulation.h"
@@ -83,8 +84,16 @@ BenchResult bench(const Specimen& s, const Material& m, std::int64_t steps, int 
   w.add_plane(top, "top", s.box_hi, -Vec3::UnitZ());
   sim.run(10);  // set-up: first neighbour build, caches warm
   const std::int64_t rebuilds0 = sim.rebuilds();
+  std::vector<double> quiet;  // the steps that did not rebuild
+  quiet.reserve(static_cast<std::size_t>(steps));
   const auto t0 = std::chrono::steady_clock::now();
-  sim.run(steps);
+  for (std::int64_t k = 0; k < steps; ++k) {
+    const std::int64_t before = sim.rebuilds();
+    const auto t = std::chrono::steady_clock::now();
+    sim.step();
+    if (sim.rebuilds() == before)
+      quiet.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count());
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Rebuilds forced by a radius "change" to the same value: the quickest step with a
   // rebuild less the quickest without, over a few of each (robust to a busy machine).
@@ -102,6 +111,11 @@ BenchResult bench(const Specimen& s, const Material& m, std::int64_t steps, int 
   }
   BenchResult r;
   r.rebuild_s = std::max(0.0, with_rebuild - without);
+  if (!quiet.empty()) {
+    const auto mid = quiet.begin() + static_cast<std::ptrdiff_t>(quiet.size() / 2);
+    std::nth_element(quiet.begin(), mid, quiet.end());
+    r.quiet_step_s = *mid;
+  }
   r.specimen = label;
   r.dim = Dim::kDim;
   r.particles = sim.particles().size();

@@ -23,6 +23,10 @@ struct BenchResult {
   // One neighbour rebuild (cells, lists, wall candidates, time step), timed apart from
   // the steps: a cut that throws grains off rebuilds every few tens of steps.
   double rebuild_s = 0.0;
+  // The median step that did not rebuild: the step kernel alone, and what to compare
+  // between two builds on a machine whose speed drifts (a step is milliseconds, a
+  // burst of noise rarely covers half of them).
+  double quiet_step_s = 0.0;
 };
 
 // The common benchmark specimen (shared/bench): "x y z r" lines in metres.

@@ -62,6 +62,7 @@ nlohmann::ordered_json to_json(const BenchResult& r, double stream) {
   j["particle_steps_per_s"] = r.particle_steps_per_s;
   j["neighbour_rebuilds"] = r.rebuilds;
   j["rebuild_ms"] = r.rebuild_s * 1e3;
+  j["quiet_step_ms"] = r.quiet_step_s * 1e3;  // median step without a rebuild
   const double traffic = r.bytes_per_step * static_cast<double>(r.steps) / r.wall_s * 1e-9;
   j["estimated_traffic_gb_s"] = traffic;
   if (stream > 0.0) {
