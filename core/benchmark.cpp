@@ -84,26 +84,24 @@ BenchResult bench(const Specimen& s, const Material& m, std::int64_t steps, int 
   w.add_plane(top, "top", s.box_hi, -Vec3::UnitZ());
   sim.run(10);  // set-up: first neighbour build, caches warm
   const std::int64_t rebuilds0 = sim.rebuilds();
+  auto timed_step = [&] {
+    const auto t = std::chrono::steady_clock::now();
+    sim.step();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
   std::vector<double> quiet;  // the steps that did not rebuild
   quiet.reserve(static_cast<std::size_t>(steps));
   const auto t0 = std::chrono::steady_clock::now();
   for (std::int64_t k = 0; k < steps; ++k) {
     const std::int64_t before = sim.rebuilds();
-    const auto t = std::chrono::steady_clock::now();
-    sim.step();
-    if (sim.rebuilds() == before)
-      quiet.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count());
+    const double t = timed_step();
+    if (sim.rebuilds() == before) quiet.push_back(t);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Rebuilds forced by a radius "change" to the same value: the quickest step with a
   // rebuild less the quickest without, over a few of each (robust to a busy machine).
   const std::int64_t forced = std::max<std::int64_t>(5, std::min<std::int64_t>(steps / 20, 50));
   double with_rebuild = std::numeric_limits<double>::max(), without = with_rebuild;
-  auto timed_step = [&] {
-    const auto t = std::chrono::steady_clock::now();
-    sim.step();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-  };
   for (std::int64_t k = 0; k < forced; ++k) {
     sim.set_radius(0, sim.particles().radius[0]);
     with_rebuild = std::min(with_rebuild, timed_step());
