@@ -238,7 +238,8 @@ Params resolve_lab_params(const Params& given, const std::string& materials_dir)
   const double size = number(given, "size_mm", 0.0);
   p["size_mm"] = size > 0.0 ? size : default_lab_size(m.dim) * 1e3;
   const double rate = number(given, "strain_rate_per_s", 0.0);
-  p["strain_rate_per_s"] = rate > 0.0 ? rate : default_strain_rate();
+  p["strain_rate_per_s"] =
+      rate > 0.0 ? rate : default_strain_rate(m.dim, p["size_mm"].get<double>() * 1e-3);
   p["seed"] = seed_of(given);
   return p;
 }

@@ -17,7 +17,10 @@
 namespace rockcut {
 
 double default_lab_size(int dim) { return dim == 3 ? 10.0e-3 : 15.0e-3; }
-double default_strain_rate() { return 20.0; }
+// 20 /s on the 10 mm cube and on the 15 mm square, the rates the cards are calibrated
+// at; halving it moves the peak by 2 % (3D) and 4 % (2D), docs/lab.md.
+double default_closing_speed(int dim) { return dim == 3 ? 0.2 : 0.3; }
+double default_strain_rate(int dim, double size) { return default_closing_speed(dim) / size; }
 
 namespace {
 
@@ -305,7 +308,7 @@ std::string lab_specimen_key(const Material& m, const LabOptions& o) {
 
 double estimate_lab_particle_steps(const Material& m, const LabOptions& o) {
   const double size = o.size > 0.0 ? o.size : default_lab_size(m.dim);
-  const double rate = o.strain_rate > 0.0 ? o.strain_rate : default_strain_rate();
+  const double rate = o.strain_rate > 0.0 ? o.strain_rate : default_strain_rate(m.dim, size);
   const double lo = m.radius_min, hi = m.radius_max;
   const bool k3 = m.dim == 3;
   const double grain = k3 ? std::numbers::pi / 3.0 * (std::pow(hi, 4) - std::pow(lo, 4)) / (hi - lo)
@@ -329,7 +332,7 @@ Specimen lab_specimen(const Material& m, const LabOptions& o, bool* was_cached) 
 LabResult run_lab_test(const Material& m, const LabOptions& opts) {
   LabOptions o = opts;
   if (o.size <= 0.0) o.size = default_lab_size(m.dim);
-  if (o.strain_rate <= 0.0) o.strain_rate = default_strain_rate();
+  if (o.strain_rate <= 0.0) o.strain_rate = default_strain_rate(m.dim, o.size);
   if (o.sigma3 < 0.0) throw std::invalid_argument("confining stress must not be negative");
   const auto t0 = std::chrono::steady_clock::now();
   bool cached = false;

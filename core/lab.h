@@ -17,7 +17,7 @@ struct Material;
 struct LabOptions {
   double size = 0.0;            // cube (3D) / square (2D) side, m; 0 = default_lab_size(dim)
   double sigma3 = 0.0;          // confining stress, Pa (0 = UCS)
-  double strain_rate = 0.0;     // axial, 1/s; 0 = default_strain_rate()
+  double strain_rate = 0.0;     // axial, 1/s; 0 = default_strain_rate(dim, size)
   double drop_fraction = 0.7;   // brittle stop: axial stress below this fraction of peak
   double max_strain = 0.025;    // ductile stop: axial strain
   double wall_stiffness_factor = 10.0;  // platen stiffness over the ball stiffness
@@ -31,7 +31,11 @@ struct LabOptions {
 };
 
 double default_lab_size(int dim);
-double default_strain_rate();
+// Quasi-static loading is a matter of wave transits until the peak, so the default
+// holds the platens' closing speed (strain rate x size), not the strain rate: a larger
+// specimen at the same strain rate is loaded faster and reads stronger (docs/lab.md).
+double default_closing_speed(int dim);  // m/s
+double default_strain_rate(int dim, double size);  // 1/s, size in m
 
 struct LabResult {
   std::string test;  // "ucs" or "triaxial"

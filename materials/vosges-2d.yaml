@@ -5,15 +5,15 @@ grain:
   density_kg_m3: 2650
   radius_min_mm: 0.1
   radius_ratio: 3
-  contact_modulus_gpa: 7.868104026457697
+  contact_modulus_gpa: 7.591197487595014
   kn_ks: 3
   friction: 20
 cement:
   radius_multiplier: 1
-  modulus_gpa: 7.868104026457697
+  modulus_gpa: 7.591197487595014
   kn_ks: 3
-  tensile_strength_mpa: {mean: 76.20862945046452, std: 53.34604061532516}
-  shear_strength_mpa: {mean: 76.20862945046452, std: 53.34604061532516}
+  tensile_strength_mpa: {mean: 62.97343353310272, std: 44.081403473171905}
+  shear_strength_mpa: {mean: 62.97343353310272, std: 44.081403473171905}
   negative_draw: resample
 packing:
   porosity: 0.2
@@ -21,15 +21,15 @@ packing:
 damping:
   local: 0.7
 cutter_contact:
-  normal_stiffness_n_per_m: 2.0e11  # per metre of thickness: ~10x a grain (2 t Ec)
+  normal_stiffness_n_per_m: 2.0e11
   kn_ks: 1
   friction: 0.4
 provenance:
-  achieved: "UCS 73.80 MPa, E 8.735 GPa, sigma1 144.90 MPa; brittle unconfined, ductile confined"
-  calibrated_by: "rockcut calibrate --target lab-vosges --dim 2d (rockcut 0.1.0, commit ad297fd502f8-dirty)"
+  achieved: "UCS 68.16 MPa, E 8.678 GPa, sigma1 147.97 MPa; brittle unconfined, ductile confined"
+  calibrated_by: "rockcut calibrate --target lab-vosges --dim 2d (rockcut 0.1.0, commit c3f6ac628325)"
   iterations: "4"
   lab_protocol: "specimen 15 mm, seed 1, strain rate 20 /s"
-  multipliers: "moduli x1.21048, strengths x1.52417, shear x1.00000"
+  multipliers: "moduli x1.16788, strengths x1.25947, shear x1.00000"
   optimiser: "NLopt LN_SBPLX (Subplex) on ln a, ln b, ln c, after a proportional scaling step"
   start_card: "pfc-vosges-2d"
   target: "lab-vosges: UCS 71 MPa, E 8.668 GPa, sigma1 148 MPa at sigma3 20 MPa"

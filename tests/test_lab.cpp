@@ -41,6 +41,16 @@ TEST(Lab, UnconfinedTestOfTiny2dSpecimenFailsBrittleWithSaneModulus) {
   EXPECT_LT(r.young_modulus, m.bond_modulus + m.contact_modulus);
   EXPECT_GT(r.cracks_tension + r.cracks_shear, 0u);
   EXPECT_EQ(r.curve.col("axial_strain").values.size(), r.curve.col("axial_stress").values.size());
+  EXPECT_DOUBLE_EQ(r.strain_rate, default_closing_speed(2) / 5e-3);
+}
+
+TEST(Lab, DefaultRateHoldsThePlatenSpeedWhateverTheSize) {
+  // The reference sizes load at the rates the cards were calibrated at.
+  EXPECT_DOUBLE_EQ(default_strain_rate(3, default_lab_size(3)), 20.0);
+  EXPECT_DOUBLE_EQ(default_strain_rate(2, default_lab_size(2)), 20.0);
+  // Twice the size, half the strain rate: the same wave transits until the peak.
+  EXPECT_DOUBLE_EQ(default_strain_rate(3, 20e-3), 10.0);
+  EXPECT_DOUBLE_EQ(default_strain_rate(2, 30e-3), 10.0);
 }
 
 TEST(Lab, ResultDoesNotDependOnThreadCount) {

@@ -136,6 +136,8 @@ factors:
   EXPECT_EQ(s.jobs[0].params["test"], "ucs");
   EXPECT_EQ(s.jobs[1].params["test"], "triaxial");
   EXPECT_DOUBLE_EQ(s.jobs[2].params["sigma3_mpa"].get<double>(), 20.0);
+  // No rate given: the platens close at the default speed, 0.3 m/s / 6 mm in 2D.
+  EXPECT_DOUBLE_EQ(s.jobs[0].params["strain_rate_per_s"].get<double>(), 0.3 / 6e-3);
 }
 
 TEST(StudySchema, UnknownFactorNamedWithLineAndColumn) {

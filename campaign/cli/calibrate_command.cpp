@@ -79,9 +79,10 @@ void run(const CalibrateArgs& a) {
                                             r.best.a, r.best.b, r.best.c);
   m.provenance["iterations"] = std::to_string(r.history.size());
   m.provenance["optimiser"] = r.optimiser;
-  m.provenance["lab_protocol"] = fmt::format("specimen {:g} mm, seed {}, strain rate {:g} /s",
-                                             (o.lab.size > 0 ? o.lab.size : default_lab_size(start.dim)) * 1e3,
-                                             a.seed, default_strain_rate());
+  const double size = o.lab.size > 0 ? o.lab.size : default_lab_size(start.dim);
+  m.provenance["lab_protocol"] =
+      fmt::format("specimen {:g} mm, seed {}, strain rate {:g} /s", size * 1e3, a.seed,
+                  o.lab.strain_rate > 0 ? o.lab.strain_rate : default_strain_rate(start.dim, size));
   m.provenance["within_tolerance"] = r.within_tolerance ? "yes" : "no";
   const std::string out = a.out.empty() ? std::string(ROCKCUT_SOURCE_DIR) + "/results/" + m.name + ".yaml" : a.out;
   std::filesystem::create_directories(std::filesystem::path(out).parent_path());
