@@ -34,7 +34,7 @@ double default_lab_size(int dim);
 // Quasi-static loading is a matter of wave transits until the peak, so the default
 // holds the platens' closing speed (strain rate x size), not the strain rate: a larger
 // specimen at the same strain rate is loaded faster and reads stronger (docs/lab.md).
-double default_closing_speed(int dim);  // m/s
+double default_closing_speed(int dim);             // m/s
 double default_strain_rate(int dim, double size);  // 1/s, size in m
 
 struct LabResult {

@@ -44,7 +44,8 @@ void add_common(CLI::App* c, LabArgs& a) {
                 "specimen side, mm (default: 10 in 3D, 15 in 2D; see docs/lab.md)");
   c->add_flag("--reference-size", a.reference_size,
               "the study's specimen: 20 mm cube (3D) or 30 mm square (2D)");
-  c->add_option("--strain-rate", a.strain_rate, "axial strain rate, 1/s (default: platens closing at 0.2 m/s in 3D, 0.3 m/s in 2D, "
+  c->add_option("--strain-rate", a.strain_rate,
+                "axial strain rate, 1/s (default: platens closing at 0.2 m/s in 3D, 0.3 m/s in 2D, "
                 "which is 20 /s on the default 10 mm cube and 15 mm square)");
   c->add_option("--max-strain", a.max_strain, "ductile termination strain")->capture_default_str();
   c->add_option("--seed", a.seed, "specimen seed")->capture_default_str();
