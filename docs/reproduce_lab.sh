@@ -17,12 +17,16 @@ $rc lab triaxial --sigma3 20 --material vosges-3d --threads 2 $q > $out/cal-3d-s
 $rc lab ucs --material vosges-2d $q > $out/cal-2d-ucs.json
 $rc lab triaxial --sigma3 20 --material vosges-2d $q > $out/cal-2d-s3-20.json
 
-# 2. Convergence of the default protocol: half the strain rate, a larger specimen, other seeds.
+# 2. Convergence of the default protocol: half the strain rate, a larger specimen at the
+#    same platen speed (the default), other packings.
 $rc lab ucs --material vosges-3d --strain-rate 10 $q > $out/conv-3d-rate10.json
-$rc lab ucs --material vosges-3d --seed 2 $q > $out/conv-3d-seed2.json
-$rc lab ucs --material vosges-2d --strain-rate 10 $q > $out/conv-2d-rate10.json
-$rc lab ucs --material vosges-2d --reference-size $q > $out/conv-2d-30mm.json
-$rc lab ucs --material vosges-2d --seed 2 $q > $out/conv-2d-seed2.json
+$rc lab ucs --material vosges-3d --size-mm 13 $q > $out/conv-3d-13mm.json
+for s in 1 2 3; do
+  $rc lab ucs --material vosges-2d --seed $s $q > $out/conv-2d-15mm-seed$s.json
+  $rc lab ucs --material vosges-2d --seed $s --strain-rate 10 $q > $out/conv-2d-15mm-rate10-seed$s.json
+  $rc lab ucs --material vosges-2d --seed $s --size-mm 30 $q > $out/conv-2d-30mm-seed$s.json
+done
+$rc lab triaxial --sigma3 20 --material vosges-2d --size-mm 30 $q > $out/conv-2d-30mm-s3-20.json
 
 # 3. The study's PFC micro-properties through our lab.
 for d in 2d 3d; do
@@ -33,4 +37,3 @@ done
 # 4. Envelopes of the calibrated cards, 0-70 MPa.
 $rc lab envelope --material vosges-2d --sigma3-list 0,5,10,20,30,40,50,70 $q > $out/envelope-2d.json
 $rc lab envelope --material vosges-3d --sigma3-list 0,5,10,20,30,40,50,70 $q > $out/envelope-3d.json
-$rc lab ucs --material vosges-3d --size-mm 12 $q > $out/conv-3d-12mm.json
