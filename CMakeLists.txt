@@ -44,22 +44,18 @@ if(ROCKCUT_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Version and the git commit the binary was built from.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  OUTPUT_VARIABLE ROCKCUT_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-execute_process(COMMAND git status --porcelain --untracked-files=no
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  OUTPUT_VARIABLE ROCKCUT_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ROCKCUT_GIT_COMMIT)
-  set(ROCKCUT_GIT_COMMIT "unknown")
-elseif(ROCKCUT_GIT_DIRTY)
-  set(ROCKCUT_GIT_COMMIT "${ROCKCUT_GIT_COMMIT}-dirty")
-endif()
+# Version; the git commit the binary was built from is stamped at every build.
 configure_file(core/version.h.in ${CMAKE_BINARY_DIR}/generated/core/version.h @ONLY)
+set(ROCKCUT_GIT_COMMIT_SOURCE ${CMAKE_BINARY_DIR}/generated/core/git_commit.cpp)
+set(ROCKCUT_GIT_COMMIT_STAMP ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+  -DOUT=${ROCKCUT_GIT_COMMIT_SOURCE} -P ${CMAKE_SOURCE_DIR}/scripts/git_commit.cmake)
+execute_process(COMMAND ${ROCKCUT_GIT_COMMIT_STAMP})
+add_custom_target(rockcut_git_commit COMMAND ${ROCKCUT_GIT_COMMIT_STAMP}
+  BYPRODUCTS ${ROCKCUT_GIT_COMMIT_SOURCE} COMMENT "" VERBATIM)
 
 file(GLOB ROCKCUT_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
-add_library(rockcut_core STATIC ${ROCKCUT_CORE_SOURCES})
+add_library(rockcut_core STATIC ${ROCKCUT_CORE_SOURCES} ${ROCKCUT_GIT_COMMIT_SOURCE})
+add_dependencies(rockcut_core rockcut_git_commit)
 target_include_directories(rockcut_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(rockcut_core PUBLIC ROCKCUT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   # GCC otherwise leaves Eigen's small fixed-size loops out of line in the pair kernels.

@@ -273,7 +273,7 @@ void CampaignStore::record(const JobSpec& job, const JobOutcome& o, const std::s
     Params run = o.run;
     run["job_id"] = job.id;
     run["code_version"] = kVersion;
-    run["git_commit"] = kGitCommit;
+    run["git_commit"] = git_commit();
     run["physics_version"] = kPhysicsVersion;
     run["build_type"] = kBuildType;
     run["host"] = host;

@@ -18,7 +18,7 @@ namespace rockcut {
 
 double default_lab_size(int dim) { return dim == 3 ? 10.0e-3 : 15.0e-3; }
 // 20 /s on the 10 mm cube and on the 15 mm square, the rates the cards are calibrated
-// at; halving it moves the peak by 2 % (3D) and 4 % (2D), docs/lab.md.
+// at; halving it moves the peak by 2 % (3D) and 5 % (2D), docs/lab.md.
 double default_closing_speed(int dim) { return dim == 3 ? 0.2 : 0.3; }
 double default_strain_rate(int dim, double size) { return default_closing_speed(dim) / size; }
 
