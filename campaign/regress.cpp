@@ -156,8 +156,12 @@ RegressReport compare_with_baseline(const nlohmann::ordered_json& baseline, cons
 nlohmann::ordered_json make_baseline(const nlohmann::ordered_json& values, const std::string& study) {
   nlohmann::ordered_json b;
   b["study"] = study;
-  b["provenance"] = {{"code_version", kVersion}, {"git_commit", git_commit()}, {"physics_version", kPhysicsVersion},
-                     {"date", utc_now()}, {"host", host_name()}, {"platform", platform_signature()}};
+  b["provenance"] = {{"code_version", kVersion},
+                     {"git_commit", git_commit()},
+                     {"physics_version", kPhysicsVersion},
+                     {"date", utc_now()},
+                     {"host", host_name()},
+                     {"platform", platform_signature()}};
   b["cases"] = values;
   return b;
 }

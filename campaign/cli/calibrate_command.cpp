@@ -65,8 +65,9 @@ void run(const CalibrateArgs& a) {
   Material m = r.material;
   m.name = a.name.empty() ? "vosges-" + a.dim : a.name;
   m.provenance.clear();
-  m.provenance["calibrated_by"] = fmt::format("rockcut calibrate --target {} --dim {} (rockcut {}, commit {})",
-                                              a.target, a.dim, kVersion, git_commit());
+  m.provenance["calibrated_by"] =
+      fmt::format("rockcut calibrate --target {} --dim {} (rockcut {}, commit {})", a.target, a.dim,
+                  kVersion, git_commit());
   m.provenance["start_card"] = start_card;
   m.provenance["target"] = fmt::format("{}: UCS {:g} MPa, E {:g} GPa, sigma1 {:g} MPa at sigma3 {:g} MPa",
                                        target.name, target.ucs * 1e-6, target.young_modulus * 1e-9,

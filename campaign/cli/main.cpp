@@ -17,8 +17,8 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
   spdlog::cfg::load_env_levels();  // SPDLOG_LEVEL=debug for the engine's chatter
   CLI::App app{"rockcut: DEM simulation of PDC single-cutter rock cutting under confinement"};
-  app.set_version_flag("--version", fmt::format("rockcut {} (commit {})", rockcut::kVersion,
-                                                rockcut::git_commit()));
+  app.set_version_flag(
+      "--version", fmt::format("rockcut {} (commit {})", rockcut::kVersion, rockcut::git_commit()));
   app.require_subcommand(1);
   rockcut::cli::add_lab_commands(app);
   rockcut::cli::add_bench_command(app);
