@@ -235,11 +235,11 @@ Params resolve_lab_params(const Params& given, const std::string& materials_dir)
   if (test == "triaxial" && !(sigma3 > 0.0)) bad("sigma3_mpa", "a triaxial test needs sigma3 > 0");
   p["test"] = test;
   p["sigma3_mpa"] = sigma3;
-  const double size = number(given, "size_mm", 0.0);
-  p["size_mm"] = size > 0.0 ? size : default_lab_size(m.dim) * 1e3;
+  const double given_size = number(given, "size_mm", 0.0);
+  const double size_mm = given_size > 0.0 ? given_size : default_lab_size(m.dim) * 1e3;
+  p["size_mm"] = size_mm;
   const double rate = number(given, "strain_rate_per_s", 0.0);
-  p["strain_rate_per_s"] =
-      rate > 0.0 ? rate : default_strain_rate(m.dim, p["size_mm"].get<double>() * 1e-3);
+  p["strain_rate_per_s"] = rate > 0.0 ? rate : default_strain_rate(m.dim, size_mm * 1e-3);
   p["seed"] = seed_of(given);
   return p;
 }

@@ -2,29 +2,19 @@
 // CMake configure (the stamp is written at build time).
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <string>
 
+#include "campaign/slurm.h"
 #include "core/version.h"
 
 namespace rockcut {
 namespace {
 
-std::string head_commit() {
-  const std::string cmd =
-      std::string("git -C '") + ROCKCUT_SOURCE_DIR + "' rev-parse --short=12 HEAD 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return "";
-  char buf[64] = {};
-  const bool got = std::fgets(buf, sizeof buf, p) != nullptr;
-  pclose(p);
-  std::string s = got ? buf : "";
-  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
-  return s;
-}
-
 TEST(Version, TheBinaryNamesTheCommitItWasBuiltFrom) {
-  const std::string head = head_commit();
+  const CommandResult r =
+      run_command({"git", "-C", ROCKCUT_SOURCE_DIR, "rev-parse", "--short=12", "HEAD"});
+  std::string head = r.status == 0 ? r.out : "";
+  while (!head.empty() && (head.back() == '\n' || head.back() == '\r')) head.pop_back();
   if (head.empty()) GTEST_SKIP() << "not a git checkout";
   const std::string built = git_commit();
   EXPECT_EQ(built.substr(0, head.size()), head) << "built from " << built << ", HEAD is " << head;
