@@ -35,33 +35,35 @@ template <class V>
 }
 inline Vec3 to_vec3(const Lanes3& a, std::size_t l) { return Vec3(a[0][l], a[1][l], a[2][l]); }
 
+// The laws of a bonded pair follow from its two radii, the bond's radius and the card's
+// moduli. The lanes compute them each step instead of storing them: the step streams
+// the batches from memory, and the nine stored laws were a third of a lane's bytes.
+// Same expressions as the laws' own constructors, so the same bits.
+struct BondedPairLaws {
+  double bond_modulus, bond_kn_ks, contact_modulus, contact_kn_ks, friction;
+
+  template <class Dim>
+  [[gnu::always_inline]] ParallelBond bond(double rb, double ri, double rj) const {
+    return ParallelBond::make<Dim>(bond_modulus, bond_kn_ks, rb, ri, rj);
+  }
+  template <class Dim>
+  [[gnu::always_inline]] LinearContact contact(double ri, double rj) const {
+    const double kn = Dim::contact_stiffness(contact_modulus, ri, rj);
+    return LinearContact{kn, kn / contact_kn_ks, friction};
+  }
+};
+
 // The bonded pairs of one batch as the engine keeps them while it runs: which balls,
-// the bond's state and the contact's shear history, the laws, the strengths. Lanes
-// past the last bond repeat a real pair with `intact` 0 and are never read back.
+// the bond's state and the contact's shear history, the bond's radius, the strengths.
+// Lanes past the last bond repeat a real pair with `intact` 0 and are never read back.
 struct BondBlock {
   std::uint32_t i[kBondBatch], j[kBondBatch];
   double normal_force[kBondBatch], twist[kBondBatch];
   Lanes3 shear_force, bending, contact_shear;
-  // the laws (ParallelBond's fields in order, then the contact's stiffnesses)
-  double law[7][kBondBatch], contact_kn[kBondBatch], contact_ks[kBondBatch];
+  double bond_radius[kBondBatch];
   double tensile_strength[kBondBatch], shear_strength[kBondBatch];
   std::int64_t intact[kBondBatch];
 };
-
-// A lane's laws as the pair type the laws are written for, and back.
-[[gnu::always_inline]] inline ParallelBond lane_law(const BondBlock& b, std::size_t l) {
-  return {b.law[0][l], b.law[1][l], b.law[2][l], b.law[3][l],
-          b.law[4][l], b.law[5][l], b.law[6][l]};
-}
-inline void set_lane_law(BondBlock& b, std::size_t l, const ParallelBond& law,
-                         const LinearContact& contact) {
-  const double fields[7] = {law.kn_area,          law.ks_area, law.kn_inertia,
-                            law.ks_polar,         law.area,    law.radius_over_inertia,
-                            law.radius_over_polar};
-  for (int q = 0; q < 7; ++q) b.law[q][l] = fields[q];
-  b.contact_kn[l] = contact.kn;
-  b.contact_ks[l] = contact.ks;
-}
 
 // The balls' motion at each lane's two ends, and what the step gives back.
 struct PairLanes {
@@ -73,19 +75,20 @@ struct PairLanes {
 
 // One step of every lane: the state in `b` advances, the forces go to `p`. Same laws,
 // same order of operations as evaluating each pair with Vec3 (test:
-// BondLanes.MatchTheScalarLawsPairByPair); only the compiler's fused multiply-adds
+// BondLanes.MatchTheScalarLawsPairByPair3D/2D); only the compiler's fused multiply-adds
 // may differ, at rounding level.
+template <class Dim>
 inline void evaluate_bond_lanes(BondBlock& __restrict b, PairLanes& __restrict p, double dt,
-                                double mu) {
+                                const BondedPairLaws& laws) {
   for (std::size_t l = 0; l < kBondBatch; ++l) {
     const PairKinematicsOf<Triple> kin =
         pair_kinematics_of<Triple>(lane(p.xi, l), lane(p.xj, l), p.ri[l], p.rj[l], lane(p.vi, l),
                                    lane(p.vj, l), lane(p.wi, l), lane(p.wj, l), dt);
     Triple contact_shear = lane(b.contact_shear, l);
     double fn;
-    const LinearContact contact{b.contact_kn[l], b.contact_ks[l], mu};
+    const LinearContact contact = laws.contact<Dim>(p.ri[l], p.rj[l]);
     const Triple fc = contact.evaluate(kin, dt, contact_shear, fn);
-    const ParallelBond law = lane_law(b, l);
+    const ParallelBond law = laws.bond<Dim>(b.bond_radius[l], p.ri[l], p.rj[l]);
     BondStateOf<Triple> st{b.normal_force[l], lane(b.shear_force, l), b.twist[l],
                            lane(b.bending, l)};
     Triple mb;

@@ -40,9 +40,9 @@ struct CalibrationEvaluation {
 };
 
 struct CalibrationOptions {
-  LabOptions lab;              // specimen size, rate, seed; threads = evaluations in parallel
+  LabOptions lab;  // specimen size, rate, seed; threads = evaluations in parallel
   int max_evaluations = 40;
-  double goal = 0.04;          // stop once every error is below this (inside the tolerance)
+  double goal = 0.04;  // stop once every error is below this (inside the tolerance)
   std::function<void(const CalibrationEvaluation&, int)> on_evaluation;
 };
 

@@ -11,9 +11,9 @@ namespace rockcut {
 
 // Cross-section properties of a parallel bond (brief section 2).
 struct BondSection {
-  double area = 0.0;        // A
-  double inertia = 0.0;     // I, bending
-  double polar = 0.0;       // J, twist (unused in 2D)
+  double area = 0.0;     // A
+  double inertia = 0.0;  // I, bending
+  double polar = 0.0;    // J, twist (unused in 2D)
   bool has_twist = false;
 };
 

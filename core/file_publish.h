@@ -2,9 +2,9 @@
 // one: write to a unique temporary name beside the target, then rename() it in place.
 #pragma once
 
-#include <string>
-
 #include <H5Epublic.h>
+
+#include <string>
 
 namespace rockcut {
 

@@ -15,14 +15,14 @@ namespace rockcut {
 struct Material;
 
 struct LabOptions {
-  double size = 0.0;            // cube (3D) / square (2D) side, m; 0 = default_lab_size(dim)
-  double sigma3 = 0.0;          // confining stress, Pa (0 = UCS)
-  double strain_rate = 0.0;     // axial, 1/s; 0 = default_strain_rate(dim, size)
-  double drop_fraction = 0.7;   // brittle stop: axial stress below this fraction of peak
-  double max_strain = 0.025;    // ductile stop: axial strain
+  double size = 0.0;           // cube (3D) / square (2D) side, m; 0 = default_lab_size(dim)
+  double sigma3 = 0.0;         // confining stress, Pa (0 = UCS)
+  double strain_rate = 0.0;    // axial, 1/s; 0 = default_strain_rate(dim, size)
+  double drop_fraction = 0.7;  // brittle stop: axial stress below this fraction of peak
+  double max_strain = 0.025;   // ductile stop: axial strain
   double wall_stiffness_factor = 10.0;  // platen stiffness over the ball stiffness
-  double servo_alpha = 0.5;     // fraction of the stress error the servo corrects per step
-  double seating_tolerance = 0.02;  // relative stress error accepted after seating
+  double servo_alpha = 0.5;             // fraction of the stress error the servo corrects per step
+  double seating_tolerance = 0.02;      // relative stress error accepted after seating
   std::uint64_t seed = 1;
   int threads = 0;
   std::string cache_dir;  // specimen cache; empty = default
@@ -38,15 +38,15 @@ double default_closing_speed(int dim);             // m/s
 double default_strain_rate(int dim, double size);  // 1/s, size in m
 
 struct LabResult {
-  std::string test;  // "ucs" or "triaxial"
-  double sigma3 = 0.0;              // Pa
-  double peak_stress = 0.0;         // sigma1 at peak, Pa
-  double peak_deviatoric = 0.0;     // sigma1 - sigma3 at peak, Pa
+  std::string test;              // "ucs" or "triaxial"
+  double sigma3 = 0.0;           // Pa
+  double peak_stress = 0.0;      // sigma1 at peak, Pa
+  double peak_deviatoric = 0.0;  // sigma1 - sigma3 at peak, Pa
   double strain_at_peak = 0.0;
-  double young_modulus = 0.0;       // Pa, tangent between 25 % and 50 % of the peak deviator
-  double poisson_ratio = 0.0;       // same window
-  double final_stress = 0.0;        // sigma1 when the test stopped, Pa
-  std::string behaviour;            // "brittle" (post-peak drop) or "ductile" (max strain)
+  double young_modulus = 0.0;  // Pa, tangent between 25 % and 50 % of the peak deviator
+  double poisson_ratio = 0.0;  // same window
+  double final_stress = 0.0;   // sigma1 when the test stopped, Pa
+  std::string behaviour;       // "brittle" (post-peak drop) or "ductile" (max strain)
   std::string termination;
   std::size_t cracks_tension = 0, cracks_shear = 0;
   std::size_t cracks_tension_seating = 0, cracks_shear_seating = 0;
@@ -59,7 +59,8 @@ struct LabResult {
   int threads = 0;
   std::string specimen_key;
   bool specimen_cached = false;
-  Table curve;  // axial_strain, axial_stress, deviatoric_stress, lateral_strain, volumetric_strain, ...
+  Table curve;  // axial_strain, axial_stress, deviatoric_stress, lateral_strain, volumetric_strain,
+                // ...
 };
 
 LabResult run_lab_test(const Material& m, const LabOptions& o);

@@ -30,9 +30,9 @@ struct Material {
   double friction = 4.0;           // ball friction coefficient mu
 
   // Cement (parallel bonds)
-  double bond_radius_multiplier = 1.0;  // lambda
-  double bond_modulus = 16.0e9;         // Eb, Pa
-  double bond_kn_ks = 4.0;              // kn_b/ks_b
+  double bond_radius_multiplier = 1.0;                // lambda
+  double bond_modulus = 16.0e9;                       // Eb, Pa
+  double bond_kn_ks = 4.0;                            // kn_b/ks_b
   StrengthDistribution bond_tensile{25.0e6, 70.0e6};  // sigma_c
   StrengthDistribution bond_shear{130.0e6, 60.0e6};   // tau_c
   NegativeDrawRule negative_draw = NegativeDrawRule::Resample;

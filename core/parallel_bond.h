@@ -32,7 +32,8 @@ struct ParallelBond {
   double radius_over_polar;    // Rb / J (0 in 2D)
 
   template <class Dim>
-  static ParallelBond make(double bond_modulus, double kn_ks, double rb, double ri, double rj) {
+  [[gnu::always_inline]] static ParallelBond make(double bond_modulus, double kn_ks, double rb,
+                                                  double ri, double rj) {
     const BondSection s = Dim::bond_section(rb);
     const double kn = bond_modulus / (ri + rj);  // per unit area
     const double ks = kn / kn_ks;

@@ -33,6 +33,14 @@ void parallel_range(std::size_t n, std::size_t grain, F&& f) {
 
 double sign(double v) { return (v > 0.0) - (v < 0.0); }
 
+// Asks for every cache line of one record.
+template <class T>
+void prefetch_record(const T* record) {
+  const char* at = reinterpret_cast<const char*>(record);
+  for (std::size_t b = 0; b < sizeof(T); b += 64) __builtin_prefetch(at + b);
+  __builtin_prefetch(at + sizeof(T) - 1);
+}
+
 // Local (non-viscous) damping, PFC style: each component loses alpha |F| against
 // the direction of motion.
 [[gnu::always_inline]] inline Vec3 damped(const Vec3& f, const Vec3& v, double alpha) {
@@ -237,15 +245,19 @@ std::uint32_t Simulation<Dim>::add_particle(const Vec3& x, double r, int zone) {
 }
 
 template <class Dim>
+BondedPairLaws Simulation<Dim>::pair_laws() const {
+  return BondedPairLaws{params_.bond_modulus, params_.bond_kn_ks, params_.contact_modulus,
+                        params_.contact_kn_ks, params_.friction};
+}
+
+template <class Dim>
 LinearContact Simulation<Dim>::ball_contact(std::uint32_t i, std::uint32_t j) const {
-  const double kn = Dim::contact_stiffness(params_.contact_modulus, p_.radius[i], p_.radius[j]);
-  return LinearContact{kn, kn / params_.contact_kn_ks, params_.friction};
+  return pair_laws().template contact<Dim>(p_.radius[i], p_.radius[j]);
 }
 
 template <class Dim>
 ParallelBond Simulation<Dim>::bond_law(const BondedPair& b) const {
-  return ParallelBond::make<Dim>(params_.bond_modulus, params_.bond_kn_ks, b.radius, p_.radius[b.i],
-                                 p_.radius[b.j]);
+  return pair_laws().template bond<Dim>(b.radius, p_.radius[b.i], p_.radius[b.j]);
 }
 
 template <class Dim>
@@ -446,6 +458,7 @@ void Simulation<Dim>::build_bond_blocks() {
       set_lane(out.shear_force, l, st.shear_force);
       set_lane(out.bending, l, st.bending);
       set_lane(out.contact_shear, l, real ? b.contact_shear : Vec3::Zero());
+      out.bond_radius[l] = b.radius;
       out.tensile_strength[l] = b.tensile_strength;
       out.shear_strength[l] = b.shear_strength;
       out.intact[l] = real && b.mode == BondMode::Intact ? 1 : 0;
@@ -453,16 +466,6 @@ void Simulation<Dim>::build_bond_blocks() {
   }
   bond_blocks_stale_ = false;
   bond_state_in_blocks_ = false;
-}
-
-template <class Dim>
-void Simulation<Dim>::refresh_bonded_laws() {
-  for (std::size_t k = 0; k < bond_blocks_.size() * kBondBatch; ++k) {
-    BondBlock& blk = bond_blocks_[k / kBondBatch];
-    const std::size_t l = k % kBondBatch;
-    const BondedPair& b = bonds_[std::min(k, bonds_.size() - 1)];
-    set_lane_law(blk, l, bond_law(b), ball_contact(b.i, b.j));
-  }
 }
 
 template <class Dim>
@@ -486,7 +489,6 @@ void Simulation<Dim>::rebuild_lists() {
   const std::size_t n = p_.size();
   ++rebuilds_;
   if (bond_blocks_stale_) build_bond_blocks();
-  refresh_bonded_laws();
   if (bond_partners_dirty_ || bond_partner_start_.size() != n + 1) {
     std::vector<std::uint32_t> count(n + 1, 0);
     for (const BondedPair& b : bonds_) {
@@ -810,15 +812,12 @@ template <class Dim>
 void Simulation<Dim>::update_timestep() {
   const std::size_t n = p_.size();
   std::vector<double> kt(n, 0.0), kr(n, 0.0);
-  // The rebuild that calls this has just renewed the bonded pairs' laws.
-  for (std::size_t kb = 0; kb < bonds_.size(); ++kb) {
-    const BondedPair& b = bonds_[kb];
-    const BondBlock& blk = bond_blocks_[kb / kBondBatch];
-    const std::size_t l = kb % kBondBatch;
+  for (const BondedPair& b : bonds_) {
     const bool intact = b.mode == BondMode::Intact;
-    const ParallelBond law = lane_law(blk, l);
-    const double k = blk.contact_kn[l] + (intact ? law.kn_area : 0.0);
-    const double r = blk.contact_ks[l] + (intact ? law.ks_area : 0.0);
+    const ParallelBond law = bond_law(b);
+    const LinearContact contact = ball_contact(b.i, b.j);
+    const double k = contact.kn + (intact ? law.kn_area : 0.0);
+    const double r = contact.ks + (intact ? law.ks_area : 0.0);
     // Each pair counts with its stiffest direction, as kn (not kn + ks) does for the
     // translation: a bond bends about the axes across its normal and twists about the
     // normal, so it stiffens any one axis of rotation by the larger of the two only.
@@ -918,13 +917,28 @@ void Simulation<Dim>::put_bond_outputs(const PairLanes& lanes, std::size_t k0, s
 template <class Dim>
 void Simulation<Dim>::compute_bond_forces() {
   const double dt = dt_;
-  const double mu = params_.friction;
+  const BondedPairLaws laws = pair_laws();
   const std::size_t nb = bonds_.size();
   parallel_range(bond_blocks_.size(), 32, [&](std::size_t batch) {
     BondBlock& blk = bond_blocks_[batch];
+    // The blocks stream from memory in batch order, but a 3 kB record read in twenty
+    // places is not a stream the hardware prefetcher follows.
+    if (batch + 2 < bond_blocks_.size()) {
+      const char* ahead = reinterpret_cast<const char*>(&bond_blocks_[batch + 2]);
+      for (std::size_t at = 0; at < sizeof(BondBlock); at += 64) __builtin_prefetch(ahead + at, 1);
+    }
     PairLanes lanes;
     gather_motion(blk, lanes);
-    evaluate_bond_lanes(blk, lanes, dt, mu);
+    // The next batch's balls, while this one's laws run (its indices came in with the
+    // prefetch above).
+    if (batch + 1 < bond_blocks_.size()) {
+      const BondBlock& next = bond_blocks_[batch + 1];
+      for (std::size_t l = 0; l < kBondBatch; ++l) {
+        prefetch_record(&motion_[next.i[l]]);
+        prefetch_record(&motion_[next.j[l]]);
+      }
+    }
+    evaluate_bond_lanes<Dim>(blk, lanes, dt, laws);
     const std::size_t k0 = batch * kBondBatch;
     const std::size_t real = std::min(kBondBatch, nb - k0);
     for (std::size_t l = 0; l < real; ++l) {

@@ -196,14 +196,13 @@ class Simulation {
   void compute_wall_forces();
   void integrate();
   void finish_step();
+  BondedPairLaws pair_laws() const;
   LinearContact ball_contact(std::uint32_t i, std::uint32_t j) const;
   ParallelBond bond_law(const BondedPair& b) const;
-  // The bonded pairs' state and laws live in batches of lanes (core/bond_lanes.h)
-  // while the run goes on; bonds_ keeps what identifies each pair, its mode, and gets
-  // its state back when someone looks. The laws are renewed from the radii at each
-  // neighbour rebuild (a radius change always asks for one).
+  // The bonded pairs' state lives in batches of lanes (core/bond_lanes.h) while the
+  // run goes on; bonds_ keeps what identifies each pair, its mode, and gets its state
+  // back when someone looks. The laws are computed from the radii where they are used.
   void build_bond_blocks();
-  void refresh_bonded_laws();
   void sync_bond_state() const;
 
   struct PairOutput {

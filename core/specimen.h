@@ -22,8 +22,8 @@ struct BondRecord {
 
 // A horizontal band of the specimen with coarser particles (brief section 3).
 struct SizeZone {
-  double z_min = 0.0;               // m
-  double z_max = 0.0;               // m
+  double z_min = 0.0;              // m
+  double z_max = 0.0;              // m
   double radius_multiplier = 1.0;  // applied to the material's R_min and R_max
 };
 

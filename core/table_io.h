@@ -52,7 +52,7 @@ Table read_hdf5(const std::string& path, const std::string& group = "/");
 struct PlotSeries {
   std::string x_column;
   std::string y_column;
-  std::string title;  // legend entry; empty = the y column's name
+  std::string title;    // legend entry; empty = the y column's name
   bool points = false;  // markers (measurements) instead of a line (curves, fits)
   int colour = 0;       // gnuplot line type whose colour to use; 0 = the next in turn
 };

@@ -30,7 +30,7 @@ struct WallFace {
 // concave fixture is built from several walls.
 struct Wall {
   std::string name;
-  Vec3 velocity = Vec3::Zero();  // m/s, translation only
+  Vec3 velocity = Vec3::Zero();   // m/s, translation only
   double normal_stiffness = 1e8;  // N/m, combined in series with the ball's
   double kn_ks = 1.0;
   double friction = 0.0;
@@ -62,7 +62,7 @@ class WallSet {
   int add_segment(int wall, const std::string& face_name, const Vec3& a, const Vec3& b);
 
   void translate(int wall, const Vec3& d);
-  Vec3 wall_force(int wall) const;  // sum of its faces' forces
+  Vec3 wall_force(int wall) const;               // sum of its faces' forces
   int find_wall(const std::string& name) const;  // -1 if none
 
   std::vector<Wall>& walls() { return walls_; }

@@ -13,13 +13,15 @@
 namespace rockcut {
 namespace {
 
+constexpr double kBondModulus = 16e9, kContactModulus = 4e9;
+
 Vec3 random_vector(Rng& rng, double scale) {
   return scale * Vec3(rng.normal(), rng.normal(), rng.normal());
 }
 
 struct PairInput {
   Vec3 xi, xj, vi, vj, wi, wj;
-  double ri, rj;
+  double ri, rj, rb;
   BondState state;
   Vec3 contact_shear;
   ParallelBond law;
@@ -50,11 +52,11 @@ PairInput random_pair(Rng& rng, bool plane) {
   p.state.twist = rng.normal() * 2e-5;
   p.state.bending = random_vector(rng, 2e-5);
   p.contact_shear = random_vector(rng, 0.3);  // often beyond mu Fn: slips
-  const double rb = std::min(p.ri, p.rj);
-  p.law = plane ? ParallelBond::make<Plane2D>(16e9, 4.0, rb, p.ri, p.rj)
-                : ParallelBond::make<Space3D>(16e9, 4.0, rb, p.ri, p.rj);
-  p.kn = plane ? Plane2D::contact_stiffness(4e9, p.ri, p.rj)
-               : Space3D::contact_stiffness(4e9, p.ri, p.rj);
+  p.rb = rng.uniform(0.5, 1.0) * std::min(p.ri, p.rj);
+  p.law = plane ? ParallelBond::make<Plane2D>(kBondModulus, 4.0, p.rb, p.ri, p.rj)
+                : ParallelBond::make<Space3D>(kBondModulus, 4.0, p.rb, p.ri, p.rj);
+  p.kn = plane ? Plane2D::contact_stiffness(kContactModulus, p.ri, p.rj)
+               : Space3D::contact_stiffness(kContactModulus, p.ri, p.rj);
   p.ks = p.kn / 3.0;
   // Strengths around the stresses drawn above: about half the bonds break.
   p.tensile = rng.uniform(0.0, 2.0) * std::abs(p.state.normal_force) / p.law.area;
@@ -97,17 +99,20 @@ void expect_close(const Vec3& a, const Vec3& b, double scale, const char* what, 
   EXPECT_LE((a - b).norm(), 1e-11 * (scale + b.norm())) << what << ", lane " << lane;
 }
 
-TEST(BondLanes, MatchTheScalarLawsPairByPair) {
-  Rng rng(2026);
+// The laws the lanes compute from the radii are those the scalar path is given.
+template <class Dim>
+void match_the_scalar_laws_pair_by_pair(std::uint64_t seed) {
+  Rng rng(seed);
   const double dt = 2e-8, mu = 0.5;
+  const BondedPairLaws laws{kBondModulus, 4.0, kContactModulus, 3.0, mu};
   int broke = 0, slipped = 0, apart = 0;
-  for (int batch = 0; batch < 200; ++batch) {
+  for (int batch = 0; batch < 100; ++batch) {
     PairInput in[kBondBatch];
     BondBlock block;
     PairLanes lanes;
     for (std::size_t l = 0; l < kBondBatch; ++l) {
       PairInput& p = in[l];
-      p = random_pair(rng, l % 2 == 1);
+      p = random_pair(rng, Dim::kDim == 2);
       set_lane(lanes.xi, l, p.xi);
       set_lane(lanes.xj, l, p.xj);
       set_lane(lanes.vi, l, p.vi);
@@ -123,12 +128,12 @@ TEST(BondLanes, MatchTheScalarLawsPairByPair) {
       set_lane(block.shear_force, l, st.shear_force);
       set_lane(block.bending, l, st.bending);
       set_lane(block.contact_shear, l, p.contact_shear);
-      set_lane_law(block, l, p.law, LinearContact{p.kn, p.ks, mu});
+      block.bond_radius[l] = p.rb;
       block.tensile_strength[l] = p.tensile;
       block.shear_strength[l] = p.shear;
       block.intact[l] = p.intact ? 1 : 0;
     }
-    evaluate_bond_lanes(block, lanes, dt, mu);
+    evaluate_bond_lanes<Dim>(block, lanes, dt, laws);
     for (std::size_t l = 0; l < kBondBatch; ++l) {
       const int lane_id = static_cast<int>(l);
       const PairResult want = scalar_pair(in[l], dt, mu);
@@ -159,9 +164,16 @@ TEST(BondLanes, MatchTheScalarLawsPairByPair) {
     }
   }
   // The draw covers every branch of the laws.
-  EXPECT_GT(broke, 300);
-  EXPECT_GT(apart, 200);
-  EXPECT_GT(slipped, 300);
+  EXPECT_GT(broke, 150);
+  EXPECT_GT(apart, 100);
+  EXPECT_GT(slipped, 150);
+}
+
+TEST(BondLanes, MatchTheScalarLawsPairByPair3D) {
+  match_the_scalar_laws_pair_by_pair<Space3D>(2026);
+}
+TEST(BondLanes, MatchTheScalarLawsPairByPair2D) {
+  match_the_scalar_laws_pair_by_pair<Plane2D>(2027);
 }
 
 }  // namespace
