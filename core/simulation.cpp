@@ -33,11 +33,13 @@ void parallel_range(std::size_t n, std::size_t grain, F&& f) {
 
 double sign(double v) { return (v > 0.0) - (v < 0.0); }
 
-// Asks for every cache line of one record.
+// Asks for both cache lines of a record of 65-80 bytes: at the 16-byte alignment of
+// vector storage it spans two, those of its first and last bytes.
 template <class T>
 void prefetch_record(const T* record) {
+  static_assert(sizeof(T) > 64 && sizeof(T) <= 80);
   const char* at = reinterpret_cast<const char*>(record);
-  for (std::size_t b = 0; b < sizeof(T); b += 64) __builtin_prefetch(at + b);
+  __builtin_prefetch(at);
   __builtin_prefetch(at + sizeof(T) - 1);
 }
 
@@ -523,6 +525,8 @@ void Simulation<Dim>::rebuild_lists() {
   if (n == 0) {
     contacts_.clear();
     wall_contacts_.clear();
+    wall_contact_start_.assign(1, 0);
+    wall_balls_.clear();
     build_gather();
     return;
   }
@@ -720,6 +724,10 @@ void Simulation<Dim>::find_wall_contacts(const std::vector<WallBoxes>& active) {
     });
   });
   wall_contact_start_ = std::move(count);
+  wall_balls_.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (wall_contact_start_[i + 1] > wall_contact_start_[i])
+      wall_balls_.push_back(static_cast<std::uint32_t>(i));
 }
 
 // Between rebuilds a ball may move half the skin: any pair left off the lists is at
@@ -945,6 +953,8 @@ void Simulation<Dim>::compute_bond_forces() {
       if (lanes.failed[l] != 0) {
         bonds_[k0 + l].mode = static_cast<BondMode>(lanes.failed[l]);
         step_flags_.fetch_or(kFlagBondBroke, std::memory_order_relaxed);
+        const std::lock_guard<std::mutex> lock(broken_mutex_);  // a few bonds a step at most
+        broken_now_.push_back(static_cast<std::uint32_t>(k0 + l));
       }
     }
     put_bond_outputs(lanes, k0, real);
@@ -958,15 +968,18 @@ void Simulation<Dim>::compute_contact_forces() {
   const std::size_t nb = bonds_.size();
   parallel_range(contacts_.size(), 1024, [&](std::size_t k) {
     ContactPair& c = contacts_[k];
-    const Vec3 d = p_.x[c.j] - p_.x[c.i];
-    const double reach = p_.radius[c.i] + p_.radius[c.j];
+    // A ball's motion in one record: two cache lines, where x, v, w and r are four.
+    const BallMotion &a = motion_[c.i], &b = motion_[c.j];
+    const Vec3 xi(a.x), xj(b.x);
+    const Vec3 d = xj - xi;
+    const double reach = a.radius + b.radius;
     if (d.squaredNorm() >= reach * reach) {
       c.shear.setZero();
       out_[nb + k] = PairOutput{Vec3::Zero(), {Vec3::Zero(), Vec3::Zero()}};
       return;
     }
-    const PairKinematics kin = pair_kinematics(p_.x[c.i], p_.x[c.j], p_.radius[c.i], p_.radius[c.j],
-                                               p_.v[c.i], p_.v[c.j], p_.w[c.i], p_.w[c.j], dt);
+    const PairKinematics kin =
+        pair_kinematics(xi, xj, a.radius, b.radius, Vec3(a.v), Vec3(b.v), Vec3(a.w), Vec3(b.w), dt);
     double fn;
     const Vec3 f = ball_contact(c.i, c.j).evaluate(kin, dt, c.shear, fn);
     const Vec3 nxf = kin.normal.cross(f);
@@ -985,7 +998,9 @@ void Simulation<Dim>::compute_wall_forces() {
   const double dt = dt_;
   const auto& faces = walls_.faces();
   const auto& walls = walls_.walls();
-  parallel_range(p_.size(), 256, [&](std::size_t i) {
+  // Most balls are far from every wall: only those with a candidate face are visited.
+  parallel_range(wall_balls_.size(), 64, [&](std::size_t e) {
+    const std::uint32_t i = wall_balls_[e];
     const std::uint32_t end = wall_contact_start_[i + 1];
     for (std::uint32_t g0 = wall_contact_start_[i], g1; g0 < end; g0 = g1) {
       const int wall_index = wall_of(wall_contacts_[g0]);
@@ -1146,9 +1161,11 @@ void Simulation<Dim>::finish_step() {
     throw SimulationError(fmt::format("lost balls at step {} (t = {:.6g} s)", steps_, time_));
   }
   if (flags & kFlagBondBroke) {
-    for (std::size_t k = 0; k < bonds_.size(); ++k) {
+    // In bond order, whichever thread saw a bond break first.
+    std::sort(broken_now_.begin(), broken_now_.end());
+    for (const std::uint32_t k : broken_now_) {
       BondedPair& b = bonds_[k];
-      if (b.mode == BondMode::Intact || b.crack_recorded) continue;
+      if (b.crack_recorded) continue;
       const Vec3 d = p_.x[b.j] - p_.x[b.i];
       const double dist = d.norm();
       const double overlap = p_.radius[b.i] + p_.radius[b.j] - dist;
@@ -1163,6 +1180,7 @@ void Simulation<Dim>::finish_step() {
       cracks_.push_back(c);
       b.crack_recorded = true;
     }
+    broken_now_.clear();
   }
   if (flags & kFlagRebuild) rebuild_needed_ = true;
   const auto& walls = walls_.walls();

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -243,6 +244,7 @@ class Simulation {
   // Fixed-order gather: entries (output index << 1 | side) per ball.
   std::vector<std::uint32_t> gather_start_, gather_entry_;
   std::vector<std::uint32_t> wall_contact_start_;
+  std::vector<std::uint32_t> wall_balls_;  // the balls with a wall contact candidate
   std::vector<PairOutput> out_;
   std::vector<Vec3> x_at_build_;
   std::vector<double> move_allowance2_;  // squared, per ball (set_move_allowances)
@@ -257,6 +259,8 @@ class Simulation {
   bool rebuild_needed_ = true;
   // Raised by the parallel loops: 1 rebuild due, 2 a bond broke, 4 blow-up.
   std::atomic<unsigned> step_flags_{0};
+  std::vector<std::uint32_t> broken_now_;  // the bonds that broke in this step
+  std::mutex broken_mutex_;
   std::string blowup_reason_;
 };
 
