@@ -929,7 +929,7 @@ void Simulation<Dim>::compute_bond_forces() {
   const std::size_t nb = bonds_.size();
   parallel_range(bond_blocks_.size(), 32, [&](std::size_t batch) {
     BondBlock& blk = bond_blocks_[batch];
-    // The blocks stream from memory in batch order, but a 3 kB record read in twenty
+    // The blocks stream from memory in batch order, but a 2 kB record read in sixteen
     // places is not a stream the hardware prefetcher follows.
     if (batch + 2 < bond_blocks_.size()) {
       const char* ahead = reinterpret_cast<const char*>(&bond_blocks_[batch + 2]);
