@@ -966,6 +966,7 @@ template <class Dim>
 void Simulation<Dim>::compute_contact_forces() {
   const double dt = dt_;
   const std::size_t nb = bonds_.size();
+  const BondedPairLaws laws = pair_laws();
   parallel_range(contacts_.size(), 1024, [&](std::size_t k) {
     ContactPair& c = contacts_[k];
     // A ball's motion in one record: two cache lines, where x, v, w and r are four.
@@ -981,7 +982,7 @@ void Simulation<Dim>::compute_contact_forces() {
     const PairKinematics kin =
         pair_kinematics(xi, xj, a.radius, b.radius, Vec3(a.v), Vec3(b.v), Vec3(a.w), Vec3(b.w), dt);
     double fn;
-    const Vec3 f = ball_contact(c.i, c.j).evaluate(kin, dt, c.shear, fn);
+    const Vec3 f = laws.contact<Dim>(a.radius, b.radius).evaluate(kin, dt, c.shear, fn);
     const Vec3 nxf = kin.normal.cross(f);
     out_[nb + k] = PairOutput{f, {-kin.arm_i * nxf, -kin.arm_j * nxf}};
   });
