@@ -1162,11 +1162,11 @@ void Simulation<Dim>::finish_step() {
     throw SimulationError(fmt::format("lost balls at step {} (t = {:.6g} s)", steps_, time_));
   }
   if (flags & kFlagBondBroke) {
-    // In bond order, whichever thread saw a bond break first.
+    // In bond order, whichever thread saw a bond break first. A bond breaks once: its
+    // lane is not intact after.
     std::sort(broken_now_.begin(), broken_now_.end());
     for (const std::uint32_t k : broken_now_) {
-      BondedPair& b = bonds_[k];
-      if (b.crack_recorded) continue;
+      const BondedPair& b = bonds_[k];
       const Vec3 d = p_.x[b.j] - p_.x[b.i];
       const double dist = d.norm();
       const double overlap = p_.radius[b.i] + p_.radius[b.j] - dist;
@@ -1179,7 +1179,6 @@ void Simulation<Dim>::finish_step() {
       c.i = p_.id[b.i];
       c.j = p_.id[b.j];
       cracks_.push_back(c);
-      b.crack_recorded = true;
     }
     broken_now_.clear();
   }

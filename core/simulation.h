@@ -75,7 +75,6 @@ struct BondedPair {
   double radius = 0.0;
   double tensile_strength = 0.0;
   double shear_strength = 0.0;
-  bool crack_recorded = false;
   BondState state{};
   Vec3 contact_shear = Vec3::Zero();
 };
