@@ -444,28 +444,33 @@ void Simulation<Dim>::set_friction(double mu) {
 
 template <class Dim>
 void Simulation<Dim>::build_bond_blocks() {
-  const std::size_t nb = bonds_.size();
-  bond_blocks_.assign((nb + kBondBatch - 1) / kBondBatch, BondBlock{});
-  for (std::size_t blk = 0; blk < bond_blocks_.size(); ++blk) {
-    BondBlock& out = bond_blocks_[blk];
-    for (std::size_t l = 0; l < kBondBatch; ++l) {
-      const std::size_t k = blk * kBondBatch + l;
-      const BondedPair& b = bonds_[std::min(k, nb - 1)];
-      const bool real = k < nb;
-      out.i[l] = b.i;
-      out.j[l] = b.j;
-      const BondState st = real ? b.state : BondState{};
-      out.normal_force[l] = st.normal_force;
-      out.twist[l] = st.twist;
-      set_lane(out.shear_force, l, st.shear_force);
-      set_lane(out.bending, l, st.bending);
-      set_lane(out.contact_shear, l, real ? b.contact_shear : Vec3::Zero());
-      out.bond_radius[l] = b.radius;
-      out.tensile_strength[l] = b.tensile_strength;
-      out.shear_strength[l] = b.shear_strength;
-      out.intact[l] = real && b.mode == BondMode::Intact ? 1 : 0;
-    }
-  }
+  const std::size_t nl = lane_bond_.size();
+  bond_blocks_.assign((nl + kBondBatch - 1) / kBondBatch, BondBlock{});
+  bond_in_lanes_.assign(bonds_.size(), 0);
+  for (const std::uint32_t k : lane_bond_) bond_in_lanes_[k] = 1;
+  // Laid out anew each time a broken pair comes back (select_bond_lanes): in parallel.
+  arena_->execute([&] {
+    parallel_range(bond_blocks_.size(), 64, [&](std::size_t blk) {
+      BondBlock& out = bond_blocks_[blk];
+      for (std::size_t l = 0; l < kBondBatch; ++l) {
+        const std::size_t s = blk * kBondBatch + l;
+        const BondedPair& b = bonds_[lane_bond_[std::min(s, nl - 1)]];
+        const bool real = s < nl;
+        out.i[l] = b.i;
+        out.j[l] = b.j;
+        const BondState st = real ? b.state : BondState{};
+        out.normal_force[l] = st.normal_force;
+        out.twist[l] = st.twist;
+        set_lane(out.shear_force, l, st.shear_force);
+        set_lane(out.bending, l, st.bending);
+        set_lane(out.contact_shear, l, real ? b.contact_shear : Vec3::Zero());
+        out.bond_radius[l] = b.radius;
+        out.tensile_strength[l] = b.tensile_strength;
+        out.shear_strength[l] = b.shear_strength;
+        out.intact[l] = real && b.mode == BondMode::Intact ? 1 : 0;
+      }
+    });
+  });
   bond_blocks_stale_ = false;
   bond_state_in_blocks_ = false;
 }
@@ -473,24 +478,66 @@ void Simulation<Dim>::build_bond_blocks() {
 template <class Dim>
 void Simulation<Dim>::sync_bond_state() const {
   if (!bond_state_in_blocks_) return;
-  for (std::size_t k = 0; k < bonds_.size(); ++k) {
-    const BondBlock& blk = bond_blocks_[k / kBondBatch];
-    const std::size_t l = k % kBondBatch;
-    BondedPair& b = bonds_[k];
-    b.state.normal_force = blk.normal_force[l];
-    b.state.twist = blk.twist[l];
-    b.state.shear_force = to_vec3(blk.shear_force, l);
-    b.state.bending = to_vec3(blk.bending, l);
-    b.contact_shear = to_vec3(blk.contact_shear, l);
-  }
+  arena_->execute([&] {
+    parallel_range(lane_bond_.size(), 1024, [&](std::size_t s) {
+      const BondBlock& blk = bond_blocks_[s / kBondBatch];
+      const std::size_t l = s % kBondBatch;
+      BondedPair& b = bonds_[lane_bond_[s]];
+      b.state.normal_force = blk.normal_force[l];
+      b.state.twist = blk.twist[l];
+      b.state.shear_force = to_vec3(blk.shear_force, l);
+      b.state.bending = to_vec3(blk.bending, l);
+      b.contact_shear = to_vec3(blk.contact_shear, l);
+    });
+  });
   bond_state_in_blocks_ = false;
+}
+
+// A quarter of a thesis cut's bonds break, and most of their balls part: such a pair
+// gives exactly nothing (no bond, no contact, a shear history reset out of contact), yet
+// costs the lanes as much as an intact one. A broken bond stays in the lanes while its
+// balls may touch before the next rebuild, each ball moving at most its allowance; the
+// rest are dropped, and taken back once they may touch again. Dropping only zeros
+// changes no sum. The lanes are laid out anew when a pair must come back, or when the
+// dropped ones are worth it.
+template <class Dim>
+void Simulation<Dim>::select_bond_lanes() {
+  std::vector<std::uint32_t> want;
+  want.reserve(lane_bond_.size());
+  bool comes_back = false;
+  std::size_t droppable = 0;
+  for (std::size_t k = 0; k < bonds_.size(); ++k) {
+    const BondedPair& b = bonds_[k];
+    bool keep = b.mode == BondMode::Intact;
+    if (!keep) {
+      // Dropped a skin beyond what is needed, so that a pair at the edge does not come
+      // and go at every rebuild.
+      const double reach = (p_.radius[b.i] + p_.radius[b.j] + std::sqrt(move_allowance2_[b.i]) +
+                            std::sqrt(move_allowance2_[b.j])) *
+                           (1.0 + 1e-6);
+      const double d2 = (p_.x[b.j] - p_.x[b.i]).squaredNorm();
+      const bool must = d2 <= reach * reach;
+      keep = must || (bond_in_lanes_[k] && d2 <= (reach + skin_) * (reach + skin_));
+      if (must && !bond_in_lanes_[k]) comes_back = true;
+    }
+    if (keep) want.push_back(static_cast<std::uint32_t>(k));
+    if (!keep && bond_in_lanes_[k]) ++droppable;
+  }
+  if (!comes_back && (droppable == 0 || droppable * 16 < lane_bond_.size())) return;
+  sync_bond_state();
+  lane_bond_ = std::move(want);
+  build_bond_blocks();
 }
 
 template <class Dim>
 void Simulation<Dim>::rebuild_lists() {
   const std::size_t n = p_.size();
   ++rebuilds_;
-  if (bond_blocks_stale_) build_bond_blocks();
+  if (bond_blocks_stale_) {
+    lane_bond_.resize(bonds_.size());
+    std::iota(lane_bond_.begin(), lane_bond_.end(), 0u);
+    build_bond_blocks();
+  }
   if (bond_partners_dirty_ || bond_partner_start_.size() != n + 1) {
     std::vector<std::uint32_t> count(n + 1, 0);
     for (const BondedPair& b : bonds_) {
@@ -665,9 +712,10 @@ void Simulation<Dim>::rebuild_lists() {
   x_at_build_ = p_.x;
   wall_disp_at_build_.clear();
   for (const Wall& w : walls_.walls()) wall_disp_at_build_.push_back(w.displacement);
-  build_gather();
   update_timestep();
   set_move_allowances(grid, rmax, wall_boxes);
+  select_bond_lanes();
+  build_gather();
   rebuild_needed_ = false;
 }
 
@@ -788,12 +836,12 @@ void Simulation<Dim>::set_move_allowances(const NeighbourGrid& grid, double rmax
 template <class Dim>
 void Simulation<Dim>::build_gather() {
   const std::size_t n = p_.size();
-  const std::size_t nb = bonds_.size();
-  out_.assign(nb + contacts_.size(), PairOutput{Vec3::Zero(), {Vec3::Zero(), Vec3::Zero()}});
+  const std::size_t nl = lane_bond_.size();
+  out_.assign(nl + contacts_.size(), PairOutput{Vec3::Zero(), {Vec3::Zero(), Vec3::Zero()}});
   gather_start_.assign(n + 1, 0);
-  for (const BondedPair& b : bonds_) {
-    ++gather_start_[b.i + 1];
-    ++gather_start_[b.j + 1];
+  for (const std::uint32_t k : lane_bond_) {
+    ++gather_start_[bonds_[k].i + 1];
+    ++gather_start_[bonds_[k].j + 1];
   }
   for (const ContactPair& c : contacts_) {
     ++gather_start_[c.i + 1];
@@ -802,12 +850,13 @@ void Simulation<Dim>::build_gather() {
   std::partial_sum(gather_start_.begin(), gather_start_.end(), gather_start_.begin());
   gather_entry_.assign(gather_start_[n], 0);
   std::vector<std::uint32_t> fill(gather_start_.begin(), gather_start_.end() - 1);
-  for (std::size_t k = 0; k < nb; ++k) {
-    gather_entry_[fill[bonds_[k].i]++] = static_cast<std::uint32_t>(k << 1);
-    gather_entry_[fill[bonds_[k].j]++] = static_cast<std::uint32_t>((k << 1) | 1u);
+  for (std::size_t s = 0; s < nl; ++s) {
+    const BondedPair& b = bonds_[lane_bond_[s]];
+    gather_entry_[fill[b.i]++] = static_cast<std::uint32_t>(s << 1);
+    gather_entry_[fill[b.j]++] = static_cast<std::uint32_t>((s << 1) | 1u);
   }
   for (std::size_t k = 0; k < contacts_.size(); ++k) {
-    const std::size_t idx = nb + k;
+    const std::size_t idx = nl + k;
     gather_entry_[fill[contacts_[k].i]++] = static_cast<std::uint32_t>(idx << 1);
     gather_entry_[fill[contacts_[k].j]++] = static_cast<std::uint32_t>((idx << 1) | 1u);
   }
@@ -926,7 +975,7 @@ template <class Dim>
 void Simulation<Dim>::compute_bond_forces() {
   const double dt = dt_;
   const BondedPairLaws laws = pair_laws();
-  const std::size_t nb = bonds_.size();
+  const std::size_t nl = lane_bond_.size();
   parallel_range(bond_blocks_.size(), 32, [&](std::size_t batch) {
     BondBlock& blk = bond_blocks_[batch];
     // The blocks stream from memory in batch order, but a 2 kB record read in sixteen
@@ -948,13 +997,14 @@ void Simulation<Dim>::compute_bond_forces() {
     }
     evaluate_bond_lanes<Dim>(blk, lanes, dt, laws);
     const std::size_t k0 = batch * kBondBatch;
-    const std::size_t real = std::min(kBondBatch, nb - k0);
+    const std::size_t real = std::min(kBondBatch, nl - k0);
     for (std::size_t l = 0; l < real; ++l) {
       if (lanes.failed[l] != 0) {
-        bonds_[k0 + l].mode = static_cast<BondMode>(lanes.failed[l]);
+        const std::uint32_t k = lane_bond_[k0 + l];
+        bonds_[k].mode = static_cast<BondMode>(lanes.failed[l]);
         step_flags_.fetch_or(kFlagBondBroke, std::memory_order_relaxed);
         const std::lock_guard<std::mutex> lock(broken_mutex_);  // a few bonds a step at most
-        broken_now_.push_back(static_cast<std::uint32_t>(k0 + l));
+        broken_now_.push_back(k);
       }
     }
     put_bond_outputs(lanes, k0, real);
@@ -965,7 +1015,7 @@ void Simulation<Dim>::compute_bond_forces() {
 template <class Dim>
 void Simulation<Dim>::compute_contact_forces() {
   const double dt = dt_;
-  const std::size_t nb = bonds_.size();
+  const std::size_t nb = lane_bond_.size();
   const BondedPairLaws laws = pair_laws();
   parallel_range(contacts_.size(), 1024, [&](std::size_t k) {
     ContactPair& c = contacts_[k];
@@ -1318,10 +1368,10 @@ double Simulation<Dim>::unbalanced_force_ratio() const {
 template <class Dim>
 Eigen::Matrix3d Simulation<Dim>::contact_stress(double volume) const {
   Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
-  const std::size_t nb = bonds_.size();
+  const std::size_t nl = lane_bond_.size();
   for (std::size_t k = 0; k < out_.size(); ++k) {
-    const std::uint32_t i = k < nb ? bonds_[k].i : contacts_[k - nb].i;
-    const std::uint32_t j = k < nb ? bonds_[k].j : contacts_[k - nb].j;
+    const std::uint32_t i = k < nl ? bonds_[lane_bond_[k]].i : contacts_[k - nl].i;
+    const std::uint32_t j = k < nl ? bonds_[lane_bond_[k]].j : contacts_[k - nl].j;
     s += out_[k].force_j * (p_.x[j] - p_.x[i]).transpose();
   }
   return s / volume;

@@ -164,6 +164,9 @@ class Simulation {
   void freeze_ball(std::size_t i);
 
   std::size_t intact_bonds() const;
+  // The bonds the step evaluates: the intact ones and the broken ones whose balls may
+  // touch before the next rebuild.
+  std::size_t bonds_in_lanes() const { return lane_bond_.size(); }
   // The fragment each ball belongs to: balls joined by intact bonds or touching one
   // another (walls join nothing) share a label, the smallest index among them; escaped
   // debris is a fragment of its own.
@@ -204,6 +207,7 @@ class Simulation {
   // back when someone looks. The laws are computed from the radii where they are used.
   void build_bond_blocks();
   void sync_bond_state() const;
+  void select_bond_lanes();
 
   struct PairOutput {
     Vec3 force_j;
@@ -228,6 +232,10 @@ class Simulation {
   ParticleArrays p_;
   mutable std::vector<BondedPair> bonds_;  // state synced from the blocks on demand
   std::vector<BondBlock> bond_blocks_;
+  // The bond in each lane, in bond order: every intact bond, and the broken ones whose
+  // balls may touch before the next rebuild (select_bond_lanes).
+  std::vector<std::uint32_t> lane_bond_;
+  std::vector<char> bond_in_lanes_;            // per bond
   bool bond_blocks_stale_ = true;              // bonds_ changed: rebuild the blocks
   mutable bool bond_state_in_blocks_ = false;  // bonds_'s state is behind the blocks'
   std::vector<ContactPair> contacts_;

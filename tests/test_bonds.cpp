@@ -421,6 +421,53 @@ TEST(Bonds, BrokenBondLeavesOnlyTheContactOblique) {
   check_broken_bond_leaves_only_the_contact(Vec3(-1, 2, 2).normalized());
 }
 
+TEST(Bonds, ABrokenPairThatPartsLeavesTheLanesAndComesBackToTouch) {
+  // The pair above, broken, then j set down 5 mm away: after the rebuild that follows,
+  // the step no longer evaluates it (a gap of 5 mm against a reach of 2 r plus two half
+  // skins, 2.25 mm). Brought back 40 um a step, it feels nothing until the balls touch,
+  // then the contact's Kn overlap (Kn = 8e6 N/m) from its first step in contact.
+  const double r = 1e-3, kn = 8e6, step_len = 4e-5;
+  const Vec3 n = Vec3(2, -1, 2).normalized();
+  Simulation<Space3D> sim(clean_params());
+  sim.add_particle(Vec3::Zero(), r);
+  sim.add_particle(2 * r * n, r);
+  sim.add_bond(0, 1, r, 1e5, kHuge);
+  // An intact pair far off, so that the lanes are never empty.
+  sim.add_particle(Vec3(0.05, 0, 0), r);
+  sim.add_particle(Vec3(0.05 + 2 * r, 0, 0), r);
+  sim.add_bond(2, 3, r, kHuge, kHuge);
+  sim.step();
+  const double dt = sim.dt();
+  prescribe(sim, 1, (2 * r + 1e-6) * n, 1e-6 / dt * n);  // the bond's incremental law reads v
+  sim.step();
+  ASSERT_EQ(sim.intact_bonds(), 1u);
+  const double far = 2 * r + 5.02e-3;  // half a step off touching exactly
+  for (int k = 0; k < 3; ++k) {
+    prescribe(sim, 0, Vec3::Zero(), Vec3::Zero());
+    prescribe(sim, 1, far * n, Vec3::Zero());
+    sim.step();
+  }
+  EXPECT_EQ(sim.bonds_in_lanes(), 1u);
+  int touched = 0;
+  for (int k = 1; k <= 128; ++k) {
+    const double d = far - step_len * k;
+    prescribe(sim, 0, Vec3::Zero(), Vec3::Zero());
+    prescribe(sim, 1, d * n, -step_len / dt * n);
+    sim.step();
+    const Vec3 f = sim.particles().force[1];
+    const double overlap = 2 * r - d;
+    if (overlap > 0.0) {
+      ++touched;
+      EXPECT_LT((f - kn * overlap * n).norm(), 1e-9 * kn * overlap) << "d = " << d;
+    } else {
+      EXPECT_EQ(f, Vec3::Zero()) << "d = " << d;
+    }
+  }
+  EXPECT_EQ(touched, 3);
+  EXPECT_EQ(sim.bonds_in_lanes(), 2u);
+  EXPECT_EQ(sim.cracks().size(), 1u);
+}
+
 TEST(Bonds, CrackRecordsPhaseTimeAndContactPoint) {
   // Two bonds in two phases: the crack of each names its own phase.
   const double r = 1e-3;
