@@ -446,8 +446,6 @@ template <class Dim>
 void Simulation<Dim>::build_bond_blocks() {
   const std::size_t nl = lane_bond_.size();
   bond_blocks_.assign((nl + kBondBatch - 1) / kBondBatch, BondBlock{});
-  bond_in_lanes_.assign(bonds_.size(), 0);
-  for (const std::uint32_t k : lane_bond_) bond_in_lanes_[k] = 1;
   // Laid out anew each time a broken pair comes back (select_bond_lanes): in parallel.
   arena_->execute([&] {
     parallel_range(bond_blocks_.size(), 64, [&](std::size_t blk) {
@@ -506,8 +504,11 @@ void Simulation<Dim>::select_bond_lanes() {
   want.reserve(lane_bond_.size());
   bool comes_back = false;
   std::size_t droppable = 0;
+  std::size_t lane = 0;  // lane_bond_ is in bond order: walked beside k
   for (std::size_t k = 0; k < bonds_.size(); ++k) {
     const BondedPair& b = bonds_[k];
+    const bool in_lanes = lane < lane_bond_.size() && lane_bond_[lane] == k;
+    if (in_lanes) ++lane;
     bool keep = b.mode == BondMode::Intact;
     if (!keep) {
       // Dropped a skin beyond what is needed, so that a pair at the edge does not come
@@ -517,11 +518,11 @@ void Simulation<Dim>::select_bond_lanes() {
                            (1.0 + 1e-6);
       const double d2 = (p_.x[b.j] - p_.x[b.i]).squaredNorm();
       const bool must = d2 <= reach * reach;
-      keep = must || (bond_in_lanes_[k] && d2 <= (reach + skin_) * (reach + skin_));
-      if (must && !bond_in_lanes_[k]) comes_back = true;
+      keep = must || (in_lanes && d2 <= (reach + skin_) * (reach + skin_));
+      if (must && !in_lanes) comes_back = true;
     }
     if (keep) want.push_back(static_cast<std::uint32_t>(k));
-    if (!keep && bond_in_lanes_[k]) ++droppable;
+    if (!keep && in_lanes) ++droppable;
   }
   if (!comes_back && (droppable == 0 || droppable * 16 < lane_bond_.size())) return;
   sync_bond_state();
@@ -1015,7 +1016,7 @@ void Simulation<Dim>::compute_bond_forces() {
 template <class Dim>
 void Simulation<Dim>::compute_contact_forces() {
   const double dt = dt_;
-  const std::size_t nb = lane_bond_.size();
+  const std::size_t nl = lane_bond_.size();
   const BondedPairLaws laws = pair_laws();
   parallel_range(contacts_.size(), 1024, [&](std::size_t k) {
     ContactPair& c = contacts_[k];
@@ -1026,7 +1027,7 @@ void Simulation<Dim>::compute_contact_forces() {
     const double reach = a.radius + b.radius;
     if (d.squaredNorm() >= reach * reach) {
       c.shear.setZero();
-      out_[nb + k] = PairOutput{Vec3::Zero(), {Vec3::Zero(), Vec3::Zero()}};
+      out_[nl + k] = PairOutput{Vec3::Zero(), {Vec3::Zero(), Vec3::Zero()}};
       return;
     }
     const PairKinematics kin =
@@ -1034,7 +1035,7 @@ void Simulation<Dim>::compute_contact_forces() {
     double fn;
     const Vec3 f = laws.contact<Dim>(a.radius, b.radius).evaluate(kin, dt, c.shear, fn);
     const Vec3 nxf = kin.normal.cross(f);
-    out_[nb + k] = PairOutput{f, {-kin.arm_i * nxf, -kin.arm_j * nxf}};
+    out_[nl + k] = PairOutput{f, {-kin.arm_i * nxf, -kin.arm_j * nxf}};
   });
 }
 

@@ -235,7 +235,6 @@ class Simulation {
   // The bond in each lane, in bond order: every intact bond, and the broken ones whose
   // balls may touch before the next rebuild (select_bond_lanes).
   std::vector<std::uint32_t> lane_bond_;
-  std::vector<char> bond_in_lanes_;            // per bond
   bool bond_blocks_stale_ = true;              // bonds_ changed: rebuild the blocks
   mutable bool bond_state_in_blocks_ = false;  // bonds_'s state is behind the blocks'
   std::vector<ContactPair> contacts_;
