@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <mutex>
 #include <numeric>
@@ -161,27 +162,29 @@ struct NeighbourGrid {
     const double c_lo = lo[a] + c * width[a];
     return std::max({0.0, c_lo - x[a], x[a] - (c_lo + width[a])});
   }
-  // How far from x a ball's centre can be and still lie outside the cells within two
-  // of x's: the distance to the nearest cell beyond them (no balls lie off the grid).
-  double scanned_reach(const Vec3& x) const {
+  // How far from x a ball's centre can be and still lie outside the cells within
+  // `depth` of x's: the distance to the nearest cell beyond them (no balls lie off the
+  // grid).
+  double scanned_reach(const Vec3& x, int depth = 2) const {
     double reach = std::numeric_limits<double>::max();
     for (int a = 0; a < 3; ++a) {
       const int c = cell_of(x, a);
-      if (c - 2 > 0) reach = std::min(reach, x[a] - (lo[a] + (c - 2) * width[a]));
-      if (c + 2 < dims[a] - 1) reach = std::min(reach, lo[a] + (c + 3) * width[a] - x[a]);
+      if (c - depth > 0) reach = std::min(reach, x[a] - (lo[a] + (c - depth) * width[a]));
+      if (c + depth < dims[a] - 1)
+        reach = std::min(reach, lo[a] + (c + depth + 1) * width[a] - x[a]);
     }
     return reach;
   }
-  // visit(c, g2) for each cell within two of x's own along every axis whose squared gap
-  // g2 to x is below reach squared.
+  // visit(c, g2) for each cell within `depth` of x's own along every axis whose squared
+  // gap g2 to x is below reach squared.
   template <class Visit>
-  void for_cells_near(const Vec3& x, double reach, Visit&& visit) const {
+  void for_cells_near(const Vec3& x, double reach, Visit&& visit, int depth = 2) const {
     const double reach2 = reach * reach * (1.0 + 1e-9);
     int from[3], to[3];
     for (int a = 0; a < 3; ++a) {
       const int c = cell_of(x, a);
-      from[a] = std::max(c - 2, cell_at(x[a] - reach, a));
-      to[a] = std::min(c + 2, cell_at(x[a] + reach, a));
+      from[a] = std::max(c - depth, cell_at(x[a] - reach, a));
+      to[a] = std::min(c + depth, cell_at(x[a] + reach, a));
     }
     for (int z = from[2]; z <= to[2]; ++z) {
       const double gz = gap(x, 2, z);
@@ -680,6 +683,7 @@ void Simulation<Dim>::rebuild_lists() {
       }
     });
   });
+  add_fast_ball_pairs(grid, rmax, found, count, kBlock);
   std::partial_sum(count.begin(), count.end(), count.begin());
 
   // Old contacts by first ball, to carry their shear history over.
@@ -720,6 +724,79 @@ void Simulation<Dim>::rebuild_lists() {
   rebuild_needed_ = false;
 }
 
+// A ball that would travel a quarter skin in mover_lookahead_steps steps has its lists
+// reach further: one more skin plus that travel, as far as the cells it scans allow. It
+// then may move that much further before it asks for a rebuild; in a cut, one grain
+// thrown off the cutter at 10-50 m/s otherwise renewed every list every 50 steps. The
+// pairs beyond the skin join the blocks of the scan above (the larger reach of the two
+// balls lists a pair; the ball of that reach finds it, once). They are candidates, not
+// stiffness: update_timestep counts the pairs within the skin only, as before.
+// Cells a fast ball scans out from its own: two more than every ball, for room to reach.
+constexpr int kFastBallDepth = 4;
+
+template <class Dim>
+void Simulation<Dim>::add_fast_ball_pairs(const NeighbourGrid& grid, double rmax,
+                                          std::vector<std::vector<ContactPair>>& found,
+                                          std::vector<std::uint32_t>& count, std::size_t block) {
+  const std::size_t n = p_.size();
+  reach_extra_.assign(n, 0.0);
+  const double lookahead = params_.mover_lookahead_steps * dt_;
+  if (!(lookahead > 0.0)) return;
+  std::vector<std::uint32_t> fast;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double travel = p_.v[i].norm() * lookahead;
+    if (p_.frozen[i] || !(travel > 0.25 * skin_)) continue;
+    // Pairs out to this reach all lie in the cells its scan visits.
+    const double room = grid.scanned_reach(p_.x[i], kFastBallDepth) - p_.radius[i] - rmax - skin_;
+    reach_extra_[i] = std::max(0.0, std::min(skin_ + travel, room));
+    if (reach_extra_[i] > 0.0) fast.push_back(static_cast<std::uint32_t>(i));
+  }
+  if (fast.empty()) return;
+  std::vector<std::vector<ContactPair>> beyond(fast.size());
+  arena_->execute([&] {
+    parallel_range(fast.size(), 4, [&](std::size_t k) {
+      const std::uint32_t i = fast[k];
+      const Vec3 xi = p_.x[i];
+      const double ri = p_.radius[i], ei = reach_extra_[i];
+      grid.for_cells_near(
+          xi, ri + rmax + skin_ + ei,
+          [&](std::size_t c, double g2) {
+            const double cell_reach = ri + grid.cell_rmax[c] + skin_ + ei;
+            if (g2 >= cell_reach * cell_reach * (1.0 + 1e-9)) return;
+            for (std::uint32_t e = grid.cell_start[c]; e < grid.cell_start[c + 1]; ++e) {
+              const std::uint32_t j = grid.cell_balls[e];
+              const double ej = reach_extra_[j];
+              if (j == i || ej > ei || (ej == ei && j < i)) continue;  // j's own scan lists it
+              const NeighbourGrid::Ball& b = grid.balls[e];
+              const double cut = ri + b.r + skin_, reach = cut + ei;
+              const double d2 = (Vec3(b.x, b.y, b.z) - xi).squaredNorm();
+              if (d2 < cut * cut || d2 >= reach * reach || bonded(i, j)) continue;
+              beyond[k].push_back(ContactPair{std::min(i, j), std::max(i, j), Vec3::Zero()});
+            }
+          },
+          kFastBallDepth);
+    });
+  });
+  std::vector<ContactPair> extra;
+  for (const auto& v : beyond) extra.insert(extra.end(), v.begin(), v.end());
+  std::sort(extra.begin(), extra.end(), [](const ContactPair& a, const ContactPair& b) {
+    return a.i != b.i ? a.i < b.i : a.j < b.j;
+  });
+  // Each block's pairs stay in ball order: merged, a ball's pairs beyond its skin after
+  // the others (the layout sorts each ball's pairs by partner).
+  for (auto at = extra.begin(); at != extra.end();) {
+    const std::size_t b = at->i / block;
+    const auto end =
+        std::find_if(at, extra.end(), [&](const ContactPair& c) { return c.i / block != b; });
+    std::vector<ContactPair> merged;
+    merged.reserve(found[b].size() + static_cast<std::size_t>(end - at));
+    std::merge(found[b].begin(), found[b].end(), at, end, std::back_inserter(merged),
+               [](const ContactPair& x, const ContactPair& y) { return x.i < y.i; });
+    found[b] = std::move(merged);
+    for (; at != end; ++at) ++count[at->i + 1];
+  }
+}
+
 // Ball-wall candidates within the skin, with their shear history carried over by
 // (ball, face). A box around each triangle or segment, and one around each wall made
 // of them, lets almost every ball skip a cutter mesh with a few comparisons: the
@@ -731,7 +808,7 @@ void Simulation<Dim>::find_wall_contacts(const std::vector<WallBoxes>& active) {
   auto for_candidates = [&](std::uint32_t i, auto&& emit) {
     if (p_.frozen[i]) return;
     const Vec3& x = p_.x[i];
-    const double reach = p_.radius[i] + skin_;
+    const double reach = p_.radius[i] + skin_ + reach_extra_[i];
     for (const WallBoxes& w : active) {
       if (w.box.excludes(x, reach)) continue;
       for (const auto& [fi, box] : w.faces) {
@@ -795,36 +872,41 @@ void Simulation<Dim>::set_move_allowances(const NeighbourGrid& grid, double rmax
   const double fast = 0.5 * skin_ / (kSteps * dt_);
   std::vector<std::uint32_t> movers;
   for (std::size_t i = 0; i < n; ++i)
-    if (!p_.frozen[i] && p_.v[i].squaredNorm() > fast * fast)
+    if (!p_.frozen[i] && (p_.v[i].squaredNorm() > fast * fast || reach_extra_[i] > 0.0))
       movers.push_back(static_cast<std::uint32_t>(i));
   if (movers.empty()) return;
+  // Fast balls look as deep as their lists may reach (add_fast_ball_pairs).
+  const int depth = params_.mover_lookahead_steps > 0.0 ? kFastBallDepth : 2;
   arena_->execute([&] {
     parallel_range(movers.size(), 8, [&](std::size_t k) {
       const std::uint32_t i = movers[k];
       const Vec3& xi = p_.x[i];
       const double ri = p_.radius[i];
       // Balls beyond the cells scanned are at least this far.
-      double clear = grid.scanned_reach(xi) - ri - rmax;
-      const std::size_t own = grid.cell_index_of(xi);
-      grid.for_cells_near(xi, ri + clear + grid.near_rmax[own], [&](std::size_t c, double g2) {
-        if (std::sqrt(g2) - ri - grid.cell_rmax[c] >= clear) return;
-        for (std::uint32_t e = grid.cell_start[c]; e < grid.cell_start[c + 1]; ++e) {
-          const std::uint32_t j = grid.cell_balls[e];
-          if (j == i || bonded(i, j)) continue;
-          const NeighbourGrid::Ball& b = grid.balls[e];
-          const double cut = ri + b.r + skin_;
-          const double d2 = (Vec3(b.x, b.y, b.z) - xi).squaredNorm();
-          if (d2 < cut * cut) continue;  // on the list
-          clear = std::min(clear, std::sqrt(d2) - ri - b.r);
-        }
-      });
+      double clear = grid.scanned_reach(xi, depth) - ri - rmax;
+      const double rnear = depth == 2 ? grid.near_rmax[grid.cell_index_of(xi)] : rmax;
+      grid.for_cells_near(
+          xi, ri + clear + rnear,
+          [&](std::size_t c, double g2) {
+            if (std::sqrt(g2) - ri - grid.cell_rmax[c] >= clear) return;
+            for (std::uint32_t e = grid.cell_start[c]; e < grid.cell_start[c + 1]; ++e) {
+              const std::uint32_t j = grid.cell_balls[e];
+              if (j == i || bonded(i, j)) continue;
+              const NeighbourGrid::Ball& b = grid.balls[e];
+              const double cut = ri + b.r + skin_ + std::max(reach_extra_[i], reach_extra_[j]);
+              const double d2 = (Vec3(b.x, b.y, b.z) - xi).squaredNorm();
+              if (d2 < cut * cut) continue;  // on the list
+              clear = std::min(clear, std::sqrt(d2) - ri - b.r);
+            }
+          },
+          depth);
       for (const WallBoxes& w : walls) {
         if (w.box.excludes(xi, ri + clear)) continue;
         for (const auto& [fi, box] : w.faces) {
           if (box.excludes(xi, ri + clear)) continue;
           const WallFace& f = walls_.faces()[static_cast<std::size_t>(fi)];
           const FaceDistance d = face_distance(f, xi);
-          if (wall_candidate(f, d, ri + skin_)) continue;
+          if (wall_candidate(f, d, ri + skin_ + reach_extra_[i])) continue;
           clear = std::min(clear, std::abs(d.distance) - ri);
         }
       }
@@ -886,6 +968,10 @@ void Simulation<Dim>::update_timestep() {
     kr[b.j] += r * p_.radius[b.j] * p_.radius[b.j] + rot;
   }
   for (const ContactPair& c : contacts_) {
+    // A fast ball's pairs beyond the skin (add_fast_ball_pairs) are no nearer contact
+    // than the pairs never listed: they do not stiffen it.
+    const double cut = p_.radius[c.i] + p_.radius[c.j] + skin_;
+    if ((x_at_build_[c.j] - x_at_build_[c.i]).squaredNorm() >= cut * cut) continue;
     const LinearContact contact = ball_contact(c.i, c.j);
     kt[c.i] += contact.kn;
     kt[c.j] += contact.kn;
@@ -893,12 +979,20 @@ void Simulation<Dim>::update_timestep() {
     kr[c.j] += contact.ks * p_.radius[c.j] * p_.radius[c.j];
   }
   // One contact per ball and wall, however many of its faces are near.
+  bool counted = false;  // this run of one ball's faces on one wall
   for (std::size_t e = 0; e < wall_contacts_.size(); ++e) {
     const WallContact& wc = wall_contacts_[e];
     const int wall = wall_of(wc);
-    if (e > 0 && wall_contacts_[e - 1].particle == wc.particle &&
-        wall_of(wall_contacts_[e - 1]) == wall)
-      continue;
+    if (e == 0 || wall_contacts_[e - 1].particle != wc.particle ||
+        wall_of(wall_contacts_[e - 1]) != wall)
+      counted = false;
+    if (counted) continue;
+    if (reach_extra_[wc.particle] > 0.0) {  // as for the ball pairs: within the skin only
+      const WallFace& f = walls_.faces()[static_cast<std::size_t>(wc.face)];
+      const double reach = p_.radius[wc.particle] + skin_;
+      if (!wall_candidate(f, face_distance(f, x_at_build_[wc.particle]), reach)) continue;
+    }
+    counted = true;
     const Wall& w = walls_.walls()[static_cast<std::size_t>(wall)];
     const double kn = LinearContact::series(p_.kn_ball[wc.particle], w.normal_stiffness);
     kt[wc.particle] += kn;

@@ -44,6 +44,10 @@ struct SimulationParams {
   double local_damping = 0.7;
   double timestep_safety = 0.8;  // fraction of sqrt(m/k)
   double skin = 0.0;             // Verlet skin, m; 0 = a quarter of the smallest radius
+  // A fast ball's lists reach a skin plus this many of its steps of travel further, so
+  // that a grain flying through the crushed zone does not renew every list every few
+  // dozen steps; 0 = the skin for every ball.
+  double mover_lookahead_steps = 400.0;
   Vec3 gravity = Vec3::Zero();
   double max_speed = 500.0;  // m/s; faster balls mean a blow-up
   // Balls outside this box (grown by its own size on each side) are lost.
@@ -182,6 +186,9 @@ class Simulation {
  private:
   void rebuild_lists();
   void find_wall_contacts(const std::vector<WallBoxes>& active);
+  void add_fast_ball_pairs(const NeighbourGrid& grid, double rmax,
+                           std::vector<std::vector<ContactPair>>& found,
+                           std::vector<std::uint32_t>& count, std::size_t block);
   void set_move_allowances(const NeighbourGrid& grid, double rmax,
                            const std::vector<WallBoxes>& walls);
   bool bonded(std::uint32_t i, std::uint32_t j) const {
@@ -254,6 +261,9 @@ class Simulation {
   std::vector<PairOutput> out_;
   std::vector<Vec3> x_at_build_;
   std::vector<double> move_allowance2_;  // squared, per ball (set_move_allowances)
+  // How far beyond the skin each ball's lists reach (0 but for fast balls); a pair is
+  // listed within the larger of its two balls' reaches.
+  std::vector<double> reach_extra_;
   std::vector<Vec3> wall_disp_at_build_;
 
   double skin_ = 0.0;

@@ -18,13 +18,13 @@ namespace rockcut {
 
 // The packing is geometry: only what shapes it enters the key, so materials that
 // differ in stiffness or cement (calibration iterations, say) share one packing. The
-// physics version too: the packing is a DEM run, and a cached one from an older engine
+// packing version too: the packing is a DEM run, and a cached one from an older engine
 // is not what this code builds (a fresh clone would get another specimen).
 std::string SpecimenSpec::fingerprint(const Material& m) const {
   std::string s = fmt::format(
       "packing-v3 physics={} dim={} lo={},{},{} hi={},{},{} seed={} seat={} rmin={} rmax={} "
       "porosity={} gap={} density={} packing_modulus={}",
-      kPhysicsVersion, dim, box_lo.x(), box_lo.y(), box_lo.z(), box_hi.x(), box_hi.y(), box_hi.z(),
+      kPackingVersion, dim, box_lo.x(), box_lo.y(), box_lo.z(), box_hi.x(), box_hi.y(), box_hi.z(),
       seed, seating_stress, m.radius_min, m.radius_max, m.porosity, m.bond_gap_tolerance, m.density,
       kPackingModulus);
   for (const SizeZone& z : zones)
@@ -195,6 +195,9 @@ Specimen generate(const Material& m, const SpecimenSpec& spec, int threads,
   params.contact_modulus = kPackingModulus;
   params.threads = threads;
   params.friction = 0.0;  // frictionless packing reaches the target density
+  // A settling packing has no grains thrown about worth reaching for, and without it the
+  // packings (and the cards calibrated on them) are those of kPackingVersion.
+  params.mover_lookahead_steps = 0.0;
   params.local_damping = 0.7;
   params.domain_lo = lo;
   params.domain_hi = hi;

@@ -478,6 +478,40 @@ TEST(ContactLaws, ABallInFreeFlightRebuildsTheListsRarely) {
       << steps << " steps, " << sim.rebuilds() - before << " rebuilds";
 }
 
+// A grain skimming a sheet of resting balls at 30 m/s, 1.2 skins clear of it: its
+// clearance is the sheet, so with the skin alone it rebuilds every 0.6 skin of travel.
+// A fast ball's lists reach further (mover_lookahead_steps), the sheet beside it is on
+// them, and it rebuilds far less often. It touches nothing all along.
+std::int64_t skimming_grain_rebuilds(double lookahead_steps) {
+  SimulationParams params = clean_params(0.3);
+  params.local_damping = 0.0;
+  params.mover_lookahead_steps = lookahead_steps;
+  Simulation<Space3D> sim(params);
+  const double r = 0.1e-3, skin = 0.25 * r;
+  for (int a = 0; a < 30; ++a)
+    for (int b = 0; b < 3; ++b) sim.add_particle(2.02 * r * Vec3(a, b, 0.0), r);
+  const std::uint32_t grain =
+      sim.add_particle(Vec3(0.0, 2.02 * r, 2.0 * r + 1.2 * skin), r);  // over the middle row
+  sim.step();
+  sim.particles().v[grain] = Vec3(30.0, 0.0, 0.0);
+  const std::int64_t before = sim.rebuilds();
+  while (sim.particles().x[grain].x() < 25 * 2.02 * r) {
+    sim.step();
+    EXPECT_EQ(sim.particles().force[grain].norm(), 0.0) << "the grain touched the sheet";
+  }
+  EXPECT_NEAR(sim.particles().v[grain].x(), 30.0, 1e-9);
+  return sim.rebuilds() - before;
+}
+
+TEST(ContactLaws, AFastGrainsListsReachBeyondTheSkin) {
+  const std::int64_t skin_only = skimming_grain_rebuilds(0.0);
+  const std::int64_t reaching = skimming_grain_rebuilds(200.0);
+  const double travel = 25 * 2.02 * 0.1e-3, half_clearance = 0.6 * 0.25 * 0.1e-3;
+  EXPECT_GT(static_cast<double>(skin_only), 0.6 * travel / half_clearance);
+  EXPECT_LT(static_cast<double>(reaching), 0.3 * static_cast<double>(skin_only))
+      << skin_only << " rebuilds with the skin alone, " << reaching << " reaching further";
+}
+
 TEST(ContactLaws, EveryOverlappingPairIsFound3D) {
   for (std::uint64_t seed = 1; seed <= 30; ++seed) check_all_overlaps_found<Space3D>(seed);
 }
