@@ -12,7 +12,11 @@ mkdir -p docs/data docs/validation
 cols=confinement_mpa,doc_mm,ac_mm2,e_mpa,s_mpa,m,ft_mean_n,ft_std_n,fn_mean_n,fn_std_n,cracks_tension,cracks_shear,window_found,particles,total_steps,wall_s
 
 for d in 3d 2d; do
-  [ -n "${ROCKCUT_NO_RUN:-}" ] || $rc run studies/validation-protocol-1-$d.yaml --snapshots --quiet
+  # A fresh database: one kept from older physics would add its rows (other job ids) too.
+  if [ -z "${ROCKCUT_NO_RUN:-}" ]; then
+    rm -rf results/validation-protocol-1-$d results/validation-protocol-1-$d.db*
+    $rc run studies/validation-protocol-1-$d.yaml --snapshots --quiet
+  fi
   $rc query results/validation-protocol-1-$d.db --columns $cols \
     --format csv > docs/data/validation-$d.csv
 done
