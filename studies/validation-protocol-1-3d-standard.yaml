@@ -1,0 +1,17 @@
+# docs/validation.md: protocol 1 (brief section 7.1), 3D at the standard profile, at the points the validation compares
+# with shared/reference/sharp_circular_sr0_br15.csv.
+study: validation-protocol-1-3d-standard
+kind: cut
+reference: brief section 7.1; shared/reference/sharp_circular_sr0_br15.csv
+defaults:
+  dim: 3d
+  material: vosges-3d
+  fidelity: standard  # grains x2 (3,580 balls at DOC 1 mm): ~3 min a job on 2 threads here
+  cutter: circular
+  edge: sharp
+  back_rake_deg: 15
+  side_rake_deg: 0
+  velocity_m_s: 1
+factors:
+  confinement_mpa: [0, 20, 40]
+  doc_mm: [0.5, 1.5]
