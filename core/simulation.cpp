@@ -969,9 +969,11 @@ void Simulation<Dim>::update_timestep() {
   }
   for (const ContactPair& c : contacts_) {
     // A fast ball's pairs beyond the skin (add_fast_ball_pairs) are no nearer contact
-    // than the pairs never listed: they do not stiffen it.
-    const double cut = p_.radius[c.i] + p_.radius[c.j] + skin_;
-    if ((x_at_build_[c.j] - x_at_build_[c.i]).squaredNorm() >= cut * cut) continue;
+    // than the pairs never listed: they do not stiffen it. Only a fast ball has them.
+    if (reach_extra_[c.i] > 0.0 || reach_extra_[c.j] > 0.0) {
+      const double cut = p_.radius[c.i] + p_.radius[c.j] + skin_;
+      if ((x_at_build_[c.j] - x_at_build_[c.i]).squaredNorm() >= cut * cut) continue;
+    }
     const LinearContact contact = ball_contact(c.i, c.j);
     kt[c.i] += contact.kn;
     kt[c.j] += contact.kn;
