@@ -10,7 +10,13 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(ROCKCUT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(ROCKCUT_NATIVE "Tune for this machine's CPU (-march=native)" ON)
+# The numbers a build gives are a property of the source only when the instruction set and
+# the floating-point contraction are fixed: the default build targets x86-64-v3 (AVX2, FMA;
+# any x86-64 CPU since ~2015) with -ffp-contract=off, and the same commit then gives
+# bit-identical results on every CPU that runs it (docs/regression.md). ROCKCUT_NATIVE
+# tunes for the build machine's CPU instead; its results are that CPU's own.
+set(ROCKCUT_ISA "x86-64-v3" CACHE STRING "-march of the portable build (x86-64-v3, x86-64-v4, ...)")
+option(ROCKCUT_NATIVE "Tune for this machine's CPU (-march=native): not portable, results differ between CPUs" OFF)
 option(ROCKCUT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ROCKCUT_BUILD_BENCH "Build the Google Benchmark target" ON)
 
@@ -25,6 +31,8 @@ find_package(fmt 9 REQUIRED)
 find_package(spdlog 1.10 REQUIRED)
 find_package(NLopt CONFIG REQUIRED NAMES nlopt_cxx CONFIGS NLoptConfig.cmake)
 find_package(SQLiteCpp REQUIRED)
+# Boost.Math's distributions (Student t, Fisher F) for the regression's ensemble tests.
+find_package(Boost 1.74 REQUIRED)
 # Debian's libvalijson-dev, installed, or its headers unpacked by scripts/bootstrap.sh
 # (the installed package drags in Qt5, MariaDB and Poco through its Depends).
 find_package(valijson REQUIRED PATHS ${CMAKE_SOURCE_DIR}/.deps/valijson/usr/share/cmake)
@@ -33,9 +41,18 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # errno is never read after a math call; without it sqrt is one instruction that the
 # bonded-pair lanes can vectorise (core/simulation.cpp).
 add_compile_options(-fno-math-errno)
-if(ROCKCUT_NATIVE AND NOT ROCKCUT_SANITIZE)
+# No a*b+c fused behind the source's back: where FMA is wanted it is written.
+add_compile_options(-ffp-contract=off)
+if(ROCKCUT_NATIVE)
   add_compile_options(-march=native)
+  file(STRINGS /proc/cpuinfo _cpu REGEX "^model name" LIMIT_COUNT 1)
+  string(REGEX REPLACE "^model name[ \t]*:[ \t]*" "" _cpu "${_cpu}")
+  set(ROCKCUT_NUMERICS "native (${_cpu}), not portable")
+else()
+  add_compile_options(-march=${ROCKCUT_ISA} -mtune=generic)
+  set(ROCKCUT_NUMERICS "portable ${ROCKCUT_ISA}")
 endif()
+string(APPEND ROCKCUT_NUMERICS ", fp-contract=off, ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
 if(ROCKCUT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   # GCC 12 under -fsanitize reports false -Wmaybe-uninitialized inside libstdc++'s
@@ -79,7 +96,7 @@ configure_file(campaign/schemas.h.in ${CMAKE_BINARY_DIR}/generated/campaign/sche
 
 file(GLOB ROCKCUT_CAMPAIGN_SOURCES CONFIGURE_DEPENDS campaign/*.cpp)
 add_library(rockcut_campaign STATIC ${ROCKCUT_CAMPAIGN_SOURCES})
-target_link_libraries(rockcut_campaign PUBLIC rockcut_core SQLiteCpp SQLite::SQLite3 valijson)
+target_link_libraries(rockcut_campaign PUBLIC rockcut_core SQLiteCpp SQLite::SQLite3 valijson Boost::headers)
 # GCC 12 raises a false -Wrestrict inside valijson's json_pointer.hpp (std::string::replace).
 set_source_files_properties(campaign/study_schema.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)
 

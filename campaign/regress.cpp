@@ -3,131 +3,198 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
 
+#include "campaign/ensemble_stats.h"
 #include "campaign/query.h"
 #include "campaign/store.h"
+#include "campaign/study.h"
 #include "core/version.h"
 
 namespace rockcut {
 
-const std::vector<std::pair<std::string, Tolerance>>& regress_quantities() {
-  // Geometry is exact to rounding; the rest is a chaotic many-body response to the last
-  // bit of every contact, so another compiler or CPU moves it like another specimen would.
-  static const std::vector<std::pair<std::string, Tolerance>> q = {
-      {"ac_mm2", {1e-6, 0.0}},         {"e_mpa", {0.35, 5.0}},          {"s_mpa", {0.35, 5.0}},
-      {"m", {0.35, 0.1}},              {"ft_mean_n", {0.35, 5.0}},      {"fn_mean_n", {0.35, 5.0}},
-      {"ft_std_n", {0.5, 5.0}},        {"cracks_tension", {0.35, 10.0}}, {"cracks_shear", {0.5, 10.0}},
-      {"peak_stress_mpa", {0.05, 0.5}}, {"young_modulus_gpa", {0.05, 0.05}},
-      {"poisson_ratio", {0.15, 0.02}}, {"lab_cracks_tension", {0.35, 10.0}},
-      {"lab_cracks_shear", {0.5, 10.0}}};
+const std::vector<RegressQuantity>& regress_quantities() {
+  // Round-off tolerances of the deterministic checks on another build (a native or
+  // another compiler's): the short horizons differ there by rounding grown over a few
+  // hundred steps, measured at ~1e-9 relative (docs/regression.md), so 1e-6 leaves
+  // three decades; counts of broken bonds may flip a bond that sat at its threshold.
+  static const std::vector<RegressQuantity> q = {
+      {"ac_mm2", 1e-9, 0.0, false},         {"e_mpa", 1e-6, 1e-9, true},
+      {"s_mpa", 1e-6, 1e-9, false},         {"m", 1e-6, 1e-9, false},
+      {"ft_mean_n", 1e-6, 1e-9, false},     {"fn_mean_n", 1e-6, 1e-9, false},
+      {"ft_std_n", 1e-6, 1e-9, false},      {"cracks_tension", 0.0, 2.0, false},
+      {"cracks_shear", 0.0, 2.0, false},    {"peak_stress_mpa", 1e-6, 1e-9, true},
+      {"young_modulus_gpa", 1e-6, 1e-9, false}, {"poisson_ratio", 1e-6, 1e-9, false},
+      {"lab_cracks_tension", 0.0, 2.0, false},  {"lab_cracks_shear", 0.0, 2.0, false}};
   return q;
 }
 
 std::string platform_signature() {
-  std::string cpu = "unknown cpu";
-  std::ifstream in("/proc/cpuinfo");
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("model name", 0) == 0) {
-      cpu = line.substr(line.find(':') + 2);
-      break;
-    }
 #if defined(__VERSION__)
   const std::string compiler = __VERSION__;
 #else
   const std::string compiler = "unknown compiler";
 #endif
-#if defined(__AVX512F__)
-  const char* isa = "avx512";
-#elif defined(__AVX2__)
-  const char* isa = "avx2";
-#else
-  const char* isa = "baseline";
-#endif
-  return fmt::format("gcc {} | {} | {} | {} | physics {}", compiler, kBuildType, isa, cpu, kPhysicsVersion);
+  return fmt::format("gcc {} | {} | {} | physics {}", compiler, kBuildType, kNumerics, kPhysicsVersion);
 }
 
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// A quantity's stored sample: a scalar (deterministic case), an array of replicate
+// values, or the baseline's {n, mean, sd, values}. Undefined values (no steady window)
+// are left out.
+std::vector<double> sample_of(const Json& v) {
+  const Json& values = v.is_object() ? v.at("values") : v;
+  std::vector<double> x;
+  if (values.is_number()) x.push_back(values.get<double>());
+  if (values.is_array())
+    for (const auto& e : values)
+      if (e.is_number()) x.push_back(e.get<double>());
+  return x;
+}
+
+bool is_statistical(const Json& c) { return c.value("check", "deterministic") == "statistical"; }
+
+}  // namespace
+
 nlohmann::ordered_json collect_regress_values(const std::string& db) {
-  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  Json out = Json::object();
   QueryOptions q;
-  q.sql = "SELECT cj.label, j.job_id, j.kind, j.status FROM campaign_jobs cj JOIN jobs j ON j.job_id = cj.job_id "
-          "ORDER BY cj.position";
-  for (const auto& r : query_database(db, q)) {
-    if (r["status"] != "done") continue;  // a failed case is missing: a regression
-    nlohmann::ordered_json c;
-    c["kind"] = r["kind"];
-    c["job_id"] = r["job_id"];
-    out[r["label"].get<std::string>()] = c;
-  }
+  q.sql = "SELECT cj.levels_json, j.job_id, j.kind, j.status FROM campaign_jobs cj JOIN jobs j ON j.job_id = "
+          "cj.job_id ORDER BY cj.position";
+  // A replicate is a job whose levels differ from another's by the seed alone.
   std::map<std::string, std::string> label_of;
-  for (const auto& [label, c] : out.items()) label_of[c["job_id"].get<std::string>()] = label;
+  for (const auto& r : query_database(db, q)) {
+    Json levels = Json::parse(r["levels_json"].get<std::string>());
+    const Json seed = levels.contains("seed") ? levels["seed"] : Json();
+    levels.erase("seed");
+    const std::string label = JobSpec{"", Json(), levels}.label();
+    Json& c = out[label];
+    if (c.is_null()) c = {{"kind", r["kind"]}, {"replicates", 0}, {"seeds", Json::array()}, {"job_ids", Json::array()}};
+    c["replicates"] = c["replicates"].get<int>() + 1;
+    if (r["status"] != "done") continue;  // a failed replicate or case is missing: a regression
+    c["seeds"].push_back(seed);
+    c["job_ids"].push_back(r["job_id"]);
+    label_of[r["job_id"].get<std::string>()] = label;
+  }
+  auto add = [&](Json& group, const std::string& name, const Json& value, bool statistical) {
+    if (!statistical) {
+      group[name] = value;
+      return;
+    }
+    if (!group.contains(name)) group[name] = Json::array();
+    group[name].push_back(value);
+  };
+  auto statistical = [&](const std::string& label) { return out[label]["replicates"].get<int>() > 1; };
   QueryOptions cuts;
   cuts.kind = "cut";
   for (const auto& r : query_database(db, cuts)) {
     const auto it = label_of.find(r["job_id"].get<std::string>());
     if (it == label_of.end()) continue;
-    nlohmann::ordered_json v;
-    for (const auto& [name, tol] : regress_quantities())
-      if (r.contains(name)) v[name] = r[name];
-    out[it->second]["passes"][fmt::format("{}", r["pass"].get<long long>())] = v;
+    Json& group = out[it->second]["passes"][fmt::format("{}", r["pass"].get<long long>())];
+    for (const RegressQuantity& rq : regress_quantities())
+      if (r.contains(rq.name)) add(group, rq.name, r[rq.name], statistical(it->second));
   }
   QueryOptions lab;
   lab.kind = "lab";
   for (const auto& r : query_database(db, lab)) {
     const auto it = label_of.find(r["job_id"].get<std::string>());
     if (it == label_of.end()) continue;
-    nlohmann::ordered_json v;
-    for (const char* k : {"peak_stress_mpa", "young_modulus_gpa", "poisson_ratio"}) v[k] = r[k];
-    v["lab_cracks_tension"] = r["cracks_tension"];
-    v["lab_cracks_shear"] = r["cracks_shear"];
-    out[it->second]["lab"] = v;
+    Json& group = out[it->second]["lab"];
+    for (const char* k : {"peak_stress_mpa", "young_modulus_gpa", "poisson_ratio"})
+      add(group, k, r[k], statistical(it->second));
+    add(group, "lab_cracks_tension", r["cracks_tension"], statistical(it->second));
+    add(group, "lab_cracks_shear", r["cracks_shear"], statistical(it->second));
+  }
+  for (auto& [label, c] : out.items()) {
+    c["check"] = c["replicates"].get<int>() > 1 ? "statistical" : "deterministic";
+    if (c["check"] == "deterministic") c.erase("seeds");
   }
   return out;
 }
 
 std::size_t RegressReport::regressions() const {
   std::size_t n = 0;
-  for (const auto& c : changes) n += c.regression ? 1 : 0;
+  for (const auto& c : checks) n += c.regression ? 1 : 0;
+  return n;
+}
+
+std::size_t RegressReport::moved() const {
+  std::size_t n = 0;
+  for (const auto& c : checks) n += c.moved() ? 1 : 0;
+  return n;
+}
+
+std::size_t RegressReport::statistical_tests() const {
+  std::size_t n = 0;
+  for (const auto& c : checks) n += c.test == "welch-t" || c.test == "brown-forsythe";
   return n;
 }
 
 namespace {
 
-void compare_group(const std::string& label, const std::string& where, const nlohmann::ordered_json& base,
-                   const nlohmann::ordered_json& now, bool exact, RegressReport& r) {
-  for (const auto& [name, tol] : regress_quantities()) {
-    if (!base.contains(name)) continue;
-    ++r.compared;
-    const auto& b = base[name];
-    const auto& n = now.contains(name) ? now[name] : nlohmann::ordered_json();
-    QuantityChange c{label, where, name, 0.0, 0.0, 0.0, false};
-    if (b.is_null() || n.is_null()) {
-      if (b.is_null() && n.is_null()) continue;  // both undefined (no window, no Ac): equal
-      c.baseline = b.is_number() ? b.get<double>() : NAN;
-      c.now = n.is_number() ? n.get<double>() : NAN;
-      c.regression = true;
-      r.changes.push_back(c);
+// One value against another: bit for bit on the baseline's numerics, within the
+// quantity's round-off tolerance on any other.
+void compare_value(RegressCheck c, const RegressQuantity& rq, bool exact, RegressReport& r) {
+  c.test = exact ? "exact" : "round-off";
+  c.allowed = exact ? 0.0 : rq.rel * std::abs(c.baseline) + rq.abs;
+  c.regression = !(std::abs(c.now - c.baseline) <= c.allowed);  // NaN fails
+  r.checks.push_back(c);
+}
+
+void compare_group(const std::string& label, const std::string& where, const Json& base, const Json& now,
+                   bool statistical, RegressReport& r) {
+  for (const RegressQuantity& rq : regress_quantities()) {
+    if (!base.contains(rq.name)) continue;
+    const std::vector<double> b = sample_of(base[rq.name]);
+    const std::vector<double> n = now.contains(rq.name) ? sample_of(now[rq.name]) : std::vector<double>{};
+    if (b.empty() && n.empty()) continue;  // undefined both ways (no window, no Ac): equal
+    RegressCheck c;
+    c.case_label = label;
+    c.where = where;
+    c.quantity = rq.name;
+    const SampleSummary sb = summarize(b), sn = summarize(n);
+    c.baseline = b.empty() ? NAN : sb.mean;
+    c.now = n.empty() ? NAN : sn.mean;
+    c.baseline_n = sb.n;
+    c.now_n = sn.n;
+    if (!statistical || (sb.sd == 0.0 && sn.sd == 0.0 && sb.n > 0 && sn.n > 0)) {
+      // Run once, or the same in every replicate (the first pass's Ac is geometry).
+      compare_value(c, rq, r.exact, r);
       continue;
     }
-    c.baseline = b.get<double>();
-    c.now = n.get<double>();
-    if (c.baseline == c.now) continue;
-    c.allowed = exact ? 0.0 : tol.rel * std::abs(c.baseline) + tol.abs;
-    c.regression = !(std::abs(c.now - c.baseline) <= c.allowed);
-    r.changes.push_back(c);
+    c.baseline_sd = sb.sd;
+    c.now_sd = sn.sd;
+    c.test = "welch-t";
+    if (sb.n < 2 || sn.n < 2) {  // defined in too few replicates on one side to compare
+      c.p = 0.0;
+      r.checks.push_back(c);
+      continue;
+    }
+    c.p = welch_t_test(sn, sb).p;
+    r.checks.push_back(c);
+    if (rq.spread) {
+      c.test = "brown-forsythe";
+      c.baseline = sb.sd;
+      c.now = sn.sd;
+      c.p = brown_forsythe_test(n, b).p;
+      r.checks.push_back(c);
+    }
   }
 }
 
 }  // namespace
 
 RegressReport compare_with_baseline(const nlohmann::ordered_json& baseline, const nlohmann::ordered_json& values,
-                                    const std::string& platform) {
+                                    const std::string& platform, double alpha) {
   RegressReport r;
+  r.alpha = alpha;
   r.platform = platform;
-  r.baseline_platform = baseline.value("provenance", nlohmann::ordered_json::object()).value("platform", "");
+  r.baseline_platform = baseline.value("provenance", Json::object()).value("platform", "");
   r.exact = r.baseline_platform == platform;
   const auto& cases = baseline.at("cases");
   for (const auto& [label, base] : cases.items()) {
@@ -135,34 +202,82 @@ RegressReport compare_with_baseline(const nlohmann::ordered_json& baseline, cons
       r.missing.push_back(label);
       continue;
     }
+    const auto& now = values[label];
+    const bool statistical = is_statistical(base);
+    if (statistical != is_statistical(now)) {
+      r.missing.push_back(label + (statistical ? " (run once, the baseline has replicates)"
+                                               : " (replicates, the baseline ran it once)"));
+      continue;
+    }
+    const std::size_t done = now.value("job_ids", Json::array()).size();
+    if (done < static_cast<std::size_t>(now.value("replicates", 1))) {
+      r.missing.push_back(fmt::format("{} ({} of {} replicates failed)", label, now.value("replicates", 1) - done,
+                                      now.value("replicates", 1)));
+      if (done == 0) continue;
+    }
     ++r.cases;
     r.case_labels.push_back(label);
-    const auto& now = values[label];
     if (base.contains("passes"))
       for (const auto& [pass, bv] : base["passes"].items()) {
         if (!now.contains("passes") || !now["passes"].contains(pass)) {
           r.missing.push_back(label + " pass " + pass);
           continue;
         }
-        compare_group(label, "pass " + pass, bv, now["passes"][pass], r.exact, r);
+        compare_group(label, "pass " + pass, bv, now["passes"][pass], statistical, r);
       }
-    if (base.contains("lab")) compare_group(label, "lab", base["lab"], now.value("lab", nlohmann::ordered_json::object()), r.exact, r);
+    if (base.contains("lab"))
+      compare_group(label, "lab", base["lab"], now.value("lab", Json::object()), statistical, r);
   }
   for (const auto& [label, v] : values.items())
     if (!cases.contains(label)) r.unexpected.push_back(label);
+  // Holm over every statistical test of the suite: the whole run false-alarms with
+  // probability below alpha. The detectable change is at the step-down's strictest
+  // level, alpha / m, the one the first rejection must pass.
+  std::vector<std::size_t> tests;
+  std::vector<double> p;
+  for (std::size_t i = 0; i < r.checks.size(); ++i)
+    if (r.checks[i].test == "welch-t" || r.checks[i].test == "brown-forsythe") {
+      tests.push_back(i);
+      p.push_back(r.checks[i].p);
+    }
+  const std::vector<double> adjusted = holm_adjust(p);
+  for (std::size_t k = 0; k < tests.size(); ++k) {
+    RegressCheck& c = r.checks[tests[k]];
+    c.p_holm = adjusted[k];
+    c.regression = c.p_holm < alpha;
+    if (c.test == "welch-t" && c.baseline_n >= 2 && c.now_n >= 2)
+      c.detectable = minimum_detectable_change(c.baseline_sd, c.baseline_n, c.now_n,
+                                               alpha / static_cast<double>(tests.size()), 0.9);
+  }
   return r;
 }
 
 nlohmann::ordered_json make_baseline(const nlohmann::ordered_json& values, const std::string& study) {
-  nlohmann::ordered_json b;
+  Json b;
   b["study"] = study;
+  b["format"] = 2;
   b["provenance"] = {{"code_version", kVersion},
                      {"git_commit", git_commit()},
                      {"physics_version", kPhysicsVersion},
                      {"date", utc_now()},
                      {"host", host_name()},
+                     {"numerics", kNumerics},
                      {"platform", platform_signature()}};
   b["cases"] = values;
+  // Each statistical quantity as its ensemble: n, mean and sd for the reader, the values
+  // for the tests.
+  for (auto& [label, c] : b["cases"].items()) {
+    if (!is_statistical(c)) continue;
+    auto summarise = [](Json& group) {
+      for (auto& [name, v] : group.items()) {
+        const SampleSummary s = summarize(sample_of(v));
+        v = Json{{"n", s.n}, {"mean", s.mean}, {"sd", s.sd}, {"values", v}};
+      }
+    };
+    if (c.contains("passes"))
+      for (auto& [pass, group] : c["passes"].items()) summarise(group);
+    if (c.contains("lab")) summarise(c["lab"]);
+  }
   return b;
 }
 
@@ -182,31 +297,42 @@ std::string xml(const std::string& s) {
   return o;
 }
 
+std::string describe(const RegressCheck& c) {
+  if (c.test == "exact" || c.test == "round-off")
+    return fmt::format("baseline {} now {} (allowed difference {})", c.baseline, c.now, c.allowed);
+  return fmt::format("baseline {:.6g} (sd {:.3g}, n {}) now {:.6g} (sd {:.3g}, n {}): p {:.3g}, Holm-adjusted {:.3g}",
+                     c.baseline, c.baseline_sd, c.baseline_n, c.now, c.now_sd, c.now_n, c.p, c.p_holm);
+}
+
 }  // namespace
 
 void write_junit(const RegressReport& r, const std::string& suite, const std::string& path) {
-  std::map<std::string, std::vector<const QuantityChange*>> by_case;
-  for (const auto& c : r.changes) by_case[c.case_label].push_back(&c);
   std::ostringstream body;
   std::size_t tests = 0, failures = 0;
-  auto testcase = [&](const std::string& name, const std::string& failure) {
+  auto testcase = [&](const std::string& name, const std::string& failure, const std::string& out,
+                      const std::string& properties) {
     ++tests;
     body << fmt::format("  <testcase classname=\"{}\" name=\"{}\">\n", xml(suite), xml(name));
+    if (!properties.empty()) body << "    <properties>" << properties << "</properties>\n";
     if (!failure.empty()) {
       ++failures;
       body << fmt::format("    <failure message=\"regression\">{}</failure>\n", xml(failure));
     }
+    if (!out.empty()) body << fmt::format("    <system-out>{}</system-out>\n", xml(out));
     body << "  </testcase>\n";
   };
-  for (const auto& m : r.missing) testcase(m, "missing from this run (failed or removed)");
-  for (const auto& u : r.unexpected) testcase(u, "not in the baseline (run with --update-baseline)");
-  for (const auto& label : r.case_labels) {
-    std::string failure;
-    for (const auto* c : by_case[label])
-      if (c->regression)
-        failure += fmt::format("{} {}: baseline {} now {} (allowed difference {})\n", c->where, c->quantity,
-                               c->baseline, c->now, c->allowed);
-    testcase(label, failure);
+  for (const auto& m : r.missing) testcase(m, "missing from this run (failed or removed)", "", "");
+  for (const auto& u : r.unexpected) testcase(u, "not in the baseline (run with --update-baseline)", "", "");
+  for (const auto& c : r.checks) {
+    const bool stat = c.test == "welch-t" || c.test == "brown-forsythe";
+    const std::string name = stat ? fmt::format("{} | {} | {} | {} p={:.3g}", c.case_label, c.where, c.quantity,
+                                                c.test, c.p_holm)
+                                  : fmt::format("{} | {} | {} | {}", c.case_label, c.where, c.quantity, c.test);
+    const std::string props = stat ? fmt::format("<property name=\"p\" value=\"{}\"/><property name=\"p_holm\" "
+                                                 "value=\"{}\"/><property name=\"detectable\" value=\"{}\"/>",
+                                                 c.p, c.p_holm, c.detectable)
+                                   : "";
+    testcase(name, c.regression ? describe(c) : "", describe(c), props);
   }
   std::ofstream out(path);
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";

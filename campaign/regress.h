@@ -1,7 +1,14 @@
-// Regression of stored quantities against a baseline: every per-pass cut quantity and
-// every lab quantity of a study (the nightly suite), exact when the baseline was made
-// on the same platform (compiler, CPU, build), within documented per-quantity
-// tolerances otherwise. Reports what moved, by how much, against which tolerance.
+// Regression of stored quantities against a baseline, with two kinds of check chosen per
+// case by what the physics allows (docs/regression.md):
+//  - deterministic: a case run once (a short horizon: a cut of a few hundred steps, a
+//    lab test's elastic part). Exact when this build's numerics are the baseline's (the
+//    portable build gives the same bits on every CPU), within round-off tolerances
+//    otherwise.
+//  - statistical: a case run as an ensemble of replicates (seeds), whose whole-cut or
+//    post-peak quantities only have a distribution. The baseline keeps each quantity's
+//    values; a run passes when its ensemble is consistent with the baseline's (Welch's t
+//    on the mean, Brown-Forsythe on the spread of the main quantity), Holm-corrected over
+//    the whole suite to a family-wise false-alarm rate alpha.
 #pragma once
 
 #include <string>
@@ -11,50 +18,64 @@
 
 namespace rockcut {
 
-struct Tolerance {
-  double rel = 0.0;  // |now - baseline| <= rel |baseline| + abs
-  double abs = 0.0;
+struct RegressQuantity {
+  std::string name;
+  // Deterministic check on another build: |now - base| <= rel |base| + abs.
+  double rel = 0.0, abs = 0.0;
+  bool spread = false;  // statistical: its spread is tested too, not only its mean
 };
 
-// The cross-platform tolerance of each compared quantity (docs/regression.md says why).
-const std::vector<std::pair<std::string, Tolerance>>& regress_quantities();
+// The compared quantities (cut passes, then lab tests) and their round-off tolerances.
+const std::vector<RegressQuantity>& regress_quantities();
 
-// Compiler, build type, CPU tuning and model, physics version: equal signatures give
-// bit-identical results.
+// Compiler, build type, numerics (portable ISA or native CPU) and physics version: equal
+// signatures give bit-identical results, on any machine.
 std::string platform_signature();
 
-// {case label: {"kind": cut|lab, "job_id": ..., "passes"|"lab": {quantity: value}}} from a
-// finished campaign database.
+// {case: {"kind": cut|lab, "check": deterministic|statistical, "seeds": [...],
+// "job_ids": [...], "passes"|"lab": {quantity: value or [values]}}} from a finished
+// campaign database. Replicates (jobs whose labels differ only by their seed) form one
+// statistical case; a case run once is deterministic.
 nlohmann::ordered_json collect_regress_values(const std::string& db_path);
 
-struct QuantityChange {
+struct RegressCheck {
   std::string case_label;
-  std::string where;  // "pass 1", "lab"
+  std::string where;     // "pass 1", "lab"
   std::string quantity;
-  double baseline = 0.0, now = 0.0;
-  double allowed = 0.0;  // the absolute difference the tolerance allows (0 when exact)
+  std::string test;      // "exact", "round-off", "welch-t", "brown-forsythe"
+  double baseline = 0.0, now = 0.0;      // values, or ensemble means (sd for a spread test)
+  double baseline_sd = 0.0, now_sd = 0.0;
+  std::size_t baseline_n = 1, now_n = 1;
+  double allowed = 0.0;  // deterministic: the absolute difference allowed
+  double p = 1.0, p_holm = 1.0;          // statistical
+  double detectable = 0.0;  // statistical: smallest change of the mean seen with 90 % power
   bool regression = false;
+  bool moved() const { return baseline != now || baseline_sd != now_sd; }
 };
 
 struct RegressReport {
-  bool exact = false;  // same platform as the baseline
+  bool exact = false;  // same numerics as the baseline
+  double alpha = 0.01;
   std::string platform, baseline_platform;
-  std::size_t cases = 0, compared = 0;
+  std::size_t cases = 0;
   std::vector<std::string> case_labels;  // compared cases, in baseline order
-  std::vector<QuantityChange> changes;  // every quantity that moved at all
-  std::vector<std::string> missing;     // in the baseline, not in this run (or failed)
-  std::vector<std::string> unexpected;  // in this run, not in the baseline
+  std::vector<RegressCheck> checks;      // every comparison made
+  std::vector<std::string> missing;      // in the baseline, not in this run (or failed)
+  std::vector<std::string> unexpected;   // in this run, not in the baseline
   std::size_t regressions() const;
+  std::size_t moved() const;
+  std::size_t statistical_tests() const;
   bool passed() const { return regressions() == 0 && missing.empty() && unexpected.empty(); }
 };
 
-RegressReport compare_with_baseline(const nlohmann::ordered_json& baseline,
-                                    const nlohmann::ordered_json& values,
-                                    const std::string& platform);
+RegressReport compare_with_baseline(const nlohmann::ordered_json& baseline, const nlohmann::ordered_json& values,
+                                    const std::string& platform, double alpha = 0.01);
 
-// The baseline file: provenance (code version, commit, date, host, platform) and values.
+// The baseline file: provenance (code version, commit, date, host, platform) and values,
+// with each statistical quantity's n, mean and sd beside its values.
 nlohmann::ordered_json make_baseline(const nlohmann::ordered_json& values, const std::string& study);
 
+// One testcase per check, named by case, place, quantity and test, with its p-value.
 void write_junit(const RegressReport& r, const std::string& suite, const std::string& path);
 
 }  // namespace rockcut

@@ -19,14 +19,15 @@ namespace rockcut {
 // The packing is geometry: only what shapes it enters the key, so materials that
 // differ in stiffness or cement (calibration iterations, say) share one packing. The
 // packing version too: the packing is a DEM run, and a cached one from an older engine
-// is not what this code builds (a fresh clone would get another specimen).
+// is not what this code builds (a fresh clone would get another specimen). And the
+// build's numerics: a -march=native build's packing is its CPU's own, not the portable one.
 std::string SpecimenSpec::fingerprint(const Material& m) const {
   std::string s = fmt::format(
       "packing-v3 physics={} dim={} lo={},{},{} hi={},{},{} seed={} seat={} rmin={} rmax={} "
-      "porosity={} gap={} density={} packing_modulus={}",
+      "porosity={} gap={} density={} packing_modulus={} numerics={}",
       kPackingVersion, dim, box_lo.x(), box_lo.y(), box_lo.z(), box_hi.x(), box_hi.y(), box_hi.z(),
       seed, seating_stress, m.radius_min, m.radius_max, m.porosity, m.bond_gap_tolerance, m.density,
-      kPackingModulus);
+      kPackingModulus, kNumerics);
   for (const SizeZone& z : zones)
     s += fmt::format(" zone={},{},{}", z.z_min, z.z_max, z.radius_multiplier);
   return s;

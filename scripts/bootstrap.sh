@@ -9,7 +9,7 @@ jobs=$(nproc)
 
 packages=(build-essential cmake pkg-config git libeigen3-dev libtbb-dev libsqlite3-dev
   libsqlitecpp-dev libhdf5-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
-  libspdlog-dev libnlopt-cxx-dev libgtest-dev libgmock-dev libbenchmark-dev sqlite3)
+  libspdlog-dev libnlopt-cxx-dev libboost-dev libgtest-dev libgmock-dev libbenchmark-dev sqlite3)
 
 install_missing() {
   local missing=()
@@ -46,7 +46,8 @@ fetch_valijson() {
 build() {  # build DIR [cmake args...]
   local dir=$1
   shift
-  cmake -S "$here" -B "$here/$dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+  # The portable build (docs/regression.md), whatever configured DIR before.
+  cmake -S "$here" -B "$here/$dir" -DCMAKE_BUILD_TYPE=Release -DROCKCUT_NATIVE=OFF "$@" >/dev/null
   cmake --build "$here/$dir" -j "$jobs"
 }
 
@@ -60,17 +61,18 @@ case "$mode" in
     "$here/build/rockcut" status "$here/results/quickstart.db"
     ;;
   test)
-    build build
-    (cd "$here/build" && ctest --output-on-failure -j "$jobs")
+    # Tests on whatever configured build/ before (the run mode switches them off).
+    build build -DROCKCUT_BUILD_TESTS=ON
+    (cd "$here/build" && ctest --output-on-failure --no-tests=error -j "$jobs")
     # The fast subset of the nightly regression against its baseline.
     "$here/build/rockcut" regress "$here/studies/nightly-ci.yaml" \
       --baseline "$here/tests/baselines/nightly-ci.json" --quiet
     # Campaigns on a real (local, single-node) Slurm cluster, when the shared tool is there.
     SLURM_INTEGRATION_SKIP_QUICKSTART=1 bash "$here/scripts/slurm-integration.sh"
     # The same suite under AddressSanitizer and UndefinedBehaviorSanitizer.
-    build build-asan -DROCKCUT_SANITIZE=ON -DROCKCUT_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
+    build build-asan -DROCKCUT_SANITIZE=ON -DROCKCUT_BUILD_TESTS=ON -DROCKCUT_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
     (cd "$here/build-asan" && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-      ctest --output-on-failure -j "$jobs")
+      ctest --output-on-failure --no-tests=error -j "$jobs")
     ;;
   *)
     echo "usage: $0 run|test" >&2

@@ -1,11 +1,13 @@
-// The regression check: identical runs pass exactly, a deliberate small change of a
-// contact parameter is caught, tolerances apply only across platforms, and missing
+// The regression check: identical runs pass exactly (on any thread count), a deliberate
+// small change of a contact or bond parameter is caught, round-off tolerances apply only
+// on other numerics, replicate ensembles are judged by their statistics, and missing
 // cases fail.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <random>
 
 #include <fmt/format.h>
 
@@ -21,7 +23,7 @@ using testing_support::ScratchDirTest;
 
 class Regress : public ScratchDirTest {
  protected:
-  nlohmann::ordered_json run(const std::string& cards, const std::string& name) {
+  nlohmann::ordered_json run(const std::string& cards, const std::string& name, int threads = 0) {
     const Study st = parse_study(R"(study: reg
 kind: cut
 defaults: {dim: 2d, fidelity: test, cut_length_mm: 3, velocity_m_s: 4, material: card}
@@ -30,6 +32,8 @@ points:
   - {doc_mm: 1.0, confinement_mpa: 10}
 )", "reg.yaml", cards);
     RunOptions o;
+    o.threads_per_job = threads;
+    o.jobs = threads > 0 ? 1 : 0;
     o.quiet = true;
     o.write_files = false;
     o.materials_dir = cards;
@@ -37,59 +41,133 @@ points:
     run_study(st, file(name), o);
     return collect_regress_values(file(name));
   }
-  // The 2D card with its grains' contact modulus scaled.
-  std::string card_dir(const std::string& name, double modulus_factor) {
+  // The 2D card with the first value after `key` (e.g. the grains' contact modulus, the
+  // cement's tensile strength mean) scaled.
+  std::string card_dir(const std::string& name, const std::string& key = "contact_modulus_gpa:",
+                       double factor = 1.0) {
     const std::string dir = file(name);
     std::filesystem::create_directories(dir);
     std::ifstream in(ROCKCUT_SOURCE_DIR "/materials/vosges-2d.yaml");
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const std::string key = "  contact_modulus_gpa: ";
     const auto at = text.find(key);
-    EXPECT_NE(at, std::string::npos);
-    const auto end = text.find('\n', at);
-    const double gpa = std::stod(text.substr(at + key.size(), end - at - key.size()));
-    text.replace(at, end - at, key + fmt::format("{:.17g}", gpa * modulus_factor));
+    EXPECT_NE(at, std::string::npos) << key;
+    const auto num = text.find_first_of("0123456789", at + key.size());
+    const auto end = text.find_first_not_of("0123456789.eE+-", num);
+    const double v = std::stod(text.substr(num, end - num));
+    text.replace(num, end - num, fmt::format("{:.17g}", v * factor));
     std::ofstream(dir + "/card.yaml") << text;
     return dir;
   }
 };
 
-TEST_F(Regress, IdenticalRunPassesExactlyAndASmallContactChangeIsCaught) {
-  const nlohmann::ordered_json base = make_baseline(run(card_dir("a", 1.0), "a.db"), "reg");
-  const RegressReport same = compare_with_baseline(base, run(card_dir("b", 1.0), "b.db"), platform_signature());
+TEST_F(Regress, IdenticalRunPassesExactlyOnAnyThreadCountAndSmallChangesAreCaught) {
+  const nlohmann::ordered_json base = make_baseline(run(card_dir("a"), "a.db", 1), "reg");
+  const RegressReport same = compare_with_baseline(base, run(card_dir("b"), "b.db", 2), platform_signature());
   EXPECT_TRUE(same.exact);
   EXPECT_EQ(same.cases, 2u);
-  EXPECT_GT(same.compared, 10u);
-  EXPECT_TRUE(same.changes.empty());
+  EXPECT_GT(same.checks.size(), 10u);
+  EXPECT_EQ(same.moved(), 0u);
+  EXPECT_EQ(same.statistical_tests(), 0u);  // each case run once: deterministic checks
   EXPECT_TRUE(same.passed());
-  // Contact modulus 1 % stiffer: the same cases, other numbers.
-  const RegressReport changed = compare_with_baseline(base, run(card_dir("c", 1.01), "c.db"), platform_signature());
-  EXPECT_EQ(changed.cases, 2u);
-  EXPECT_GT(changed.regressions(), 0u);
-  EXPECT_FALSE(changed.passed());
-  write_junit(changed, "reg", file("junit.xml"));
-  std::ifstream j(file("junit.xml"));
-  const std::string xml((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
-  EXPECT_NE(xml.find("<failure"), std::string::npos);
-  EXPECT_NE(xml.find("tests=\"2\""), std::string::npos) << xml;
+  // Contact modulus 1 % stiffer, or the cement 5 % weaker: the same cases, other numbers.
+  for (const auto& [key, factor] : {std::pair{"contact_modulus_gpa:", 1.01}, {"tensile_strength_mpa:", 0.95}}) {
+    const RegressReport changed =
+        compare_with_baseline(base, run(card_dir(fmt::format("c{}", factor), key, factor), "c.db"), platform_signature());
+    EXPECT_EQ(changed.cases, 2u);
+    EXPECT_GT(changed.regressions(), 0u) << key;
+    EXPECT_FALSE(changed.passed());
+    std::filesystem::remove(file("c.db"));
+    if (factor != 1.01) continue;
+    write_junit(changed, "reg", file("junit.xml"));
+    std::ifstream j(file("junit.xml"));
+    const std::string xml((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
+    EXPECT_NE(xml.find("<failure"), std::string::npos);
+    EXPECT_NE(xml.find("pass 1 | e_mpa | exact"), std::string::npos) << xml;
+  }
 }
 
-TEST_F(Regress, TolerancesApplyAcrossPlatformsOnly) {
+TEST_F(Regress, RoundOffTolerancesApplyOnOtherNumericsOnly) {
   nlohmann::ordered_json values = {{"case", {{"kind", "lab"}, {"lab", {{"peak_stress_mpa", 70.0}, {"young_modulus_gpa", 8.0}}}}}};
   nlohmann::ordered_json base = make_baseline(values, "t");
   nlohmann::ordered_json moved = values;
-  moved["case"]["lab"]["peak_stress_mpa"] = 71.0;  // 1.4 %: inside 5 % + 0.5 MPa
-  base["provenance"]["platform"] = "another machine";
+  moved["case"]["lab"]["peak_stress_mpa"] = 70.00001;  // 1.4e-7: round-off grown over a short horizon
+  base["provenance"]["platform"] = "gcc 12 | Release | native (another CPU), not portable";
   const RegressReport other = compare_with_baseline(base, moved, platform_signature());
   EXPECT_FALSE(other.exact);
-  ASSERT_EQ(other.changes.size(), 1u);
-  EXPECT_FALSE(other.changes[0].regression);
-  EXPECT_NEAR(other.changes[0].allowed, 0.05 * 70.0 + 0.5, 1e-12);
-  moved["case"]["lab"]["peak_stress_mpa"] = 80.0;
+  ASSERT_EQ(other.moved(), 1u);
+  EXPECT_EQ(other.regressions(), 0u);
+  EXPECT_EQ(other.checks[0].test, "round-off");
+  EXPECT_NEAR(other.checks[0].allowed, 1e-6 * 70.0 + 1e-9, 1e-15);
+  moved["case"]["lab"]["peak_stress_mpa"] = 70.01;  // 1.4e-4: not round-off
   EXPECT_EQ(compare_with_baseline(base, moved, platform_signature()).regressions(), 1u);
   base["provenance"]["platform"] = platform_signature();
   moved["case"]["lab"]["peak_stress_mpa"] = 70.000000001;  // exact on the same platform
   EXPECT_EQ(compare_with_baseline(base, moved, platform_signature()).regressions(), 1u);
+}
+
+// Synthetic ensembles of a lab case: the same distribution passes whatever the draws, a
+// 10 % weaker rock fails on its peak stress, a doubled spread fails Brown-Forsythe.
+TEST_F(Regress, EnsemblesAreJudgedByTheirStatistics) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> peak(70.0, 2.0), modulus(8.0, 0.1);
+  auto ensemble = [&](double scale, double spread) {
+    nlohmann::ordered_json lab = {{"peak_stress_mpa", nlohmann::ordered_json::array()},
+                                  {"young_modulus_gpa", nlohmann::ordered_json::array()}};
+    for (int k = 0; k < 8; ++k) {
+      lab["peak_stress_mpa"].push_back(scale * (70.0 + spread * (peak(rng) - 70.0)));
+      lab["young_modulus_gpa"].push_back(modulus(rng));
+    }
+    return nlohmann::ordered_json{{"case", {{"kind", "lab"}, {"check", "statistical"}, {"replicates", 8},
+                                            {"job_ids", std::vector<std::string>(8, "j")}, {"lab", lab}}}};
+  };
+  const nlohmann::ordered_json base = make_baseline(ensemble(1.0, 1.0), "t");
+  EXPECT_EQ(base["cases"]["case"]["lab"]["peak_stress_mpa"]["n"], 8);
+  EXPECT_NEAR(base["cases"]["case"]["lab"]["peak_stress_mpa"]["mean"].get<double>(), 70.0, 2.0);
+  const RegressReport same = compare_with_baseline(base, ensemble(1.0, 1.0), platform_signature());
+  EXPECT_EQ(same.statistical_tests(), 3u);  // two means, the peak's spread
+  EXPECT_TRUE(same.passed());
+  for (const RegressCheck& c : same.checks) {
+    EXPECT_GT(c.p_holm, 0.01) << c.quantity;
+    if (c.test == "welch-t") EXPECT_GT(c.detectable, 0.0);
+  }
+  const RegressReport weaker = compare_with_baseline(base, ensemble(0.9, 1.0), platform_signature());
+  ASSERT_EQ(weaker.regressions(), 1u);
+  for (const RegressCheck& c : weaker.checks)
+    if (c.regression) EXPECT_EQ(c.quantity + " " + c.test, "peak_stress_mpa welch-t");
+  const RegressReport wilder = compare_with_baseline(base, ensemble(1.0, 6.0), platform_signature());
+  bool spread_failed = false;
+  for (const RegressCheck& c : wilder.checks) spread_failed |= c.regression && c.test == "brown-forsythe";
+  EXPECT_TRUE(spread_failed);
+  // A run with a replicate failed is missing that replicate.
+  nlohmann::ordered_json short_run = ensemble(1.0, 1.0);
+  short_run["case"]["replicates"] = 9;
+  EXPECT_FALSE(compare_with_baseline(base, short_run, platform_signature()).passed());
+}
+
+// Replicates of one point (jobs differing by their seed) are one statistical case.
+TEST_F(Regress, ReplicatesFormOneStatisticalCase) {
+  const std::string cards = card_dir("r");
+  const Study st = parse_study(R"(study: rep
+kind: cut
+replicates: 3
+defaults: {dim: 2d, fidelity: test, cut_length_mm: 2, velocity_m_s: 4, material: card, doc_mm: 1.0}
+)", "rep.yaml", cards);
+  RunOptions o;
+  o.quiet = true;
+  o.write_files = false;
+  o.materials_dir = cards;
+  o.cache_dir = file("specimens");
+  run_study(st, file("rep.db"), o);
+  const nlohmann::ordered_json v = collect_regress_values(file("rep.db"));
+  ASSERT_EQ(v.size(), 1u) << v.dump(1);
+  const auto& c = v.begin().value();
+  EXPECT_EQ(v.begin().key().find("seed"), std::string::npos);
+  EXPECT_EQ(c["check"], "statistical");
+  EXPECT_EQ(c["seeds"], nlohmann::ordered_json::parse("[1, 2, 3]"));
+  ASSERT_EQ(c["passes"]["1"]["e_mpa"].size(), 3u);
+  const RegressReport r = compare_with_baseline(make_baseline(v, "rep"), v, platform_signature());
+  EXPECT_TRUE(r.passed());
+  EXPECT_GT(r.statistical_tests(), 0u);
 }
 
 TEST_F(Regress, MissingAndUnexpectedCasesFail) {

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   rockcut::cli::add_summary_commands(app);
   rockcut::cli::add_slurm_commands(app);
   rockcut::cli::add_regress_command(app);
+  rockcut::cli::add_fingerprint_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

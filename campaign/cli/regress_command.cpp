@@ -22,6 +22,7 @@ struct RegressArgs {
   std::string study, baseline, junit, work;
   bool update = false, quiet = false;
   int jobs = 0;
+  double alpha = 0.01;
   std::string format = "table";
 };
 
@@ -63,32 +64,63 @@ void regress(const RegressArgs& a) {
     print_records({{"baseline", a.baseline}, {"cases", values.size()}, {"platform", platform_signature()}}, f);
     return;
   }
-  const RegressReport r = compare_with_baseline(baseline, values, platform_signature());
+  const RegressReport r = compare_with_baseline(baseline, values, platform_signature(), a.alpha);
   const std::string junit = a.junit.empty() ? work + "/junit.xml" : a.junit;
   write_junit(r, s.name, junit);
-  nlohmann::ordered_json moved = nlohmann::ordered_json::array();
-  for (const auto& c : r.changes) {
+  // Every check that moved or failed; a statistical one with its ensembles, p-values and
+  // the smallest change of the mean it could have seen.
+  nlohmann::ordered_json checks = nlohmann::ordered_json::array();
+  for (const auto& c : r.checks) {
+    if (!c.moved() && !c.regression && f != OutputFormat::Json) continue;
+    const bool stat = c.test == "welch-t" || c.test == "brown-forsythe";
     const double rel = c.baseline != 0.0 ? (c.now - c.baseline) / std::abs(c.baseline) : NAN;
-    moved.push_back({{"case", c.case_label}, {"where", c.where}, {"quantity", c.quantity}, {"baseline", c.baseline},
-                     {"now", c.now}, {"change_pct", 100.0 * rel}, {"allowed", r.exact ? "exact" : fmt::format("{:.4g}", c.allowed)},
-                     {"status", c.regression ? "REGRESSION" : "within tolerance"}});
+    nlohmann::ordered_json j = {{"case", c.case_label}, {"where", c.where}, {"quantity", c.quantity},
+                                {"test", c.test},       {"baseline", c.baseline}, {"now", c.now},
+                                {"change_pct", 100.0 * rel}};
+    if (stat) {
+      j["baseline_sd"] = c.baseline_sd;
+      j["now_sd"] = c.now_sd;
+      j["n"] = fmt::format("{}/{}", c.baseline_n, c.now_n);
+      j["p"] = c.p;
+      j["p_holm"] = c.p_holm;
+      if (c.test == "welch-t")
+        j["detectable_pct"] = c.baseline != 0.0 ? 100.0 * c.detectable / std::abs(c.baseline) : NAN;
+    } else {
+      j["allowed"] = c.allowed;
+    }
+    j["status"] = c.regression ? "REGRESSION" : "ok";
+    checks.push_back(j);
   }
-  nlohmann::ordered_json summary = {{"study", s.name}, {"baseline", a.baseline}, {"exact", r.exact},
-                                    {"cases", r.cases}, {"quantities", r.compared}, {"moved", r.changes.size()},
-                                    {"regressions", r.regressions()}, {"missing", r.missing},
-                                    {"unexpected", r.unexpected}, {"junit", junit}, {"passed", r.passed()}};
+  nlohmann::ordered_json summary = {{"study", s.name},
+                                    {"baseline", a.baseline},
+                                    {"exact", r.exact},
+                                    {"platform", r.platform},
+                                    {"baseline_platform", r.baseline_platform},
+                                    {"cases", r.cases},
+                                    {"checks", r.checks.size()},
+                                    {"statistical_tests", r.statistical_tests()},
+                                    {"alpha", r.alpha},
+                                    {"moved", r.moved()},
+                                    {"regressions", r.regressions()},
+                                    {"missing", r.missing},
+                                    {"unexpected", r.unexpected},
+                                    {"junit", junit},
+                                    {"passed", r.passed()}};
   if (f == OutputFormat::Json) {
-    summary["changes"] = moved;
+    summary["details"] = checks;
     print_records(summary, f);
   } else {
-    if (!moved.empty()) {
-      print_records(moved, f);
+    if (!checks.empty()) {
+      print_records(checks, f);
       fmt::print("\n");
     }
-    fmt::print("{}: {} cases, {} quantities compared {} ({}), {} moved, {} regressions, {} missing, {} unexpected: {}\n",
-               s.name, r.cases, r.compared, r.exact ? "exactly" : "within tolerances",
-               r.exact ? "same platform as the baseline" : "baseline made on: " + r.baseline_platform,
-               r.changes.size(), r.regressions(), r.missing.size(), r.unexpected.size(),
+    for (const auto& m : r.missing) fmt::print("missing: {}\n", m);
+    for (const auto& u : r.unexpected) fmt::print("not in the baseline: {}\n", u);
+    fmt::print("{}: {} cases, {} checks ({} deterministic {}, {} statistical tests at a suite-wide false-alarm rate "
+               "{}), {} moved, {} regressions, {} missing, {} unexpected: {}\n",
+               s.name, r.cases, r.checks.size(), r.checks.size() - r.statistical_tests(),
+               r.exact ? "exact: same numerics as the baseline" : "within round-off: baseline made on " + r.baseline_platform,
+               r.statistical_tests(), r.alpha, r.moved(), r.regressions(), r.missing.size(), r.unexpected.size(),
                r.passed() ? "PASSED" : "FAILED");
   }
   if (!r.passed()) std::exit(1);
@@ -106,6 +138,9 @@ void add_regress_command(CLI::App& app) {
   c->add_option("--work", a->work, "scratch folder (default results/regress/<study>)");
   c->add_option("--jobs", a->jobs, "cases side by side (default: cores)");
   c->add_flag("--quiet", a->quiet, "no progress output");
+  c->add_option("--alpha", a->alpha, "suite-wide false-alarm rate of the statistical tests (Holm)")
+      ->check(CLI::Range(1e-6, 0.5))
+      ->capture_default_str();
   c->add_option("--format", a->format, "table | json | csv")->capture_default_str();
   c->callback([a] { regress(*a); });
 }

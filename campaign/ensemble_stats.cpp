@@ -1,0 +1,109 @@
+#include "campaign/ensemble_stats.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include <boost/math/distributions/fisher_f.hpp>
+#include <boost/math/distributions/students_t.hpp>
+
+namespace rockcut {
+
+SampleSummary summarize(const std::vector<double>& x) {
+  SampleSummary s;
+  s.n = x.size();
+  if (x.empty()) return s;
+  s.mean = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(s.n);
+  if (s.n < 2) return s;
+  double ss = 0.0;
+  for (double v : x) ss += (v - s.mean) * (v - s.mean);
+  s.sd = std::sqrt(ss / static_cast<double>(s.n - 1));
+  return s;
+}
+
+TestResult welch_t_test(const SampleSummary& a, const SampleSummary& b) {
+  if (a.n < 2 || b.n < 2) throw std::invalid_argument("welch_t_test: each sample needs n >= 2");
+  const double va = a.sd * a.sd / static_cast<double>(a.n), vb = b.sd * b.sd / static_cast<double>(b.n);
+  TestResult r;
+  if (va + vb == 0.0) {  // no spread on either side: equal or not, nothing to estimate
+    r.p = a.mean == b.mean ? 1.0 : 0.0;
+    r.statistic = a.mean == b.mean ? 0.0 : HUGE_VAL;
+    return r;
+  }
+  r.statistic = (a.mean - b.mean) / std::sqrt(va + vb);
+  // Welch-Satterthwaite.
+  r.df = (va + vb) * (va + vb) /
+         (va * va / static_cast<double>(a.n - 1) + vb * vb / static_cast<double>(b.n - 1));
+  const boost::math::students_t t(r.df);
+  r.p = 2.0 * boost::math::cdf(boost::math::complement(t, std::abs(r.statistic)));
+  return r;
+}
+
+namespace {
+
+double median(std::vector<double> x) {
+  std::sort(x.begin(), x.end());
+  const std::size_t n = x.size();
+  return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+}
+
+std::vector<double> absolute_deviations(const std::vector<double>& x) {
+  const double m = median(x);
+  std::vector<double> d;
+  d.reserve(x.size());
+  for (double v : x) d.push_back(std::abs(v - m));
+  return d;
+}
+
+}  // namespace
+
+TestResult brown_forsythe_test(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() < 2 || b.size() < 2) throw std::invalid_argument("brown_forsythe_test: each sample needs n >= 2");
+  const std::vector<double> za = absolute_deviations(a), zb = absolute_deviations(b);
+  const SampleSummary sa = summarize(za), sb = summarize(zb);
+  const double na = static_cast<double>(sa.n), nb = static_cast<double>(sb.n), n = na + nb;
+  const double grand = (na * sa.mean + nb * sb.mean) / n;
+  const double between = na * (sa.mean - grand) * (sa.mean - grand) + nb * (sb.mean - grand) * (sb.mean - grand);
+  const double within = (na - 1.0) * sa.sd * sa.sd + (nb - 1.0) * sb.sd * sb.sd;
+  TestResult r;
+  r.df = n - 2.0;
+  if (within == 0.0) {
+    r.p = between == 0.0 ? 1.0 : 0.0;
+    r.statistic = between == 0.0 ? 0.0 : HUGE_VAL;
+    return r;
+  }
+  r.statistic = between / (within / r.df);
+  const boost::math::fisher_f f(1.0, r.df);
+  r.p = boost::math::cdf(boost::math::complement(f, r.statistic));
+  return r;
+}
+
+std::vector<double> holm_adjust(const std::vector<double>& p) {
+  const std::size_t m = p.size();
+  std::vector<std::size_t> order(m);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return p[i] < p[j]; });
+  std::vector<double> adj(m);
+  double running = 0.0;  // adjusted p-values never decrease along the sorted order
+  for (std::size_t k = 0; k < m; ++k) {
+    running = std::max(running, std::min(1.0, static_cast<double>(m - k) * p[order[k]]));
+    adj[order[k]] = running;
+  }
+  return adj;
+}
+
+double minimum_detectable_change(double sd, std::size_t na, std::size_t nb, double alpha, double power) {
+  if (na < 2 || nb < 2) throw std::invalid_argument("minimum_detectable_change: each sample needs n >= 2");
+  const boost::math::students_t t(static_cast<double>(na + nb - 2));
+  const double z = boost::math::quantile(t, 1.0 - alpha / 2.0) + boost::math::quantile(t, power);
+  return z * sd * std::sqrt(1.0 / static_cast<double>(na) + 1.0 / static_cast<double>(nb));
+}
+
+double t_interval_half_width(const SampleSummary& s, double level) {
+  if (s.n < 2) return NAN;
+  const boost::math::students_t t(static_cast<double>(s.n - 1));
+  return boost::math::quantile(t, 0.5 + level / 2.0) * s.sd / std::sqrt(static_cast<double>(s.n));
+}
+
+}  // namespace rockcut
