@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "campaign/interrupt.h"
 #include "campaign/records.h"
 #include "core/active_surface.h"
 #include "core/material.h"
@@ -379,6 +380,8 @@ JobOutcome execute_job(const Params& p, const JobContext& ctx) {
     if (p.at("kind") == "cut") run_cut_job(p, ctx, o);
     else run_lab_job(p, ctx, o);
     o.ok = true;
+  } catch (const Interrupted&) {
+    throw;  // not the job's failure: the runner puts it back to pending
   } catch (const SimulationError& e) {
     o.error = e.what(), o.error_kind = "simulation";
   } catch (const std::invalid_argument& e) {

@@ -66,7 +66,8 @@ struct JobContext {
   std::function<void(double fraction)> on_progress;
 };
 
-// Runs one job and never throws: a failure is an outcome with its reason.
+// Runs one job and never throws but Interrupted (campaign/interrupt.h, from on_progress):
+// a failure is an outcome with its reason.
 JobOutcome execute_job(const Params& resolved, const JobContext& ctx);
 
 std::string file_checksum(const std::string& path);

@@ -26,6 +26,11 @@ void Progress::finish(const std::string& note) {
   print(total_, note, true);
 }
 
+void Progress::stop(double done, const std::string& note) {
+  if (!enabled_) return;
+  print(done, note, true);
+}
+
 void Progress::print(double done, const std::string& note, bool final) {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

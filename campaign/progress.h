@@ -15,6 +15,8 @@ class Progress {
   // to a log, a few times a second to a terminal).
   void update(double done, const std::string& note = "");
   void finish(const std::string& note = "");
+  // Ends the line at `done` units: a run stopped before the end.
+  void stop(double done, const std::string& note = "");
   void set_enabled(bool on) { enabled_ = on; }
 
  private:

@@ -10,6 +10,8 @@
 #include <SQLiteCpp/Statement.h>
 #include <fmt/format.h>
 
+#include "campaign/store.h"
+
 namespace rockcut {
 
 namespace {
@@ -145,7 +147,8 @@ nlohmann::ordered_json database_status(const std::string& path) {
     s["kind"] = studies.getColumn(2).getString();
     s["study_file"] = studies.getColumn(3).getString();
     s["updated_at"] = studies.getColumn(4).getString();
-    std::map<std::string, long long> counts{{"pending", 0}, {"running", 0}, {"done", 0}, {"failed", 0}};
+    std::map<std::string, long long> counts{
+        {"pending", 0}, {"running", 0}, {"interrupted", 0}, {"done", 0}, {"failed", 0}};
     SQLite::Statement c(db, "SELECT j.status, COUNT(*) FROM campaign_jobs cj JOIN jobs j ON j.job_id = "
                             "cj.job_id WHERE cj.campaign_id = ? GROUP BY j.status");
     c.bind(1, id);
@@ -155,12 +158,15 @@ nlohmann::ordered_json database_status(const std::string& path) {
       total += c.getColumn(1).getInt64();
     }
     s["total"] = total;
-    for (const char* k : {"done", "running", "pending", "failed"}) s[k] = counts[k];
-    SQLite::Statement f(db, "SELECT j.job_id, cj.label, j.status, j.error_kind, j.error, j.started_at, j.host "
-                            "FROM campaign_jobs cj JOIN jobs j ON j.job_id = cj.job_id WHERE "
-                            "cj.campaign_id = ? AND j.status IN ('failed', 'running') ORDER BY cj.position");
+    SQLite::Statement f(
+        db,
+        "SELECT j.job_id, cj.label, j.status, j.error_kind, j.error, j.started_at, j.host, "
+        "j.pid FROM campaign_jobs cj JOIN jobs j ON j.job_id = cj.job_id WHERE "
+        "cj.campaign_id = ? AND j.status IN ('failed', 'running') ORDER BY cj.position");
     f.bind(1, id);
-    nlohmann::ordered_json failed = nlohmann::ordered_json::array(), running = nlohmann::ordered_json::array();
+    nlohmann::ordered_json failed = nlohmann::ordered_json::array(),
+                           running = nlohmann::ordered_json::array(),
+                           interrupted = nlohmann::ordered_json::array();
     while (f.executeStep()) {
       nlohmann::ordered_json j;
       j["job_id"] = f.getColumn(0).getString();
@@ -172,14 +178,44 @@ nlohmann::ordered_json database_status(const std::string& path) {
       } else {
         j["since"] = f.getColumn(5).isNull() ? "" : f.getColumn(5).getString();
         j["host"] = f.getColumn(6).isNull() ? "" : f.getColumn(6).getString();
-        running.push_back(j);
+        const long long pid = f.getColumn(7).isNull() ? 0 : f.getColumn(7).getInt64();
+        if (pid > 0) j["pid"] = pid;
+        // Its process died (kill -9, a crash, a node reboot): the next run resets it.
+        if (process_is_gone(j["host"].get<std::string>(), pid)) {
+          --counts["running"], ++counts["interrupted"];
+          interrupted.push_back(j);
+        } else {
+          running.push_back(j);
+        }
       }
     }
+    for (const char* k : {"done", "running", "interrupted", "pending", "failed"}) s[k] = counts[k];
     s["failed_jobs"] = failed;
     s["running_jobs"] = running;
+    s["interrupted_jobs"] = interrupted;
     out.push_back(s);
   }
   return out;
+}
+
+nlohmann::ordered_json status_problems(const nlohmann::ordered_json& st) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  auto add = [&](const nlohmann::ordered_json& j, const char* status, const std::string& why) {
+    rows.push_back(
+        {{"job_id", j["job_id"]}, {"status", status}, {"label", j["label"]}, {"why", why}});
+  };
+  for (const auto& j : st["failed_jobs"])
+    add(j, "failed", j["error_kind"].get<std::string>() + ": " + j["error"].get<std::string>());
+  for (const auto& j : st["running_jobs"])
+    add(j, "running",
+        fmt::format("since {} on {}", j["since"].get<std::string>(), j["host"].get<std::string>()));
+  for (const auto& j : st["interrupted_jobs"])
+    add(j, "interrupted",
+        fmt::format(
+            "running since {} on {}, but its process ({}) is gone; `rockcut run` runs it again",
+            j["since"].get<std::string>(), j["host"].get<std::string>(),
+            j["pid"].get<long long>()));
+  return rows;
 }
 
 }  // namespace rockcut

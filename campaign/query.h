@@ -21,7 +21,12 @@ struct QueryOptions {
 // One object per row. Throws std::invalid_argument for an unknown column or a bad condition.
 nlohmann::ordered_json query_database(const std::string& db_path, const QueryOptions& q);
 
-// Counts per status and the failed jobs with their reasons, per study.
+// Counts per status and the failed jobs with their reasons, per study. A 'running' job
+// whose process on this host is gone counts as 'interrupted' (interrupted_jobs).
 nlohmann::ordered_json database_status(const std::string& db_path);
+
+// The failed, running and interrupted jobs of one study of database_status, one row each
+// (job_id, status, label, why), for the tables of `rockcut status` and `submit --wait`.
+nlohmann::ordered_json status_problems(const nlohmann::ordered_json& study_status);
 
 }  // namespace rockcut

@@ -1,12 +1,18 @@
 #include "campaign/runner.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <mutex>
 #include <queue>
+#include <set>
+#include <thread>
 
 #include <fmt/format.h>
 #include <oneapi/tbb/info.h>
@@ -14,6 +20,7 @@
 #include <oneapi/tbb/task_group.h>
 #include <spdlog/spdlog.h>
 
+#include "campaign/interrupt.h"
 #include "campaign/progress.h"
 #include "campaign/store.h"
 
@@ -23,7 +30,26 @@ std::string default_database(const Study& study) {
   return std::string(ROCKCUT_SOURCE_DIR) + "/results/" + study.name + ".db";
 }
 
+double stop_grace_seconds() {
+  const char* env = std::getenv("ROCKCUT_STOP_GRACE_S");
+  if (!env || !*env) return 5.0;
+  char* end = nullptr;
+  const double s = std::strtod(env, &end);
+  if (*end != '\0' || !(s >= 0.0))
+    throw std::invalid_argument(
+        fmt::format("ROCKCUT_STOP_GRACE_S={}: not a number of seconds", env));
+  return s;
+}
+
 namespace {
+
+std::string stop_message(const std::string& study, int signal, std::size_t put_back,
+                         const std::string& resume_command) {
+  return fmt::format(
+      "{}: stopped by {}: {} running job(s) put back to pending, finished jobs are kept; "
+      "resume with: {}",
+      study, signal_name(signal), put_back, resume_command);
+}
 
 // A unit of work: build a specimen, or run a job whose specimen is built.
 struct Task {
@@ -41,9 +67,17 @@ struct Task {
 class Scheduler {
  public:
   Scheduler(const Study& study, CampaignStore& store, const RunOptions& opt, int threads_per_job,
-            std::string files_dir, Progress& progress)
-      : study_(study), store_(store), opt_(opt), tpj_(threads_per_job),
-        files_dir_(std::move(files_dir)), progress_(progress), host_(host_name()) {}
+            std::string files_dir, Progress& progress, std::string resume_command,
+            double stop_grace_s)
+      : study_(study),
+        store_(store),
+        opt_(opt),
+        tpj_(threads_per_job),
+        files_dir_(std::move(files_dir)),
+        progress_(progress),
+        host_(host_name()),
+        resume_(std::move(resume_command)),
+        stop_grace_s_(stop_grace_s) {}
 
   void add_job(std::size_t j, const std::string& specimen, double cost) {
     waiting_[specimen].push_back({cost, j, false, specimen, j});
@@ -51,19 +85,26 @@ class Scheduler {
     ++total_;
   }
 
-  // Runs everything with `workers` tasks in one arena; returns (succeeded, failed).
-  std::pair<std::size_t, std::size_t> run(int workers) {
+  // Runs everything with `workers` tasks in one arena, or until a stop signal.
+  void run(int workers) {
     std::size_t order = 0;
     for (const auto& [key, cost] : specimen_cost_) ready_.push({cost, order++, true, key, 0});
     pending_ = ready_.size();
+    std::atomic<bool> finished{false};
+    std::thread watcher([this, &finished] { watch(finished); });
     tbb::task_arena arena(workers);
     arena.execute([&] {
       tbb::task_group g;
       for (int w = 0; w < workers; ++w) g.run([this] { work(); });
       g.wait();
     });
-    return {succeeded_, failed_};
+    finished = true;
+    watcher.join();
   }
+
+  std::size_t succeeded() const { return succeeded_; }
+  std::size_t failed() const { return failed_; }
+  std::size_t interrupted() const { return interrupted_; }
 
  private:
   void work() {
@@ -71,11 +112,11 @@ class Scheduler {
       Task t;
       {
         std::unique_lock<std::mutex> lock(mu_);
-        cv_.wait(lock, [this] { return !ready_.empty() || pending_ == 0; });
-        if (ready_.empty()) return;
+        cv_.wait(lock, [this] { return !ready_.empty() || pending_ == 0 || stop_signal() != 0; });
+        if (ready_.empty() || stop_signal() != 0) return;  // what is left stays pending
         t = ready_.top();
         ready_.pop();
-        if (!t.specimen) ++running_;
+        if (!t.specimen) running_.insert(study_.jobs[t.job].id);
       }
       if (t.specimen) build(t);
       else execute(t);
@@ -120,19 +161,32 @@ class Scheduler {
     ctx.materials_dir = opt_.materials_dir;
     if (opt_.write_files) ctx.out_dir = files_dir_ + "/" + job.id;
     ctx.snapshots = opt_.snapshots;
-    // A long job moves the log too: its done fraction counts toward the total.
+    // A long job moves the log too: its done fraction counts toward the total. A stop
+    // signal unwinds the job from here (with no grace at all, the watcher marks it).
     ctx.on_progress = [this, &t](double fraction) {
+      if (stop_grace_s_ > 0.0) throw_if_stopped();
       std::lock_guard<std::mutex> lock(mu_);
       fraction_[t.job] = fraction;
       report();
     };
     const std::string started = utc_now();
-    const JobOutcome o = execute_job(job.params, ctx);
+    JobOutcome o;
+    try {
+      o = execute_job(job.params, ctx);
+    } catch (const Interrupted& e) {
+      const int n = store_.mark_interrupted({job.id}, fmt::format("{} at {}", e.what(), utc_now()));
+      std::lock_guard<std::mutex> lock(mu_);
+      fraction_.erase(t.job);
+      running_.erase(job.id);
+      interrupted_ += static_cast<std::size_t>(n);
+      cv_.notify_all();
+      return;
+    }
     store_.record(job, o, started, utc_now(), host_);
     std::lock_guard<std::mutex> lock(mu_);
     fraction_.erase(t.job);
     --pending_;
-    --running_;
+    running_.erase(job.id);
     if (o.ok) {
       ++succeeded_;
     } else {
@@ -146,7 +200,35 @@ class Scheduler {
   void report() {  // under mu_
     double done = static_cast<double>(succeeded_ + failed_);
     for (const auto& [job, f] : fraction_) done += f;
-    progress_.update(done, fmt::format("{} running, {} failed", running_, failed_));
+    progress_.update(done, fmt::format("{} running, {} failed", running_.size(), failed_));
+  }
+
+  // Wakes the idle workers when a stop signal arrives; if the running jobs have not
+  // stopped after the grace time (a long phase without progress reports), puts them back
+  // to pending itself and leaves: no job is left 'running' for a process that is gone.
+  void watch(const std::atomic<bool>& finished) {
+    using namespace std::chrono;
+    constexpr auto tick = milliseconds(50);
+    while (!finished && wait_for_stop_signal(0.05) == 0) continue;  // wakes at once on one
+    if (finished) return;
+    { std::lock_guard<std::mutex> lock(mu_); }  // a worker is waiting or will see the signal
+    cv_.notify_all();
+    const auto deadline = steady_clock::now() + duration<double>(stop_grace_s_);
+    while (!finished && steady_clock::now() < deadline) std::this_thread::sleep_for(tick);
+    if (finished) return;
+    const int sig = stop_signal();
+    std::vector<std::string> ids;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      ids.assign(running_.begin(), running_.end());
+    }
+    const int n = store_.mark_interrupted(
+        ids, fmt::format("interrupted by {} at {} (did not stop within {:g} s)", signal_name(sig),
+                         utc_now(), stop_grace_s_));
+    spdlog::warn("{}", stop_message(study_.name, sig, static_cast<std::size_t>(n), resume_));
+    spdlog::default_logger()->flush();
+    std::fflush(stdout);
+    ::_exit(128 + sig);
   }
 
   const Study& study_;
@@ -156,11 +238,14 @@ class Scheduler {
   std::string files_dir_;
   Progress& progress_;
   std::string host_;
+  std::string resume_;
+  double stop_grace_s_;
+  std::set<std::string> running_;           // ids of the running jobs
   std::map<std::size_t, double> fraction_;  // running jobs: done fraction
   std::map<std::string, std::vector<Task>> waiting_;
   std::map<std::string, double> specimen_cost_;
   std::priority_queue<Task> ready_;
-  std::size_t pending_ = 0, running_ = 0, total_ = 0, succeeded_ = 0, failed_ = 0;
+  std::size_t pending_ = 0, total_ = 0, succeeded_ = 0, failed_ = 0, interrupted_ = 0;
   std::mutex mu_;
   std::condition_variable cv_;
 };
@@ -172,6 +257,8 @@ RunSummary run_study(const Study& study, const std::string& db_path, const RunOp
   if (opt.shard_count < 1 || opt.shard_index < 0 || opt.shard_index >= opt.shard_count)
     throw std::invalid_argument(fmt::format("--shard {}/{}: the index must be in 0..{}", opt.shard_index,
                                             opt.shard_count, opt.shard_count - 1));
+  const double grace = stop_grace_seconds();
+  const StopSignals stop_signals;  // before the first job is marked running
   WriterLock lock(db_path);
   CampaignStore store(db_path);
   std::vector<double> cost(study.jobs.size(), 0.0);
@@ -222,8 +309,10 @@ RunSummary run_study(const Study& study, const std::string& db_path, const RunOp
   if (!opt.quiet)
     spdlog::info("{}: {} job(s) planned, {} done before, {} to run ({} side by side, {} thread(s) each)",
                  study.name, sum.planned, sum.already_done, n, sum.jobs, sum.threads_per_job);
+  const std::string resume =
+      opt.resume_command.empty() ? "rockcut run " + study.file : opt.resume_command;
   if (n > 0) {
-    Scheduler s(study, store, opt, sum.threads_per_job, files_dir, progress);
+    Scheduler s(study, store, opt, sum.threads_per_job, files_dir, progress, resume, grace);
     for (std::size_t i : todo) {
       std::string key;
       try {
@@ -233,12 +322,21 @@ RunSummary run_study(const Study& study, const std::string& db_path, const RunOp
       }
       s.add_job(i, key, cost[i]);
     }
-    const auto [ok, bad] = s.run(sum.jobs);
-    sum.ran = ok + bad;
-    sum.succeeded = ok;
-    sum.failed = bad;
+    s.run(sum.jobs);
+    sum.succeeded = s.succeeded();
+    sum.failed = s.failed();
+    sum.ran = sum.succeeded + sum.failed;
+    sum.interrupted = s.interrupted();
   }
-  progress.finish(fmt::format("{} succeeded, {} failed", sum.succeeded, sum.failed));
+  const std::string note = fmt::format("{} succeeded, {} failed", sum.succeeded, sum.failed);
+  sum.stopped_by = stop_signal();
+  if (sum.stopped_by != 0) {
+    progress.stop(static_cast<double>(sum.ran),
+                  fmt::format("{}, {} interrupted", note, sum.interrupted));
+    spdlog::warn("{}", stop_message(study.name, sum.stopped_by, sum.interrupted, resume));
+  } else {
+    progress.finish(note);
+  }
   for (const JobState& s : store.jobs_of(campaign))
     if (s.status == "failed") ++sum.failed_total;
   sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -1,6 +1,7 @@
 // Runs a study's jobs on this machine with oneTBB: each specimen is built once, before
 // the jobs that share it; jobs run side by side, the most expensive first; every
-// finished job is stored at once, so a killed campaign resumes where it stopped.
+// finished job is stored at once, so a killed campaign resumes where it stopped. SIGTERM
+// and SIGINT stop it cleanly: running jobs go back to pending (campaign/interrupt.h).
 #pragma once
 
 #include <cstddef>
@@ -22,6 +23,7 @@ struct RunOptions {
   std::string cache_dir;    // specimens; empty = default
   std::string materials_dir;
   int shard_index = 0, shard_count = 1;  // run only jobs whose position % count == index
+  std::string resume_command;  // told when a signal stops the run; default "rockcut run <study>"
 };
 
 struct RunSummary {
@@ -32,7 +34,14 @@ struct RunSummary {
   std::size_t failed_total = 0;  // failed jobs of the study after this run
   int jobs = 0, threads_per_job = 0;
   double wall_s = 0.0;
+  int stopped_by = 0;           // the signal that stopped the run, or 0
+  std::size_t interrupted = 0;  // running jobs it put back to pending
 };
+
+// How long running jobs get to notice a stop signal before the runner puts them back to
+// pending itself and leaves at once (_exit(128 + signal)): $ROCKCUT_STOP_GRACE_S, else 5 s.
+// Slurm sends SIGKILL KillWait seconds (default 30) after SIGTERM.
+double stop_grace_seconds();
 
 // Default database of a study: results/<study>.db under the source tree.
 std::string default_database(const Study& study);

@@ -1,6 +1,7 @@
 #include "campaign/store.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -34,6 +35,11 @@ std::string host_name() {
   char buf[256] = {};
   if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
   return buf;
+}
+
+bool process_is_gone(const std::string& host, long long pid) {
+  if (pid <= 0 || host != host_name()) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
 }
 
 WriterLock::WriterLock(const std::string& db_path) {
@@ -212,12 +218,31 @@ std::vector<JobState> CampaignStore::jobs_of(const std::string& study_name) {
 
 void CampaignStore::mark_running(const std::string& job_id, const std::string& host) {
   std::lock_guard<std::mutex> lock(mu_);
-  SQLite::Statement q(db_, "UPDATE jobs SET status = 'running', started_at = ?, host = ?, "
-                           "attempts = attempts + 1 WHERE job_id = ?");
+  SQLite::Statement q(db_,
+                      "UPDATE jobs SET status = 'running', started_at = ?, host = ?, pid = ?, "
+                      "attempts = attempts + 1 WHERE job_id = ?");
   q.bind(1, utc_now());
   q.bind(2, host);
-  q.bind(3, job_id);
+  q.bind(3, static_cast<std::int64_t>(::getpid()));
+  q.bind(4, job_id);
   q.exec();
+}
+
+int CampaignStore::mark_interrupted(const std::vector<std::string>& ids,
+                                    const std::string& reason) {
+  std::lock_guard<std::mutex> lock(mu_);
+  SQLite::Transaction t(db_);
+  int n = 0;
+  for (const auto& id : ids) {
+    SQLite::Statement q(db_,
+                        "UPDATE jobs SET status = 'pending', error = ?, error_kind = 'interrupted' "
+                        "WHERE job_id = ? AND status = 'running'");
+    q.bind(1, reason);
+    q.bind(2, id);
+    n += q.exec();
+  }
+  t.commit();
+  return n;
 }
 
 void CampaignStore::mark_pending(const std::vector<std::string>& ids) {

@@ -50,11 +50,15 @@ class CampaignStore {
   std::vector<JobState> jobs_of(int campaign_id);
   std::vector<JobState> jobs_of(const std::string& study_name);
 
+  // Also records this process's pid, so that `rockcut status` can tell if it died.
   void mark_running(const std::string& job_id, const std::string& host);
   // Results, files, provenance and status in one transaction.
   void record(const JobSpec& job, const JobOutcome& outcome, const std::string& started_at,
               const std::string& finished_at, const std::string& host);
   void mark_pending(const std::vector<std::string>& job_ids);
+  // Those of the jobs still 'running' are pending again, with `reason` as their error
+  // (error_kind 'interrupted'); returns how many.
+  int mark_interrupted(const std::vector<std::string>& job_ids, const std::string& reason);
 
   SQLite::Database& db() { return db_; }
   const std::string& path() const { return path_; }
@@ -68,5 +72,9 @@ class CampaignStore {
 
 std::string utc_now();
 std::string host_name();
+
+// Whether a job marked running by process `pid` on `host` is certainly not running any more:
+// the host is this one and no such process exists. Unknown (another host, no pid): false.
+bool process_is_gone(const std::string& host, long long pid);
 
 }  // namespace rockcut

@@ -1,10 +1,12 @@
 #include "core/specimen_io.h"
 
 #include "core/file_publish.h"
+#include "core/fnv1a.h"
 
 #include <H5Cpp.h>
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <array>
@@ -21,6 +23,18 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kUnits = "SI: m, Pa";
+
+// Over the values of every dataset: HDF5 notices a truncated file, but not a byte changed
+// inside the data, which would otherwise load as another specimen.
+std::string specimen_checksum(const Specimen& s) {
+  Fnv1a h;
+  for (const Vec3& p : s.position) h.add(p.x()), h.add(p.y()), h.add(p.z());
+  for (const double r : s.radius) h.add(r);
+  for (const std::int32_t z : s.zone) h.add(z);
+  for (const BondRecord& b : s.bonds)
+    h.add(b.i), h.add(b.j), h.add(b.radius), h.add(b.tensile_strength), h.add(b.shear_strength);
+  return "fnv1a64:" + h.hex();
+}
 
 // File types are spelled out (little-endian IEEE) so files are identical on every platform;
 // on x86-64 they equal the native types, so no conversion touches the bits.
@@ -143,6 +157,7 @@ void write_specimen_file(const Specimen& s, const std::string& file, const std::
       write_string_attr(root, "key", s.key);
       write_string_attr(root, "material_name", s.material_name);
       write_attr(root, "seed", &seed, 1);
+      write_string_attr(root, "checksum", specimen_checksum(s));
     }
     sync_file(file);
   } catch (const H5::Exception& e) {
@@ -276,6 +291,12 @@ Specimen read_specimen_file(const std::string& path) {
     }
     s.bonds[k] = BondRecord{bi[k], bj[k], radius[k], tensile[k], shear[k]};
   }
+  if (root.attrExists("checksum")) {  // files written before it have none
+    const std::string stored = read_string_attr(root, "checksum"), found = specimen_checksum(s);
+    if (stored != found)
+      throw std::runtime_error(
+          fmt::format("checksum {} does not match the contents ({})", stored, found));
+  }
   return s;
 }
 
@@ -300,12 +321,9 @@ Specimen load_specimen(const std::string& path) {
 }
 
 std::string hash_key(const std::string& text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (const char c : text) {
-    h ^= static_cast<unsigned char>(c);  // bytes, not signed chars: same hash everywhere
-    h *= 0x100000001b3ULL;
-  }
-  return fmt::format("{:016x}", h);
+  Fnv1a h;
+  h.add(text);  // bytes, not signed chars: same hash everywhere
+  return h.hex();
 }
 
 Specimen cached_specimen(const std::string& cache_dir, const std::string& key,
@@ -315,11 +333,24 @@ Specimen cached_specimen(const std::string& cache_dir, const std::string& key,
   }
   fs::create_directories(cache_dir);
   const std::string path = (fs::path(cache_dir) / (key + ".h5")).string();
-  if (fs::exists(path)) return load_specimen(path);
+  bool unreadable = false;
+  if (fs::exists(path)) {
+    try {
+      return load_specimen(path);
+    } catch (const std::runtime_error& e) {
+      // A truncated or damaged entry (a full disk, a copy cut short) is only a cache miss.
+      spdlog::warn("specimen cache: {} is unreadable, building it again ({})", path, e.what());
+      unreadable = true;
+    }
+  }
 
   Specimen s = build();
   const std::string tmp = unique_temp_path(path);
   write_specimen_file(s, tmp, path);
+  if (unreadable) {  // replace it: link() below would keep the bad file
+    publish_file(tmp, path, "cached_specimen");
+    return s;
+  }
   std::error_code ignored;
   // link() publishes only if nobody did yet, where rename() would silently replace a
   // winner that other callers may already have loaded.

@@ -9,7 +9,8 @@
 //   /bonds/tensile_strength      M     float64, Pa
 //   /bonds/shear_strength        M     float64, Pa
 //   attributes on "/": dim (int32), box_lo, box_hi (3 float64), porosity (float64),
-//   key, material_name, units (strings), seed (uint64), format_version (int32 = 1).
+//   key, material_name, units (strings), seed (uint64), format_version (int32 = 1),
+//   checksum ("fnv1a64:" + 16 hex digits over the datasets' values; older files have none).
 #pragma once
 
 #include <functional>
@@ -26,7 +27,8 @@ inline constexpr int kSpecimenFormatVersion = 1;
 void save_specimen(const Specimen& s, const std::string& path);
 
 // Bit-exact inverse of save_specimen. Throws std::runtime_error naming the file when it is
-// missing, not HDF5, of another format version, or has missing or inconsistent datasets.
+// missing, not HDF5, of another format version, has missing or inconsistent datasets, or
+// contents that do not match its checksum.
 Specimen load_specimen(const std::string& path);
 
 // FNV-1a 64 over the bytes of `text` (offset basis 0xcbf29ce484222325, prime 0x100000001b3),
@@ -36,7 +38,8 @@ Specimen load_specimen(const std::string& path);
 std::string hash_key(const std::string& text);
 
 // Returns the specimen stored as cache_dir/<key>.h5, calling build() and storing its result
-// only when that file does not exist yet. cache_dir is created if needed.
+// only when that file does not exist yet, or cannot be loaded (truncated, corrupt: it is
+// replaced, with a warning; only a failing build() throws). cache_dir is created if needed.
 //
 // Several processes (or threads) may race on the same key: each builds and writes its own
 // temporary file, and the first to publish wins. Losers discard their build and return the

@@ -2,12 +2,14 @@
 // for hand-derived checks (no damping, one thread).
 #pragma once
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <iterator>
 #include <string>
+#include <vector>
 
 #include <SQLiteCpp/Database.h>
 
@@ -48,6 +50,28 @@ inline void write_schema_v1_database(const std::string& path) {
   d.exec("INSERT INTO jobs (job_id, kind, params_json, dim, doc_mm, status) "
          "VALUES ('a1', 'cut', '{}', '3d', 1.0, 'done')");
   d.exec("INSERT INTO cut_results (job_id, pass, e_mpa, result_json) VALUES ('a1', 1, 42.0, '{}')");
+}
+
+// Starts the built rockcut with `args` in the background, with `env` (NAME=VALUE) added to
+// this environment and its stdout and stderr into `log` (default: /dev/null).
+inline pid_t start_rockcut(const std::vector<std::string>& args,
+                           const std::vector<std::string>& env = {},
+                           const std::string& log = "/dev/null") {
+  std::vector<std::string> argv = {ROCKCUT_EXE}, envv = env;
+  argv.insert(argv.end(), args.begin(), args.end());
+  for (char** e = environ; *e; ++e) envv.emplace_back(*e);  // the first of a name wins
+  std::vector<char*> a, e;
+  for (auto& s : argv) a.push_back(s.data());
+  for (auto& s : envv) e.push_back(s.data());
+  a.push_back(nullptr), e.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {  // only async-signal-safe calls from here
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, 1), dup2(fd, 2);
+    execve(ROCKCUT_EXE, a.data(), e.data());
+    _exit(127);
+  }
+  return pid;
 }
 
 // Hand checks need the undamped law of motion and a single thread.

@@ -2,7 +2,6 @@
 // isolation, one writer at a time, kill -9 in the middle, query filters, and results
 // that do not depend on how the cores are split between and inside jobs.
 #include <gtest/gtest.h>
-#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,9 +14,11 @@
 
 #include <SQLiteCpp/Database.h>
 #include <SQLiteCpp/Statement.h>
+#include <fmt/format.h>
 
 #include "campaign/query.h"
 #include "campaign/runner.h"
+#include "campaign/slurm.h"
 #include "campaign/store.h"
 #include "support.h"
 
@@ -253,16 +254,8 @@ TEST_F(Campaign, ResumesAfterKillWithoutDuplicateOrPartialRows) {
   const std::string db = file("tiny.db");
   const std::string cache = file("specimens");
   auto start = [&] {
-    const pid_t pid = fork();
-    if (pid == 0) {
-      setenv("ROCKCUT_CACHE_DIR", cache.c_str(), 1);
-      const int devnull = ::open("/dev/null", O_WRONLY);
-      dup2(devnull, 1), dup2(devnull, 2);
-      execl(ROCKCUT_EXE, ROCKCUT_EXE, "run", study.c_str(), "--db", db.c_str(), "--jobs", "1",
-            "--quiet", static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    return pid;
+    return testing_support::start_rockcut({"run", study, "--db", db, "--jobs", "1", "--quiet"},
+                                          {"ROCKCUT_CACHE_DIR=" + cache});
   };
   const pid_t pid = start();
   // Kill once at least two jobs are stored and the campaign is not finished; poll until
@@ -299,6 +292,129 @@ TEST_F(Campaign, ResumesAfterKillWithoutDuplicateOrPartialRows) {
   EXPECT_EQ(count(db, "SELECT COUNT(*) FROM job_runs"), 6);
   SQLite::Database d(db, SQLite::OPEN_READONLY);
   EXPECT_EQ(d.execAndGet("PRAGMA integrity_check").getString(), "ok");
+}
+
+nlohmann::ordered_json status_json(const std::string& db) {
+  const CommandResult r = run_command({ROCKCUT_EXE, "status", db, "--format", "json"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  return nlohmann::ordered_json::parse(r.out);
+}
+
+// A stop signal (SIGTERM: Slurm's time limit) while a job runs, after another finished: the
+// run exits 128 + the signal, leaves no job 'running' (the interrupted one is pending with
+// the reason), says how to resume; a second run finishes the study. With a long grace the
+// job stops itself; with none the runner marks it and leaves without waiting.
+void expect_stops_cleanly(const std::string& dir, int signal, const std::string& name,
+                          const std::string& grace_s) {
+  const std::string study = dir + "/three.yaml", db = dir + "/three.db", log = dir + "/run.log";
+  std::ofstream(study) << "study: three\nkind: cut\ndefaults: " << kSlowCut
+                       << "\nfactors:\n  doc_mm: [0.5, 1.0, 1.5]\n";
+  const std::vector<std::string> env = {"ROCKCUT_CACHE_DIR=" + dir + "/specimens",
+                                        "ROCKCUT_STOP_GRACE_S=" + grace_s};
+  const pid_t pid =
+      testing_support::start_rockcut({"run", study, "--db", db, "--jobs", "1"}, env, log);
+  auto count = [&](const char* sql) -> long long {
+    try {
+      SQLite::Database d(db, SQLite::OPEN_READONLY);
+      return d.execAndGet(sql).getInt64();
+    } catch (const std::exception&) {
+      return -1;  // not created yet
+    }
+  };
+  int status = 0;
+  bool signalled = false;
+  for (int i = 0; i < 36000 && !signalled; ++i) {  // polls for minutes: sanitizer builds are slow
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (waitpid(pid, &status, WNOHANG) == pid) break;
+    if (count("SELECT COUNT(*) FROM jobs WHERE status = 'done'") >= 1 &&
+        count("SELECT COUNT(*) FROM jobs WHERE status = 'running'") == 1)
+      signalled = kill(pid, signal) == 0;
+  }
+  ASSERT_TRUE(signalled) << "the run ended before a second job was running";
+  waitpid(pid, &status, 0);
+  std::ifstream in(log);
+  const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal, not stopped:\n" << out;
+  EXPECT_EQ(WEXITSTATUS(status), 128 + signal) << out;
+  EXPECT_NE(out.find("stopped by " + name), std::string::npos) << out;
+  EXPECT_NE(
+      out.find(fmt::format("resume with: {} run {} --db {} --jobs 1", ROCKCUT_EXE, study, db)),
+      std::string::npos)
+      << out;
+  EXPECT_EQ(count("SELECT COUNT(*) FROM jobs WHERE status = 'running'"), 0);
+  const std::string why =
+      grace_s == "0" ? "% (did not stop within 0 s)" : "%Z";  // the job's own stop, or not
+  EXPECT_EQ(
+      count(("SELECT COUNT(*) FROM jobs WHERE status = 'pending' AND error_kind = 'interrupted' "
+             "AND error LIKE 'interrupted by " +
+             name + " at " + why + "'")
+                .c_str()),
+      1);
+  const long long done = count("SELECT COUNT(*) FROM cut_results");
+  EXPECT_GE(done, 1);  // what finished before is kept
+  const auto st = status_json(db);
+  ASSERT_EQ(st.size(), 1u);
+  EXPECT_EQ(st[0]["running"], 0);
+  EXPECT_EQ(st[0]["interrupted"], 0);
+  EXPECT_EQ(st[0]["done"], done);
+  EXPECT_EQ(st[0]["pending"], 3 - done);
+
+  const pid_t again =
+      testing_support::start_rockcut({"run", study, "--db", db, "--jobs", "1"}, env);
+  waitpid(again, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM jobs WHERE status = 'done'"), 3);
+  EXPECT_EQ(count("SELECT COUNT(DISTINCT job_id) FROM cut_results"), 3);
+}
+
+TEST_F(Campaign, SigtermStopsTheRunningJobsAndASecondRunFinishes) {
+  expect_stops_cleanly(dir_.string(), SIGTERM, "SIGTERM", "600");
+}
+
+TEST_F(Campaign, SigintStopsTheRunningJobsToo) {
+  expect_stops_cleanly(dir_.string(), SIGINT, "SIGINT", "600");
+}
+
+TEST_F(Campaign, AJobThatDoesNotStopInTheGraceTimeIsMarkedAndTheRunLeaves) {
+  expect_stops_cleanly(dir_.string(), SIGTERM, "SIGTERM", "0");
+}
+
+// kill -9, a crash, a node reboot: the job stays 'running' in the database; status tells
+// it from a live one by its process, and the next run runs it again.
+TEST_F(Campaign, ARunningJobWhoseProcessIsGoneShowsAsInterrupted) {
+  const Study st = parse_study(tiny_study(), "tiny.yaml");
+  const std::string db = file("tiny.db");
+  const pid_t gone = fork();
+  if (gone == 0) _exit(0);
+  waitpid(gone, nullptr, 0);
+  {
+    CampaignStore s(db);
+    s.register_study(st, {});
+    s.mark_running(st.jobs[0].id, host_name());  // this process: alive
+    s.mark_running(st.jobs[1].id, host_name());
+    SQLite::Statement q(s.db(), "UPDATE jobs SET pid = ? WHERE job_id = ?");
+    q.bind(1, static_cast<std::int64_t>(gone));
+    q.bind(2, st.jobs[1].id);
+    q.exec();
+  }
+  const auto status = status_json(db);
+  ASSERT_EQ(status.size(), 1u);
+  EXPECT_EQ(status[0]["running"], 1);
+  EXPECT_EQ(status[0]["interrupted"], 1);
+  EXPECT_EQ(status[0]["pending"], 4);
+  ASSERT_EQ(status[0]["running_jobs"].size(), 1u);
+  EXPECT_EQ(status[0]["running_jobs"][0]["job_id"], st.jobs[0].id);
+  ASSERT_EQ(status[0]["interrupted_jobs"].size(), 1u);
+  EXPECT_EQ(status[0]["interrupted_jobs"][0]["job_id"], st.jobs[1].id);
+  EXPECT_EQ(status[0]["interrupted_jobs"][0]["pid"], gone);
+  const CommandResult table = run_command({ROCKCUT_EXE, "status", db});
+  EXPECT_NE(table.out.find(fmt::format("its process ({}) is gone", gone)), std::string::npos)
+      << table.out;
+  // The next run (which holds the writer lock, so nothing else runs them) runs both again.
+  RunOptions o = options();
+  o.write_files = false;
+  EXPECT_EQ(run_study(st, db, o).succeeded, 6u);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +17,9 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "campaign/slurm.h"
 #include "core/specimen_io.h"
 
 namespace rockcut {
@@ -268,6 +272,90 @@ TEST_F(SpecimenIoTest, LoadOtherFormatVersionNamesIt) {
     f.openGroup("/").openAttribute("format_version").write(H5::PredType::NATIVE_INT32, &v);
   }
   expect_error_naming([&] { load_specimen(path); }, path, "format_version 2");
+}
+
+TEST_F(SpecimenIoTest, LoadChangedValueFailsTheChecksum) {
+  const std::string path = file("flipped.h5");
+  Specimen s = random_specimen(10, 5, 5);
+  save_specimen(s, path);
+  {
+    const H5::H5File f(path, H5F_ACC_RDWR);
+    s.radius[3] = std::nextafter(s.radius[3], 1.0);  // HDF5 itself cannot notice this
+    f.openDataSet("/particles/radius").write(s.radius.data(), H5::PredType::NATIVE_DOUBLE);
+  }
+  expect_error_naming([&] { load_specimen(path); }, path, "does not match the contents");
+}
+
+TEST_F(SpecimenIoTest, CacheRebuildsAnEntryThatCannotBeLoaded) {
+  const std::string cache = (dir_ / "cache").string();
+  int builds = 0;
+  const auto build = [&] {
+    ++builds;
+    return random_specimen(200, 300, 7);
+  };
+  cached_specimen(cache, "key", build);
+  const std::string path = (fs::path(cache) / "key.h5").string();
+  fs::resize_file(path, fs::file_size(path) / 2);
+  expect_bit_equal(cached_specimen(cache, "key", build), random_specimen(200, 300, 7));
+  EXPECT_EQ(builds, 2);
+  expect_bit_equal(load_specimen(path), random_specimen(200, 300, 7));  // replaced
+  EXPECT_EQ(std::distance(fs::directory_iterator(cache), fs::directory_iterator()), 1);
+  std::ofstream(path) << "not HDF5";  // a rebuild that fails fails the caller
+  EXPECT_THROW(cached_specimen(cache, "key", []() -> Specimen { throw std::runtime_error("no"); }),
+               std::runtime_error);
+}
+
+// The case through the real executable: `truncate -s 20000` of a cached specimen.
+TEST_F(SpecimenIoTest, RockcutCutRebuildsATruncatedCachedSpecimenWithAWarning) {
+  const std::string cache = file("cache");
+  auto cut = [&] {
+    return run_command({"env",
+                        "ROCKCUT_CACHE_DIR=" + cache,
+                        ROCKCUT_EXE,
+                        "cut",
+                        "--dim",
+                        "2d",
+                        "--fidelity",
+                        "test",
+                        "--cut-length-mm",
+                        "3",
+                        "--velocity-m-s",
+                        "4",
+                        "--doc-mm",
+                        "1",
+                        "--threads",
+                        "1",
+                        "--no-files",
+                        "--quiet",
+                        "--format",
+                        "json"});
+  };
+  auto results = [](const CommandResult& r) {
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    nlohmann::json some;
+    for (const char* k : {"particles", "bonds", "e_mpa", "ft_mean_n", "cracks_tension", "steps"})
+      some[k] = j[k];
+    return some.dump();
+  };
+  const CommandResult first = cut();
+  ASSERT_EQ(first.status, 0) << first.err;
+  std::vector<std::string> entries;
+  for (const auto& e : fs::directory_iterator(cache)) {
+    entries.push_back(e.path().string());
+    fs::resize_file(e.path(), std::min<std::uintmax_t>(20000, fs::file_size(e.path()) / 2));
+  }
+  ASSERT_FALSE(entries.empty());
+  const CommandResult second = cut();
+  ASSERT_EQ(second.status, 0) << second.err;
+  for (const std::string& e : entries) {
+    EXPECT_NE(second.err.find(e + " is unreadable, building it again"), std::string::npos)
+        << second.err;
+    EXPECT_NO_THROW(load_specimen(e));
+  }
+  EXPECT_EQ(results(second), results(first));  // the same specimen, built again
+  const CommandResult third = cut();
+  ASSERT_EQ(third.status, 0) << third.err;
+  EXPECT_EQ(third.err.find("unreadable"), std::string::npos) << third.err;
 }
 
 }  // namespace

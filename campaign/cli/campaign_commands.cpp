@@ -1,19 +1,31 @@
 // plan, run, status and query: campaigns from study files into a database.
 #include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <sstream>
 
 #include <fmt/format.h>
 
 #include "campaign/cli/commands.h"
+#include "campaign/interrupt.h"
 #include "campaign/output.h"
 #include "campaign/query.h"
 #include "campaign/runner.h"
+#include "campaign/slurm.h"
 #include "campaign/study.h"
 
 namespace rockcut::cli {
 
 namespace {
+
+// How this process was started, shell-quoted: the command that resumes an interrupted run.
+std::string this_command_line() {
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string line;
+  for (std::string arg; std::getline(in, arg, '\0');)
+    line += (line.empty() ? "" : " ") + shell_quote(arg);
+  return line;
+}
 
 Study load(const std::string& file, const std::vector<std::string>& set) {
   try {
@@ -101,6 +113,7 @@ void run(const RunArgs& a) {
     if (!(in >> o.shard_index >> slash >> o.shard_count) || slash != '/' || !in.eof())
       throw UsageError("--shard takes I/N, e.g. 0/4");
   }
+  o.resume_command = this_command_line();
   const std::string db = a.db.empty() ? default_database(s) : a.db;
   RunSummary r;
   try {
@@ -121,7 +134,13 @@ void run(const RunArgs& a) {
   j["jobs_side_by_side"] = r.jobs;
   j["threads_per_job"] = r.threads_per_job;
   j["wall_s"] = r.wall_s;
+  if (r.stopped_by != 0) {
+    j["stopped_by"] = signal_name(r.stopped_by);
+    j["interrupted"] = r.interrupted;
+  }
   print_records(j, f);
+  // A stop signal: 128 + its number, as if it had killed us (143 SIGTERM, 130 SIGINT).
+  if (r.stopped_by != 0) std::exit(128 + r.stopped_by);
   // Exit status 4: some job of the study is failed (see `rockcut status`).
   if (r.failed_total > 0) std::exit(4);
 }
@@ -145,16 +164,18 @@ void status(const StatusArgs& a) {
   }
   nlohmann::ordered_json counts = nlohmann::ordered_json::array(), problems = nlohmann::ordered_json::array();
   for (const auto& s : st) {
-    counts.push_back({{"study", s["study"]}, {"total", s["total"]}, {"done", s["done"]},
-                      {"running", s["running"]}, {"pending", s["pending"]}, {"failed", s["failed"]}});
-    for (const auto& j : s["failed_jobs"])
-      problems.push_back({{"study", s["study"]}, {"job_id", j["job_id"]}, {"status", "failed"},
-                          {"label", j["label"]}, {"why", j["error_kind"].get<std::string>() + ": " +
-                                                              j["error"].get<std::string>()}});
-    for (const auto& j : s["running_jobs"])
-      problems.push_back({{"study", s["study"]}, {"job_id", j["job_id"]}, {"status", "running"},
-                          {"label", j["label"]}, {"why", fmt::format("since {} on {}", j["since"].get<std::string>(),
-                                                                      j["host"].get<std::string>())}});
+    counts.push_back({{"study", s["study"]},
+                      {"total", s["total"]},
+                      {"done", s["done"]},
+                      {"running", s["running"]},
+                      {"interrupted", s["interrupted"]},
+                      {"pending", s["pending"]},
+                      {"failed", s["failed"]}});
+    for (const auto& p : status_problems(s)) {
+      nlohmann::ordered_json row = {{"study", s["study"]}};
+      row.update(p);
+      problems.push_back(row);
+    }
   }
   print_records(counts, f);
   if (!problems.empty()) {

@@ -108,9 +108,10 @@ void merge(const MergeArgs& a) {
   }
   // Counts after the merge (and after marking the jobs of dead tasks).
   std::map<std::string, long long> counts;
+  constexpr const char* kStates[] = {"done", "running", "interrupted", "pending", "failed"};
   for (const auto& s : database_status(a.into))
-    for (const char* k : {"done", "running", "pending", "failed"}) counts[k] += s[k].get<long long>();
-  for (const char* k : {"done", "running", "pending", "failed"}) j[k] = counts[k];
+    for (const char* k : kStates) counts[k] += s[k].get<long long>();
+  for (const char* k : kStates) j[k] = counts[k];
   if (f == OutputFormat::Json && !tasks.is_null()) j["tasks"] = tasks["tasks"];
   print_records(j, f);
   if (f != OutputFormat::Json && !tasks.is_null() && !tasks["tasks"].empty()) {
@@ -143,16 +144,15 @@ nlohmann::ordered_json study_status(const std::string& db, const std::string& st
 
 void print_status(const nlohmann::ordered_json& s, OutputFormat f) {
   if (s.empty()) return;
-  print_records({{"study", s["study"]}, {"total", s["total"]}, {"done", s["done"]}, {"running", s["running"]},
-                 {"pending", s["pending"]}, {"failed", s["failed"]}},
+  print_records({{"study", s["study"]},
+                 {"total", s["total"]},
+                 {"done", s["done"]},
+                 {"running", s["running"]},
+                 {"interrupted", s["interrupted"]},
+                 {"pending", s["pending"]},
+                 {"failed", s["failed"]}},
                 f);
-  nlohmann::ordered_json problems = nlohmann::ordered_json::array();
-  for (const auto& j : s["failed_jobs"])
-    problems.push_back({{"job_id", j["job_id"]}, {"status", "failed"}, {"label", j["label"]},
-                        {"why", j["error_kind"].get<std::string>() + ": " + j["error"].get<std::string>()}});
-  for (const auto& j : s["running_jobs"])
-    problems.push_back({{"job_id", j["job_id"]}, {"status", "running"}, {"label", j["label"]},
-                        {"why", fmt::format("since {} on {}", j["since"].get<std::string>(), j["host"].get<std::string>())}});
+  const nlohmann::ordered_json problems = status_problems(s);
   if (!problems.empty()) {
     fmt::print("\n");
     print_records(problems, f);
