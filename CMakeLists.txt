@@ -31,7 +31,8 @@ find_package(fmt 9 REQUIRED)
 find_package(spdlog 1.10 REQUIRED)
 find_package(NLopt CONFIG REQUIRED NAMES nlopt_cxx CONFIGS NLoptConfig.cmake)
 find_package(SQLiteCpp REQUIRED)
-# Boost.Math's distributions (Student t, Fisher F) for the regression's ensemble tests.
+# Boost.Math's distributions: the normal quantile of the bond strength draws, Student t
+# and Fisher F for the regression's ensemble tests.
 find_package(Boost 1.74 REQUIRED)
 # Debian's libvalijson-dev, installed, or its headers unpacked by scripts/bootstrap.sh
 # (the installed package drags in Qt5, MariaDB and Poco through its Depends).
@@ -77,7 +78,7 @@ target_include_directories(rockcut_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINAR
 target_compile_definitions(rockcut_core PUBLIC ROCKCUT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   # GCC otherwise leaves Eigen's small fixed-size loops out of line in the pair kernels.
   "EIGEN_STRONG_INLINE=inline __attribute__((always_inline))")
-target_link_libraries(rockcut_core PUBLIC Eigen3::Eigen TBB::tbb hdf5::hdf5_cpp hdf5::hdf5 yaml-cpp
+target_link_libraries(rockcut_core PUBLIC Eigen3::Eigen Boost::headers TBB::tbb hdf5::hdf5_cpp hdf5::hdf5 yaml-cpp
   nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog NLopt::nlopt_cxx)
 
 # The study schema and the database migrations, compiled into the binary.

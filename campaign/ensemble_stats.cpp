@@ -40,6 +40,22 @@ TestResult welch_t_test(const SampleSummary& a, const SampleSummary& b) {
   return r;
 }
 
+TestResult paired_t_test(const std::vector<double>& d) {
+  if (d.size() < 2) throw std::invalid_argument("paired_t_test: needs n >= 2 differences");
+  const SampleSummary s = summarize(d);
+  TestResult r;
+  r.df = static_cast<double>(s.n - 1);
+  if (s.sd == 0.0) {
+    r.p = s.mean == 0.0 ? 1.0 : 0.0;
+    r.statistic = s.mean == 0.0 ? 0.0 : HUGE_VAL;
+    return r;
+  }
+  r.statistic = s.mean / (s.sd / std::sqrt(static_cast<double>(s.n)));
+  const boost::math::students_t t(r.df);
+  r.p = 2.0 * boost::math::cdf(boost::math::complement(t, std::abs(r.statistic)));
+  return r;
+}
+
 namespace {
 
 double median(std::vector<double> x) {
@@ -98,6 +114,13 @@ double minimum_detectable_change(double sd, std::size_t na, std::size_t nb, doub
   const boost::math::students_t t(static_cast<double>(na + nb - 2));
   const double z = boost::math::quantile(t, 1.0 - alpha / 2.0) + boost::math::quantile(t, power);
   return z * sd * std::sqrt(1.0 / static_cast<double>(na) + 1.0 / static_cast<double>(nb));
+}
+
+double minimum_detectable_shift(double sd_diff, std::size_t n, double alpha, double power) {
+  if (n < 2) throw std::invalid_argument("minimum_detectable_shift: needs n >= 2 pairs");
+  const boost::math::students_t t(static_cast<double>(n - 1));
+  const double z = boost::math::quantile(t, 1.0 - alpha / 2.0) + boost::math::quantile(t, power);
+  return z * sd_diff / std::sqrt(static_cast<double>(n));
 }
 
 double t_interval_half_width(const SampleSummary& s, double level) {

@@ -28,6 +28,12 @@ struct TestResult {
 // Two samples without spread: p = 1 when the means are equal, 0 otherwise.
 TestResult welch_t_test(const SampleSummary& a, const SampleSummary& b);
 
+// Paired t-test of a zero mean difference (replicate k of one run against replicate k of
+// the other: the same seed, so the same packing and bond quantiles on the portable build;
+// the specimen-to-specimen scatter cancels). n >= 2 differences. No spread: p = 1 when
+// every difference is 0, 0 otherwise.
+TestResult paired_t_test(const std::vector<double>& differences);
+
 // Brown-Forsythe test of equal spreads: a one-way ANOVA of the absolute deviations from
 // each sample's median (Levene's test made robust to the skewed distributions of a cut's
 // energies). Two samples: F with (1, na + nb - 2) degrees of freedom.
@@ -41,6 +47,10 @@ std::vector<double> holm_adjust(const std::vector<double>& p);
 // the given power, for two samples of sizes na and nb that share the spread sd (normal
 // approximation of the t's non-centrality, t quantiles at the Welch degrees of freedom).
 double minimum_detectable_change(double sd, std::size_t na, std::size_t nb, double alpha, double power);
+
+// The same for a paired test: the smallest mean difference of n pairs whose differences
+// spread by sd_diff.
+double minimum_detectable_shift(double sd_diff, std::size_t n, double alpha, double power);
 
 // Two-sided Student t interval half-width of a mean: t_{1-(1-level)/2, n-1} sd / sqrt(n).
 double t_interval_half_width(const SampleSummary& s, double level = 0.95);

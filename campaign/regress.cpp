@@ -66,8 +66,9 @@ nlohmann::ordered_json collect_regress_values(const std::string& db) {
   QueryOptions q;
   q.sql = "SELECT cj.levels_json, j.job_id, j.kind, j.status FROM campaign_jobs cj JOIN jobs j ON j.job_id = "
           "cj.job_id ORDER BY cj.position";
-  // A replicate is a job whose levels differ from another's by the seed alone.
-  std::map<std::string, std::string> label_of;
+  // A replicate is a job whose levels differ from another's by the seed alone; its values
+  // go in the case's seed order, so that replicate k pairs with the baseline's seed k.
+  std::map<std::string, std::vector<std::string>> jobs_of;  // case -> done jobs, in order
   for (const auto& r : query_database(db, q)) {
     Json levels = Json::parse(r["levels_json"].get<std::string>());
     const Json seed = levels.contains("seed") ? levels["seed"] : Json();
@@ -79,40 +80,42 @@ nlohmann::ordered_json collect_regress_values(const std::string& db) {
     if (r["status"] != "done") continue;  // a failed replicate or case is missing: a regression
     c["seeds"].push_back(seed);
     c["job_ids"].push_back(r["job_id"]);
-    label_of[r["job_id"].get<std::string>()] = label;
+    jobs_of[label].push_back(r["job_id"].get<std::string>());
   }
-  auto add = [&](Json& group, const std::string& name, const Json& value, bool statistical) {
-    if (!statistical) {
-      group[name] = value;
-      return;
-    }
-    if (!group.contains(name)) group[name] = Json::array();
-    group[name].push_back(value);
-  };
-  auto statistical = [&](const std::string& label) { return out[label]["replicates"].get<int>() > 1; };
+  // job -> group ("1", "2", ... or "lab") -> quantity -> value
+  std::map<std::string, std::map<std::string, Json>> of_job;
   QueryOptions cuts;
   cuts.kind = "cut";
   for (const auto& r : query_database(db, cuts)) {
-    const auto it = label_of.find(r["job_id"].get<std::string>());
-    if (it == label_of.end()) continue;
-    Json& group = out[it->second]["passes"][fmt::format("{}", r["pass"].get<long long>())];
+    Json& g = of_job[r["job_id"].get<std::string>()][fmt::format("{}", r["pass"].get<long long>())];
+    g = Json::object();
     for (const RegressQuantity& rq : regress_quantities())
-      if (r.contains(rq.name)) add(group, rq.name, r[rq.name], statistical(it->second));
+      if (r.contains(rq.name)) g[rq.name] = r[rq.name];
   }
   QueryOptions lab;
   lab.kind = "lab";
   for (const auto& r : query_database(db, lab)) {
-    const auto it = label_of.find(r["job_id"].get<std::string>());
-    if (it == label_of.end()) continue;
-    Json& group = out[it->second]["lab"];
-    for (const char* k : {"peak_stress_mpa", "young_modulus_gpa", "poisson_ratio"})
-      add(group, k, r[k], statistical(it->second));
-    add(group, "lab_cracks_tension", r["cracks_tension"], statistical(it->second));
-    add(group, "lab_cracks_shear", r["cracks_shear"], statistical(it->second));
+    Json& g = of_job[r["job_id"].get<std::string>()]["lab"];
+    for (const char* k : {"peak_stress_mpa", "young_modulus_gpa", "poisson_ratio"}) g[k] = r[k];
+    g["lab_cracks_tension"] = r["cracks_tension"];
+    g["lab_cracks_shear"] = r["cracks_shear"];
   }
   for (auto& [label, c] : out.items()) {
-    c["check"] = c["replicates"].get<int>() > 1 ? "statistical" : "deterministic";
-    if (c["check"] == "deterministic") c.erase("seeds");
+    const bool statistical = c["replicates"].get<int>() > 1;
+    c["check"] = statistical ? "statistical" : "deterministic";
+    if (!statistical) c.erase("seeds");
+    for (const std::string& job : jobs_of[label])
+      for (const auto& [group, values] : of_job[job]) {
+        Json& g = group == "lab" ? c["lab"] : c["passes"][group];
+        for (const auto& [name, v] : values.items()) {
+          if (!statistical) {
+            g[name] = v;
+            continue;
+          }
+          if (!g.contains(name)) g[name] = Json::array();
+          g[name].push_back(v);  // undefined values kept in place: the pairing is by position
+        }
+      }
   }
   return out;
 }
@@ -131,7 +134,7 @@ std::size_t RegressReport::moved() const {
 
 std::size_t RegressReport::statistical_tests() const {
   std::size_t n = 0;
-  for (const auto& c : checks) n += c.test == "welch-t" || c.test == "brown-forsythe";
+  for (const auto& c : checks) n += c.statistical();
   return n;
 }
 
@@ -146,8 +149,24 @@ void compare_value(RegressCheck c, const RegressQuantity& rq, bool exact, Regres
   r.checks.push_back(c);
 }
 
+// The differences now - baseline of the replicates both ensembles ran with the same seed
+// (and both defined).
+std::vector<double> paired_differences(const Json& base_values, const Json& now_values, const Json& base_seeds,
+                                       const Json& now_seeds) {
+  const Json& b = base_values.is_object() ? base_values.at("values") : base_values;
+  std::map<std::string, double> by_seed;
+  for (std::size_t k = 0; k < b.size() && k < base_seeds.size(); ++k)
+    if (b[k].is_number()) by_seed[base_seeds[k].dump()] = b[k].get<double>();
+  std::vector<double> d;
+  for (std::size_t k = 0; k < now_values.size() && k < now_seeds.size(); ++k) {
+    const auto it = by_seed.find(now_seeds[k].dump());
+    if (it != by_seed.end() && now_values[k].is_number()) d.push_back(now_values[k].get<double>() - it->second);
+  }
+  return d;
+}
+
 void compare_group(const std::string& label, const std::string& where, const Json& base, const Json& now,
-                   bool statistical, RegressReport& r) {
+                   bool statistical, const Json& base_seeds, const Json& now_seeds, RegressReport& r) {
   for (const RegressQuantity& rq : regress_quantities()) {
     if (!base.contains(rq.name)) continue;
     const std::vector<double> b = sample_of(base[rq.name]);
@@ -175,7 +194,16 @@ void compare_group(const std::string& label, const std::string& where, const Jso
       r.checks.push_back(c);
       continue;
     }
-    c.p = welch_t_test(sn, sb).p;
+    // Same seeds: a paired test, the specimens' scatter cancelled; otherwise Welch's.
+    const std::vector<double> d = paired_differences(base[rq.name], now[rq.name], base_seeds, now_seeds);
+    if (d.size() >= 2) {
+      c.test = "paired-t";
+      c.p = paired_t_test(d).p;
+      c.paired_sd = summarize(d).sd;
+      c.pairs = d.size();
+    } else {
+      c.p = welch_t_test(sn, sb).p;
+    }
     r.checks.push_back(c);
     if (rq.spread) {
       c.test = "brown-forsythe";
@@ -210,23 +238,24 @@ RegressReport compare_with_baseline(const nlohmann::ordered_json& baseline, cons
       continue;
     }
     const std::size_t done = now.value("job_ids", Json::array()).size();
-    if (done < static_cast<std::size_t>(now.value("replicates", 1))) {
+    if (now.contains("replicates") && done < static_cast<std::size_t>(now.value("replicates", 1))) {
       r.missing.push_back(fmt::format("{} ({} of {} replicates failed)", label, now.value("replicates", 1) - done,
                                       now.value("replicates", 1)));
       if (done == 0) continue;
     }
     ++r.cases;
     r.case_labels.push_back(label);
+    const Json seeds = base.value("seeds", Json::array()), now_seeds = now.value("seeds", Json::array());
     if (base.contains("passes"))
       for (const auto& [pass, bv] : base["passes"].items()) {
         if (!now.contains("passes") || !now["passes"].contains(pass)) {
           r.missing.push_back(label + " pass " + pass);
           continue;
         }
-        compare_group(label, "pass " + pass, bv, now["passes"][pass], statistical, r);
+        compare_group(label, "pass " + pass, bv, now["passes"][pass], statistical, seeds, now_seeds, r);
       }
     if (base.contains("lab"))
-      compare_group(label, "lab", base["lab"], now.value("lab", Json::object()), statistical, r);
+      compare_group(label, "lab", base["lab"], now.value("lab", Json::object()), statistical, seeds, now_seeds, r);
   }
   for (const auto& [label, v] : values.items())
     if (!cases.contains(label)) r.unexpected.push_back(label);
@@ -236,7 +265,7 @@ RegressReport compare_with_baseline(const nlohmann::ordered_json& baseline, cons
   std::vector<std::size_t> tests;
   std::vector<double> p;
   for (std::size_t i = 0; i < r.checks.size(); ++i)
-    if (r.checks[i].test == "welch-t" || r.checks[i].test == "brown-forsythe") {
+    if (r.checks[i].statistical()) {
       tests.push_back(i);
       p.push_back(r.checks[i].p);
     }
@@ -245,9 +274,10 @@ RegressReport compare_with_baseline(const nlohmann::ordered_json& baseline, cons
     RegressCheck& c = r.checks[tests[k]];
     c.p_holm = adjusted[k];
     c.regression = c.p_holm < alpha;
+    const double level = alpha / static_cast<double>(tests.size());
     if (c.test == "welch-t" && c.baseline_n >= 2 && c.now_n >= 2)
-      c.detectable = minimum_detectable_change(c.baseline_sd, c.baseline_n, c.now_n,
-                                               alpha / static_cast<double>(tests.size()), 0.9);
+      c.detectable = minimum_detectable_change(c.baseline_sd, c.baseline_n, c.now_n, level, 0.9);
+    if (c.test == "paired-t") c.detectable = minimum_detectable_shift(c.paired_sd, c.pairs, level, 0.9);
   }
   return r;
 }
@@ -300,8 +330,10 @@ std::string xml(const std::string& s) {
 std::string describe(const RegressCheck& c) {
   if (c.test == "exact" || c.test == "round-off")
     return fmt::format("baseline {} now {} (allowed difference {})", c.baseline, c.now, c.allowed);
-  return fmt::format("baseline {:.6g} (sd {:.3g}, n {}) now {:.6g} (sd {:.3g}, n {}): p {:.3g}, Holm-adjusted {:.3g}",
-                     c.baseline, c.baseline_sd, c.baseline_n, c.now, c.now_sd, c.now_n, c.p, c.p_holm);
+  std::string s = fmt::format("baseline {:.6g} (sd {:.3g}, n {}) now {:.6g} (sd {:.3g}, n {})", c.baseline,
+                              c.baseline_sd, c.baseline_n, c.now, c.now_sd, c.now_n);
+  if (c.test == "paired-t") s += fmt::format(", {} pairs whose differences spread by {:.3g}", c.pairs, c.paired_sd);
+  return s + fmt::format(": p {:.3g}, Holm-adjusted {:.3g}", c.p, c.p_holm);
 }
 
 }  // namespace
@@ -324,7 +356,7 @@ void write_junit(const RegressReport& r, const std::string& suite, const std::st
   for (const auto& m : r.missing) testcase(m, "missing from this run (failed or removed)", "", "");
   for (const auto& u : r.unexpected) testcase(u, "not in the baseline (run with --update-baseline)", "", "");
   for (const auto& c : r.checks) {
-    const bool stat = c.test == "welch-t" || c.test == "brown-forsythe";
+    const bool stat = c.statistical();
     const std::string name = stat ? fmt::format("{} | {} | {} | {} p={:.3g}", c.case_label, c.where, c.quantity,
                                                 c.test, c.p_holm)
                                   : fmt::format("{} | {} | {} | {}", c.case_label, c.where, c.quantity, c.test);

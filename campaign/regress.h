@@ -6,9 +6,10 @@
 //    otherwise.
 //  - statistical: a case run as an ensemble of replicates (seeds), whose whole-cut or
 //    post-peak quantities only have a distribution. The baseline keeps each quantity's
-//    values; a run passes when its ensemble is consistent with the baseline's (Welch's t
-//    on the mean, Brown-Forsythe on the spread of the main quantity), Holm-corrected over
-//    the whole suite to a family-wise false-alarm rate alpha.
+//    values by seed; a run passes when its ensemble is consistent with the baseline's (a
+//    paired t-test on the mean over the seeds both ran, Welch's t where they share none,
+//    Brown-Forsythe on the spread of the main quantities), Holm-corrected over the whole
+//    suite to a family-wise false-alarm rate alpha.
 #pragma once
 
 #include <string>
@@ -42,13 +43,16 @@ struct RegressCheck {
   std::string case_label;
   std::string where;     // "pass 1", "lab"
   std::string quantity;
-  std::string test;      // "exact", "round-off", "welch-t", "brown-forsythe"
+  std::string test;      // "exact", "round-off", "paired-t", "welch-t", "brown-forsythe"
   double baseline = 0.0, now = 0.0;      // values, or ensemble means (sd for a spread test)
   double baseline_sd = 0.0, now_sd = 0.0;
   std::size_t baseline_n = 1, now_n = 1;
   double allowed = 0.0;  // deterministic: the absolute difference allowed
   double p = 1.0, p_holm = 1.0;          // statistical
-  double detectable = 0.0;  // statistical: smallest change of the mean seen with 90 % power
+  double paired_sd = 0.0;  // paired-t: spread of the per-seed differences
+  std::size_t pairs = 0;
+  double detectable = 0.0;  // t tests: smallest change of the mean seen with 90 % power
+  bool statistical() const { return test == "paired-t" || test == "welch-t" || test == "brown-forsythe"; }
   bool regression = false;
   bool moved() const { return baseline != now || baseline_sd != now_sd; }
 };

@@ -1,5 +1,6 @@
 #include "core/specimen_generation.h"
 
+#include <boost/math/distributions/normal.hpp>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -44,14 +45,22 @@ void install_bond_strengths(Specimen& s, const Material& m) {
   s.material_name = m.name;
 }
 
+// One uniform a draw, through the inverse CDF: each bond keeps its quantile whatever the
+// card's mean and spread, so two cards differ bond by bond by their difference alone and
+// a perturbed card is compared on the same specimen (common random numbers). Rejection
+// sampling drew a varying number of normals a bond: one resample more and every later
+// bond had another strength. Box-Muller's per-draw cost is gone too.
 double draw_strength(Rng& rng, double mean, double std, bool resample_negative) {
   if (std <= 0.0) return mean;
-  for (int tries = 0; tries < 1000; ++tries) {
-    const double v = mean + std * rng.normal();
-    if (v >= 0.0) return v;
-    if (!resample_negative) return 0.0;
-  }
-  return 0.0;  // practically unreachable: mean > 0 is enforced by the card
+  const boost::math::normal n(mean, std);
+  double u = rng.uniform();  // [0, 1); 0 would be the quantile at -infinity
+  while (u <= 0.0) u = rng.uniform();
+  // Upper-tail probabilities, kept away from 0 and accurate in the tail.
+  const double above = 1.0 - u;
+  if (!resample_negative) return std::max(0.0, boost::math::quantile(boost::math::complement(n, above)));
+  // The normal truncated at zero: the upper tail from 0 on, 1 - Phi(0), shared out by u.
+  const double tail = boost::math::cdf(boost::math::complement(n, 0.0));
+  return std::max(0.0, boost::math::quantile(boost::math::complement(n, above * tail)));
 }
 
 namespace {

@@ -1,6 +1,6 @@
-# The fast subset of the nightly regression that .ci/run runs (under a minute): tiny
-# test-profile cuts in 2D and 3D and a small lab test.
+# The fast regression that .ci/run runs (a few minutes on 2 cores): deterministic short
+# horizons (exact on the portable build) and small replicate ensembles (statistical).
 #   rockcut regress studies/nightly-ci.yaml --baseline tests/baselines/nightly-ci.json
 study: nightly-ci
 kind: suite
-studies: [nightly/ci-cuts.yaml, nightly/ci-lab.yaml]
+studies: [nightly/ci-short.yaml, nightly/ci-short-lab.yaml, nightly/ci-ensembles.yaml, nightly/ci-cut-ensembles.yaml]

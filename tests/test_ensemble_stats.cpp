@@ -41,6 +41,19 @@ TEST(EnsembleStats, WelchTestMatchesStudentTInClosedForm) {
   EXPECT_EQ(welch_t_test(summarize({1, 1}), summarize({2, 2})).p, 0.0);
 }
 
+TEST(EnsembleStats, PairedTestIsAOneSampleTOnTheDifferences) {
+  // {1, 2, 3}: mean 2, sd 1, t = 2 sqrt(3) on 2 degrees of freedom.
+  const TestResult r = paired_t_test({1.0, 2.0, 3.0});
+  EXPECT_NEAR(r.statistic, 2.0 * std::sqrt(3.0), 1e-12);
+  EXPECT_EQ(r.df, 2.0);
+  EXPECT_NEAR(r.p, 1.0 - 2.0 * std::sqrt(3.0) / std::sqrt(14.0), 1e-10);
+  EXPECT_EQ(paired_t_test({0.0, 0.0, 0.0}).p, 1.0);  // the same numbers: nothing moved
+  EXPECT_EQ(paired_t_test({0.5, 0.5}).p, 0.0);       // all moved alike
+  // Its detectable shift: (t_{1-a/2} + t_power) sd / sqrt(n) on n - 1 df; for n = 2,
+  // alpha = 0.1, power 0.95, both quantiles are t_{0.95, 1} = tan(0.45 pi).
+  EXPECT_NEAR(minimum_detectable_shift(1.0, 2, 0.1, 0.95), 2.0 * std::tan(0.45 * M_PI) / std::sqrt(2.0), 1e-9);
+}
+
 TEST(EnsembleStats, BrownForsytheIsAnAnovaOfDeviationsFromTheMedians) {
   // {1,2,3}: deviations {1,0,1}; {2,4,9}: {2,0,5}. Between 25/6, within 40/3 on 4 df:
   // F = 1.25 on (1, 4), whose p is the two-sided t's with t^2 = F on 4 df,

@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "campaign/ensemble_stats.h"
 #include "campaign/regress.h"
 #include "campaign/runner.h"
 #include "campaign/study.h"
@@ -105,20 +106,26 @@ TEST_F(Regress, RoundOffTolerancesApplyOnOtherNumericsOnly) {
   EXPECT_EQ(compare_with_baseline(base, moved, platform_signature()).regressions(), 1u);
 }
 
+std::vector<double> sample(const nlohmann::ordered_json& values) {
+  std::vector<double> x;
+  for (const auto& v : values["case"]["lab"]["peak_stress_mpa"]) x.push_back(v.get<double>());
+  return x;
+}
+
 // Synthetic ensembles of a lab case: the same distribution passes whatever the draws, a
-// 10 % weaker rock fails on its peak stress, a doubled spread fails Brown-Forsythe.
+// 10 % weaker rock fails on its peak stress, a 4x wider spread fails Brown-Forsythe.
 TEST_F(Regress, EnsemblesAreJudgedByTheirStatistics) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> peak(70.0, 2.0), modulus(8.0, 0.1);
-  auto ensemble = [&](double scale, double spread) {
+  auto ensemble = [&](double scale, double spread, int n = 8) {
     nlohmann::ordered_json lab = {{"peak_stress_mpa", nlohmann::ordered_json::array()},
                                   {"young_modulus_gpa", nlohmann::ordered_json::array()}};
-    for (int k = 0; k < 8; ++k) {
+    for (int k = 0; k < n; ++k) {
       lab["peak_stress_mpa"].push_back(scale * (70.0 + spread * (peak(rng) - 70.0)));
       lab["young_modulus_gpa"].push_back(modulus(rng));
     }
-    return nlohmann::ordered_json{{"case", {{"kind", "lab"}, {"check", "statistical"}, {"replicates", 8},
-                                            {"job_ids", std::vector<std::string>(8, "j")}, {"lab", lab}}}};
+    return nlohmann::ordered_json{{"case", {{"kind", "lab"}, {"check", "statistical"}, {"replicates", n},
+                                            {"job_ids", std::vector<std::string>(n, "j")}, {"lab", lab}}}};
   };
   const nlohmann::ordered_json base = make_baseline(ensemble(1.0, 1.0), "t");
   EXPECT_EQ(base["cases"]["case"]["lab"]["peak_stress_mpa"]["n"], 8);
@@ -128,16 +135,42 @@ TEST_F(Regress, EnsemblesAreJudgedByTheirStatistics) {
   EXPECT_TRUE(same.passed());
   for (const RegressCheck& c : same.checks) {
     EXPECT_GT(c.p_holm, 0.01) << c.quantity;
-    if (c.test == "welch-t") EXPECT_GT(c.detectable, 0.0);
+    if (c.test == "welch-t") {
+      EXPECT_GT(c.detectable, 0.0);
+    }
   }
   const RegressReport weaker = compare_with_baseline(base, ensemble(0.9, 1.0), platform_signature());
   ASSERT_EQ(weaker.regressions(), 1u);
   for (const RegressCheck& c : weaker.checks)
-    if (c.regression) EXPECT_EQ(c.quantity + " " + c.test, "peak_stress_mpa welch-t");
-  const RegressReport wilder = compare_with_baseline(base, ensemble(1.0, 6.0), platform_signature());
+    if (c.regression) {
+      EXPECT_EQ(c.quantity + " " + c.test, "peak_stress_mpa welch-t");
+    }
+  // (Brown-Forsythe is robust, not powerful: a spread 4x wider needs ensembles of ~24.)
+  const RegressReport wilder =
+      compare_with_baseline(make_baseline(ensemble(1.0, 1.0, 24), "t"), ensemble(1.0, 4.0, 24), platform_signature());
   bool spread_failed = false;
-  for (const RegressCheck& c : wilder.checks) spread_failed |= c.regression && c.test == "brown-forsythe";
+  for (const RegressCheck& c : wilder.checks) {
+    spread_failed |= c.regression && c.test == "brown-forsythe";
+  }
   EXPECT_TRUE(spread_failed);
+  // With seeds, replicate k pairs with replicate k: a 3 % weaker rock on the same specimens
+  // is caught, where the unpaired test (sd 3 %, n 8) would not see it.
+  nlohmann::ordered_json seeded = ensemble(1.0, 1.0);
+  seeded["case"]["seeds"] = nlohmann::ordered_json::parse("[1, 2, 3, 4, 5, 6, 7, 8]");
+  const nlohmann::ordered_json seeded_base = make_baseline(seeded, "t");
+  nlohmann::ordered_json weaker_same_specimens = seeded;
+  for (auto& v : weaker_same_specimens["case"]["lab"]["peak_stress_mpa"]) v = v.get<double>() * (0.97 + 0.001 * peak(rng) / 70.0);
+  const RegressReport paired = compare_with_baseline(seeded_base, weaker_same_specimens, platform_signature());
+  bool paired_failed = false;
+  for (const RegressCheck& c : paired.checks) {
+    if (c.quantity == "peak_stress_mpa" && c.test == "paired-t") {
+      paired_failed = c.regression;
+      EXPECT_EQ(c.pairs, 8u);
+      EXPECT_LT(c.detectable, 0.03 * 70.0);
+    }
+  }
+  EXPECT_TRUE(paired_failed);
+  EXPECT_GT(welch_t_test(summarize(sample(weaker_same_specimens)), summarize(sample(seeded))).p, 0.001);
   // A run with a replicate failed is missing that replicate.
   nlohmann::ordered_json short_run = ensemble(1.0, 1.0);
   short_run["case"]["replicates"] = 9;

@@ -72,7 +72,7 @@ void regress(const RegressArgs& a) {
   nlohmann::ordered_json checks = nlohmann::ordered_json::array();
   for (const auto& c : r.checks) {
     if (!c.moved() && !c.regression && f != OutputFormat::Json) continue;
-    const bool stat = c.test == "welch-t" || c.test == "brown-forsythe";
+    const bool stat = c.statistical();
     const double rel = c.baseline != 0.0 ? (c.now - c.baseline) / std::abs(c.baseline) : NAN;
     nlohmann::ordered_json j = {{"case", c.case_label}, {"where", c.where}, {"quantity", c.quantity},
                                 {"test", c.test},       {"baseline", c.baseline}, {"now", c.now},
@@ -83,7 +83,8 @@ void regress(const RegressArgs& a) {
       j["n"] = fmt::format("{}/{}", c.baseline_n, c.now_n);
       j["p"] = c.p;
       j["p_holm"] = c.p_holm;
-      if (c.test == "welch-t")
+      if (c.test == "paired-t") j["paired_sd"] = c.paired_sd;
+      if (c.test != "brown-forsythe")
         j["detectable_pct"] = c.baseline != 0.0 ? 100.0 * c.detectable / std::abs(c.baseline) : NAN;
     } else {
       j["allowed"] = c.allowed;
