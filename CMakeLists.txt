@@ -10,13 +10,23 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(ROCKCUT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-# The numbers a build gives are a property of the source only when the instruction set and
-# the floating-point contraction are fixed: the default build targets x86-64-v3 (AVX2, FMA;
-# any x86-64 CPU since ~2015) with -ffp-contract=off, and the same commit then gives
-# bit-identical results on every CPU that runs it (docs/regression.md). ROCKCUT_NATIVE
-# tunes for the build machine's CPU instead; its results are that CPU's own.
-set(ROCKCUT_ISA "x86-64-v3" CACHE STRING "-march of the portable build (x86-64-v3, x86-64-v4, ...)")
-option(ROCKCUT_NATIVE "Tune for this machine's CPU (-march=native): not portable, results differ between CPUs" OFF)
+# The numbers a build gives are a property of the source only when the floating-point
+# contraction is fixed (-ffp-contract=off below) and the instruction set is one that is
+# named, not "whatever this CPU has". The default targets x86-64-v4 (AVX-512) where the
+# configuring CPU has it and x86-64-v3 (AVX2, FMA) elsewhere; the two give bit-identical
+# results, as does -march=native (the fingerprints of docs/regression.md), v4 at about
+# twice the speed. A binary refuses to start on a CPU without its target's instructions.
+if(NOT DEFINED ROCKCUT_ISA)
+  file(STRINGS /proc/cpuinfo _flags REGEX "^flags" LIMIT_COUNT 1)
+  set(_isa x86-64-v4)
+  foreach(f avx512f avx512bw avx512cd avx512dq avx512vl)
+    if(NOT _flags MATCHES " ${f}( |$)")
+      set(_isa x86-64-v3)
+    endif()
+  endforeach()
+endif()
+set(ROCKCUT_ISA "${_isa}" CACHE STRING "-march of the portable build: x86-64-v4 (AVX-512) or x86-64-v3 (AVX2, FMA)")
+option(ROCKCUT_NATIVE "Tune for this machine's CPU (-march=native): the binary runs only on CPUs like it" OFF)
 option(ROCKCUT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ROCKCUT_BUILD_BENCH "Build the Google Benchmark target" ON)
 
@@ -52,6 +62,7 @@ if(ROCKCUT_NATIVE)
 else()
   add_compile_options(-march=${ROCKCUT_ISA} -mtune=generic)
   set(ROCKCUT_NUMERICS "portable ${ROCKCUT_ISA}")
+  set(ROCKCUT_ISA_CHECK ${ROCKCUT_ISA})
 endif()
 string(APPEND ROCKCUT_NUMERICS ", fp-contract=off, ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
 if(ROCKCUT_SANITIZE)
@@ -103,6 +114,12 @@ set_source_files_properties(campaign/study_schema.cpp PROPERTIES COMPILE_OPTIONS
 
 file(GLOB ROCKCUT_CLI_SOURCES CONFIGURE_DEPENDS campaign/cli/*.cpp)
 add_executable(rockcut ${ROCKCUT_CLI_SOURCES})
+# The start-up check of the target ISA, built for any x86-64 (the last -march wins).
+set(ROCKCUT_ISA_CHECK_SOURCE ${CMAKE_SOURCE_DIR}/campaign/cli/isa_check.cpp)
+set_source_files_properties(${ROCKCUT_ISA_CHECK_SOURCE} PROPERTIES COMPILE_OPTIONS "-march=x86-64;-mtune=generic")
+if(ROCKCUT_ISA_CHECK)
+  set_source_files_properties(${ROCKCUT_ISA_CHECK_SOURCE} PROPERTIES COMPILE_DEFINITIONS ROCKCUT_ISA_NAME="${ROCKCUT_ISA_CHECK}")
+endif()
 target_link_libraries(rockcut PRIVATE rockcut_campaign CLI11::CLI11)
 
 if(ROCKCUT_BUILD_TESTS)

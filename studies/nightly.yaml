@@ -1,7 +1,8 @@
-# The nightly regression: cases that together touch every physics path (2D and 3D, each
-# cutter shape, chamfer and wear flat, confinement on and off, a multi-pass groove, lab
-# UCS and triaxial), about 15 minutes on a 2-core machine.
+# The nightly regression (about 20 minutes on 2 cores): every physics path over short
+# horizons, run once and compared bit for bit on the portable build, and replicate
+# ensembles of lab tests and cuts judged statistically (docs/regression.md).
 #   rockcut regress studies/nightly.yaml --baseline tests/baselines/nightly.json
 study: nightly
 kind: suite
-studies: [nightly/cuts.yaml, nightly/lab.yaml]
+studies: [nightly/short-cuts.yaml, nightly/short-lab.yaml, nightly/lab-ensembles-2d.yaml,
+          nightly/lab-ensembles-3d.yaml, nightly/cut-ensembles.yaml]

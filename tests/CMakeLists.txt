@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 file(GLOB ROCKCUT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(rockcut_tests ${ROCKCUT_TEST_SOURCES})
+add_executable(rockcut_tests ${ROCKCUT_TEST_SOURCES} ${ROCKCUT_ISA_CHECK_SOURCE})
 target_link_libraries(rockcut_tests PRIVATE rockcut_campaign GTest::gtest_main)
 target_include_directories(rockcut_tests PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(rockcut_tests PRIVATE ROCKCUT_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data")

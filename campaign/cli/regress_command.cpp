@@ -19,7 +19,7 @@ namespace rockcut::cli {
 namespace {
 
 struct RegressArgs {
-  std::string study, baseline, junit, work;
+  std::string study, baseline, junit, work, from_db;
   bool update = false, quiet = false;
   int jobs = 0;
   double alpha = 0.01;
@@ -45,17 +45,24 @@ void regress(const RegressArgs& a) {
       throw UsageError(fmt::format("{}: not a baseline file: {}", a.baseline, e.what()));
     }
   }
-  // A fresh database and specimen cache: a regression run recomputes everything.
+  // A fresh database and specimen cache: a regression run recomputes everything (unless
+  // it is told to judge a database already run, e.g. the same suite on another card).
   const std::string work = a.work.empty() ? std::string(ROCKCUT_SOURCE_DIR) + "/results/regress/" + s.name : a.work;
-  fs::remove_all(work);
-  fs::create_directories(work);
-  RunOptions o;
-  o.jobs = a.jobs;
-  o.quiet = a.quiet;
-  o.write_files = false;
-  o.cache_dir = work + "/specimens";
-  const std::string db = work + "/" + s.name + ".db";
-  run_study(s, db, o);
+  std::string db = a.from_db;
+  if (db.empty()) {
+    fs::remove_all(work);
+    fs::create_directories(work);
+    RunOptions o;
+    o.jobs = a.jobs;
+    o.quiet = a.quiet;
+    o.write_files = false;
+    o.cache_dir = work + "/specimens";
+    db = work + "/" + s.name + ".db";
+    run_study(s, db, o);
+  } else {
+    if (!fs::exists(db)) throw UsageError(db + ": no such database");
+    fs::create_directories(work);
+  }
   const nlohmann::ordered_json values = collect_regress_values(db);
   if (a.update) {
     fs::path dir = fs::path(a.baseline).parent_path();
@@ -137,6 +144,7 @@ void add_regress_command(CLI::App& app) {
   c->add_flag("--update-baseline", a->update, "write the baseline from this run (with provenance) instead");
   c->add_option("--junit", a->junit, "JUnit XML report (default results/regress/<study>/junit.xml)");
   c->add_option("--work", a->work, "scratch folder (default results/regress/<study>)");
+  c->add_option("--from-db", a->from_db, "judge this finished database of the suite instead of running it afresh");
   c->add_option("--jobs", a->jobs, "cases side by side (default: cores)");
   c->add_flag("--quiet", a->quiet, "no progress output");
   c->add_option("--alpha", a->alpha, "suite-wide false-alarm rate of the statistical tests (Holm)")
