@@ -1,12 +1,11 @@
 #include "campaign/ensemble_stats.h"
 
 #include <algorithm>
+#include <boost/math/distributions/fisher_f.hpp>
+#include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
-
-#include <boost/math/distributions/fisher_f.hpp>
-#include <boost/math/distributions/students_t.hpp>
 
 namespace rockcut {
 
@@ -24,7 +23,8 @@ SampleSummary summarize(const std::vector<double>& x) {
 
 TestResult welch_t_test(const SampleSummary& a, const SampleSummary& b) {
   if (a.n < 2 || b.n < 2) throw std::invalid_argument("welch_t_test: each sample needs n >= 2");
-  const double va = a.sd * a.sd / static_cast<double>(a.n), vb = b.sd * b.sd / static_cast<double>(b.n);
+  const double va = a.sd * a.sd / static_cast<double>(a.n),
+               vb = b.sd * b.sd / static_cast<double>(b.n);
   TestResult r;
   if (va + vb == 0.0) {  // no spread on either side: equal or not, nothing to estimate
     r.p = a.mean == b.mean ? 1.0 : 0.0;
@@ -75,12 +75,14 @@ std::vector<double> absolute_deviations(const std::vector<double>& x) {
 }  // namespace
 
 TestResult brown_forsythe_test(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.size() < 2 || b.size() < 2) throw std::invalid_argument("brown_forsythe_test: each sample needs n >= 2");
+  if (a.size() < 2 || b.size() < 2)
+    throw std::invalid_argument("brown_forsythe_test: each sample needs n >= 2");
   const std::vector<double> za = absolute_deviations(a), zb = absolute_deviations(b);
   const SampleSummary sa = summarize(za), sb = summarize(zb);
   const double na = static_cast<double>(sa.n), nb = static_cast<double>(sb.n), n = na + nb;
   const double grand = (na * sa.mean + nb * sb.mean) / n;
-  const double between = na * (sa.mean - grand) * (sa.mean - grand) + nb * (sb.mean - grand) * (sb.mean - grand);
+  const double between =
+      na * (sa.mean - grand) * (sa.mean - grand) + nb * (sb.mean - grand) * (sb.mean - grand);
   const double within = (na - 1.0) * sa.sd * sa.sd + (nb - 1.0) * sb.sd * sb.sd;
   TestResult r;
   r.df = n - 2.0;
@@ -99,7 +101,8 @@ std::vector<double> holm_adjust(const std::vector<double>& p) {
   const std::size_t m = p.size();
   std::vector<std::size_t> order(m);
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return p[i] < p[j]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t i, std::size_t j) { return p[i] < p[j]; });
   std::vector<double> adj(m);
   double running = 0.0;  // adjusted p-values never decrease along the sorted order
   for (std::size_t k = 0; k < m; ++k) {
@@ -109,8 +112,10 @@ std::vector<double> holm_adjust(const std::vector<double>& p) {
   return adj;
 }
 
-double minimum_detectable_change(double sd, std::size_t na, std::size_t nb, double alpha, double power) {
-  if (na < 2 || nb < 2) throw std::invalid_argument("minimum_detectable_change: each sample needs n >= 2");
+double minimum_detectable_change(double sd, std::size_t na, std::size_t nb, double alpha,
+                                 double power) {
+  if (na < 2 || nb < 2)
+    throw std::invalid_argument("minimum_detectable_change: each sample needs n >= 2");
   const boost::math::students_t t(static_cast<double>(na + nb - 2));
   const double z = boost::math::quantile(t, 1.0 - alpha / 2.0) + boost::math::quantile(t, power);
   return z * sd * std::sqrt(1.0 / static_cast<double>(na) + 1.0 / static_cast<double>(nb));

@@ -46,7 +46,8 @@ std::vector<double> holm_adjust(const std::vector<double>& p);
 // The smallest difference of means a two-sided Welch test at level alpha detects with
 // the given power, for two samples of sizes na and nb that share the spread sd (normal
 // approximation of the t's non-centrality, t quantiles at the Welch degrees of freedom).
-double minimum_detectable_change(double sd, std::size_t na, std::size_t nb, double alpha, double power);
+double minimum_detectable_change(double sd, std::size_t na, std::size_t nb, double alpha,
+                                 double power);
 
 // The same for a paired test: the smallest mean difference of n pairs whose differences
 // spread by sd_diff.

@@ -1,11 +1,11 @@
 #include "campaign/regress.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "campaign/ensemble_stats.h"
 #include "campaign/query.h"
@@ -20,14 +20,20 @@ const std::vector<RegressQuantity>& regress_quantities() {
   // another compiler's): the short horizons differ there by rounding grown over a few
   // hundred steps, measured at ~1e-9 relative (docs/regression.md), so 1e-6 leaves
   // three decades; counts of broken bonds may flip a bond that sat at its threshold.
-  static const std::vector<RegressQuantity> q = {
-      {"ac_mm2", 1e-9, 0.0, false},         {"e_mpa", 1e-6, 1e-9, true},
-      {"s_mpa", 1e-6, 1e-9, false},         {"m", 1e-6, 1e-9, false},
-      {"ft_mean_n", 1e-6, 1e-9, false},     {"fn_mean_n", 1e-6, 1e-9, false},
-      {"ft_std_n", 1e-6, 1e-9, false},      {"cracks_tension", 0.0, 2.0, false},
-      {"cracks_shear", 0.0, 2.0, false},    {"peak_stress_mpa", 1e-6, 1e-9, true},
-      {"young_modulus_gpa", 1e-6, 1e-9, false}, {"poisson_ratio", 1e-6, 1e-9, false},
-      {"lab_cracks_tension", 0.0, 2.0, false},  {"lab_cracks_shear", 0.0, 2.0, false}};
+  static const std::vector<RegressQuantity> q = {{"ac_mm2", 1e-9, 0.0, false},
+                                                 {"e_mpa", 1e-6, 1e-9, true},
+                                                 {"s_mpa", 1e-6, 1e-9, false},
+                                                 {"m", 1e-6, 1e-9, false},
+                                                 {"ft_mean_n", 1e-6, 1e-9, false},
+                                                 {"fn_mean_n", 1e-6, 1e-9, false},
+                                                 {"ft_std_n", 1e-6, 1e-9, false},
+                                                 {"cracks_tension", 0.0, 2.0, false},
+                                                 {"cracks_shear", 0.0, 2.0, false},
+                                                 {"peak_stress_mpa", 1e-6, 1e-9, true},
+                                                 {"young_modulus_gpa", 1e-6, 1e-9, false},
+                                                 {"poisson_ratio", 1e-6, 1e-9, false},
+                                                 {"lab_cracks_tension", 0.0, 2.0, false},
+                                                 {"lab_cracks_shear", 0.0, 2.0, false}};
   return q;
 }
 
@@ -37,7 +43,8 @@ std::string platform_signature() {
 #else
   const std::string compiler = "unknown compiler";
 #endif
-  return fmt::format("gcc {} | {} | {} | physics {}", compiler, kBuildType, kNumerics, kPhysicsVersion);
+  return fmt::format("gcc {} | {} | {} | physics {}", compiler, kBuildType, kNumerics,
+                     kPhysicsVersion);
 }
 
 namespace {
@@ -64,8 +71,10 @@ bool is_statistical(const Json& c) { return c.value("check", "deterministic") ==
 nlohmann::ordered_json collect_regress_values(const std::string& db) {
   Json out = Json::object();
   QueryOptions q;
-  q.sql = "SELECT cj.levels_json, j.job_id, j.kind, j.status FROM campaign_jobs cj JOIN jobs j ON j.job_id = "
-          "cj.job_id ORDER BY cj.position";
+  q.sql =
+      "SELECT cj.levels_json, j.job_id, j.kind, j.status FROM campaign_jobs cj JOIN jobs j ON "
+      "j.job_id = "
+      "cj.job_id ORDER BY cj.position";
   // A replicate is a job whose levels differ from another's by the seed alone; its values
   // go in the case's seed order, so that replicate k pairs with the baseline's seed k.
   std::map<std::string, std::vector<std::string>> jobs_of;  // case -> done jobs, in order
@@ -75,7 +84,11 @@ nlohmann::ordered_json collect_regress_values(const std::string& db) {
     levels.erase("seed");
     const std::string label = JobSpec{"", Json(), levels}.label();
     Json& c = out[label];
-    if (c.is_null()) c = {{"kind", r["kind"]}, {"replicates", 0}, {"seeds", Json::array()}, {"job_ids", Json::array()}};
+    if (c.is_null())
+      c = {{"kind", r["kind"]},
+           {"replicates", 0},
+           {"seeds", Json::array()},
+           {"job_ids", Json::array()}};
     c["replicates"] = c["replicates"].get<int>() + 1;
     if (r["status"] != "done") continue;  // a failed replicate or case is missing: a regression
     c["seeds"].push_back(seed);
@@ -151,8 +164,8 @@ void compare_value(RegressCheck c, const RegressQuantity& rq, bool exact, Regres
 
 // The differences now - baseline of the replicates both ensembles ran with the same seed
 // (and both defined).
-std::vector<double> paired_differences(const Json& base_values, const Json& now_values, const Json& base_seeds,
-                                       const Json& now_seeds) {
+std::vector<double> paired_differences(const Json& base_values, const Json& now_values,
+                                       const Json& base_seeds, const Json& now_seeds) {
   const Json& b = base_values.is_object() ? base_values.at("values") : base_values;
   std::map<std::string, double> by_seed;
   for (std::size_t k = 0; k < b.size() && k < base_seeds.size(); ++k)
@@ -160,17 +173,20 @@ std::vector<double> paired_differences(const Json& base_values, const Json& now_
   std::vector<double> d;
   for (std::size_t k = 0; k < now_values.size() && k < now_seeds.size(); ++k) {
     const auto it = by_seed.find(now_seeds[k].dump());
-    if (it != by_seed.end() && now_values[k].is_number()) d.push_back(now_values[k].get<double>() - it->second);
+    if (it != by_seed.end() && now_values[k].is_number())
+      d.push_back(now_values[k].get<double>() - it->second);
   }
   return d;
 }
 
-void compare_group(const std::string& label, const std::string& where, const Json& base, const Json& now,
-                   bool statistical, const Json& base_seeds, const Json& now_seeds, RegressReport& r) {
+void compare_group(const std::string& label, const std::string& where, const Json& base,
+                   const Json& now, bool statistical, const Json& base_seeds, const Json& now_seeds,
+                   RegressReport& r) {
   for (const RegressQuantity& rq : regress_quantities()) {
     if (!base.contains(rq.name)) continue;
     const std::vector<double> b = sample_of(base[rq.name]);
-    const std::vector<double> n = now.contains(rq.name) ? sample_of(now[rq.name]) : std::vector<double>{};
+    const std::vector<double> n =
+        now.contains(rq.name) ? sample_of(now[rq.name]) : std::vector<double>{};
     if (b.empty() && n.empty()) continue;  // undefined both ways (no window, no Ac): equal
     RegressCheck c;
     c.case_label = label;
@@ -195,7 +211,8 @@ void compare_group(const std::string& label, const std::string& where, const Jso
       continue;
     }
     // Same seeds: a paired test, the specimens' scatter cancelled; otherwise Welch's.
-    const std::vector<double> d = paired_differences(base[rq.name], now[rq.name], base_seeds, now_seeds);
+    const std::vector<double> d =
+        paired_differences(base[rq.name], now[rq.name], base_seeds, now_seeds);
     if (d.size() >= 2) {
       c.test = "paired-t";
       c.p = paired_t_test(d).p;
@@ -217,7 +234,8 @@ void compare_group(const std::string& label, const std::string& where, const Jso
 
 }  // namespace
 
-RegressReport compare_with_baseline(const nlohmann::ordered_json& baseline, const nlohmann::ordered_json& values,
+RegressReport compare_with_baseline(const nlohmann::ordered_json& baseline,
+                                    const nlohmann::ordered_json& values,
                                     const std::string& platform, double alpha) {
   RegressReport r;
   r.alpha = alpha;
@@ -239,23 +257,27 @@ RegressReport compare_with_baseline(const nlohmann::ordered_json& baseline, cons
     }
     const std::size_t done = now.value("job_ids", Json::array()).size();
     if (now.contains("replicates") && done < static_cast<std::size_t>(now.value("replicates", 1))) {
-      r.missing.push_back(fmt::format("{} ({} of {} replicates failed)", label, now.value("replicates", 1) - done,
+      r.missing.push_back(fmt::format("{} ({} of {} replicates failed)", label,
+                                      now.value("replicates", 1) - done,
                                       now.value("replicates", 1)));
       if (done == 0) continue;
     }
     ++r.cases;
     r.case_labels.push_back(label);
-    const Json seeds = base.value("seeds", Json::array()), now_seeds = now.value("seeds", Json::array());
+    const Json seeds = base.value("seeds", Json::array()),
+               now_seeds = now.value("seeds", Json::array());
     if (base.contains("passes"))
       for (const auto& [pass, bv] : base["passes"].items()) {
         if (!now.contains("passes") || !now["passes"].contains(pass)) {
           r.missing.push_back(label + " pass " + pass);
           continue;
         }
-        compare_group(label, "pass " + pass, bv, now["passes"][pass], statistical, seeds, now_seeds, r);
+        compare_group(label, "pass " + pass, bv, now["passes"][pass], statistical, seeds, now_seeds,
+                      r);
       }
     if (base.contains("lab"))
-      compare_group(label, "lab", base["lab"], now.value("lab", Json::object()), statistical, seeds, now_seeds, r);
+      compare_group(label, "lab", base["lab"], now.value("lab", Json::object()), statistical, seeds,
+                    now_seeds, r);
   }
   for (const auto& [label, v] : values.items())
     if (!cases.contains(label)) r.unexpected.push_back(label);
@@ -275,14 +297,18 @@ RegressReport compare_with_baseline(const nlohmann::ordered_json& baseline, cons
     c.p_holm = adjusted[k];
     c.regression = c.p_holm < alpha;
     const double level = alpha / static_cast<double>(tests.size());
-    if (c.test == "welch-t" && c.baseline_n >= 2 && c.now_n >= 2)
-      c.detectable = minimum_detectable_change(c.baseline_sd, c.baseline_n, c.now_n, level, 0.9);
-    if (c.test == "paired-t") c.detectable = minimum_detectable_shift(c.paired_sd, c.pairs, level, 0.9);
+    if (c.test != "brown-forsythe" && c.baseline_n >= 2 && c.now_n >= 2)
+      c.detectable_unpaired =
+          minimum_detectable_change(c.baseline_sd, c.baseline_n, c.now_n, level, 0.9);
+    if (c.test == "welch-t") c.detectable = c.detectable_unpaired;
+    if (c.test == "paired-t")
+      c.detectable = minimum_detectable_shift(c.paired_sd, c.pairs, level, 0.9);
   }
   return r;
 }
 
-nlohmann::ordered_json make_baseline(const nlohmann::ordered_json& values, const std::string& study) {
+nlohmann::ordered_json make_baseline(const nlohmann::ordered_json& values,
+                                     const std::string& study) {
   Json b;
   b["study"] = study;
   b["format"] = 2;
@@ -317,11 +343,20 @@ std::string xml(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '&': o += "&amp;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -330,9 +365,10 @@ std::string xml(const std::string& s) {
 std::string describe(const RegressCheck& c) {
   if (c.test == "exact" || c.test == "round-off")
     return fmt::format("baseline {} now {} (allowed difference {})", c.baseline, c.now, c.allowed);
-  std::string s = fmt::format("baseline {:.6g} (sd {:.3g}, n {}) now {:.6g} (sd {:.3g}, n {})", c.baseline,
-                              c.baseline_sd, c.baseline_n, c.now, c.now_sd, c.now_n);
-  if (c.test == "paired-t") s += fmt::format(", {} pairs whose differences spread by {:.3g}", c.pairs, c.paired_sd);
+  std::string s = fmt::format("baseline {:.6g} (sd {:.3g}, n {}) now {:.6g} (sd {:.3g}, n {})",
+                              c.baseline, c.baseline_sd, c.baseline_n, c.now, c.now_sd, c.now_n);
+  if (c.test == "paired-t")
+    s += fmt::format(", {} pairs whose differences spread by {:.3g}", c.pairs, c.paired_sd);
   return s + fmt::format(": p {:.3g}, Holm-adjusted {:.3g}", c.p, c.p_holm);
 }
 
@@ -354,21 +390,27 @@ void write_junit(const RegressReport& r, const std::string& suite, const std::st
     body << "  </testcase>\n";
   };
   for (const auto& m : r.missing) testcase(m, "missing from this run (failed or removed)", "", "");
-  for (const auto& u : r.unexpected) testcase(u, "not in the baseline (run with --update-baseline)", "", "");
+  for (const auto& u : r.unexpected)
+    testcase(u, "not in the baseline (run with --update-baseline)", "", "");
   for (const auto& c : r.checks) {
     const bool stat = c.statistical();
-    const std::string name = stat ? fmt::format("{} | {} | {} | {} p={:.3g}", c.case_label, c.where, c.quantity,
-                                                c.test, c.p_holm)
-                                  : fmt::format("{} | {} | {} | {}", c.case_label, c.where, c.quantity, c.test);
-    const std::string props = stat ? fmt::format("<property name=\"p\" value=\"{}\"/><property name=\"p_holm\" "
-                                                 "value=\"{}\"/><property name=\"detectable\" value=\"{}\"/>",
-                                                 c.p, c.p_holm, c.detectable)
-                                   : "";
+    const std::string name =
+        stat ? fmt::format("{} | {} | {} | {} p={:.3g}", c.case_label, c.where, c.quantity, c.test,
+                           c.p_holm)
+             : fmt::format("{} | {} | {} | {}", c.case_label, c.where, c.quantity, c.test);
+    const std::string props =
+        stat ? fmt::format(
+                   "<property name=\"p\" value=\"{}\"/><property name=\"p_holm\" "
+                   "value=\"{}\"/><property name=\"detectable\" value=\"{}\"/><property "
+                   "name=\"detectable_unpaired\" value=\"{}\"/>",
+                   c.p, c.p_holm, c.detectable, c.detectable_unpaired)
+             : "";
     testcase(name, c.regression ? describe(c) : "", describe(c), props);
   }
   std::ofstream out(path);
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  out << fmt::format("<testsuites><testsuite name=\"{}\" tests=\"{}\" failures=\"{}\">\n", xml(suite), tests, failures);
+  out << fmt::format("<testsuites><testsuite name=\"{}\" tests=\"{}\" failures=\"{}\">\n",
+                     xml(suite), tests, failures);
   out << body.str() << "</testsuite></testsuites>\n";
   if (!out) throw std::runtime_error(path + ": cannot write the JUnit report");
 }

@@ -12,10 +12,9 @@
 //    suite to a family-wise false-alarm rate alpha.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace rockcut {
 
@@ -41,18 +40,23 @@ nlohmann::ordered_json collect_regress_values(const std::string& db_path);
 
 struct RegressCheck {
   std::string case_label;
-  std::string where;     // "pass 1", "lab"
+  std::string where;  // "pass 1", "lab"
   std::string quantity;
-  std::string test;      // "exact", "round-off", "paired-t", "welch-t", "brown-forsythe"
-  double baseline = 0.0, now = 0.0;      // values, or ensemble means (sd for a spread test)
+  std::string test;  // "exact", "round-off", "paired-t", "welch-t", "brown-forsythe"
+  double baseline = 0.0, now = 0.0;  // values, or ensemble means (sd for a spread test)
   double baseline_sd = 0.0, now_sd = 0.0;
   std::size_t baseline_n = 1, now_n = 1;
-  double allowed = 0.0;  // deterministic: the absolute difference allowed
-  double p = 1.0, p_holm = 1.0;          // statistical
-  double paired_sd = 0.0;  // paired-t: spread of the per-seed differences
+  double allowed = 0.0;          // deterministic: the absolute difference allowed
+  double p = 1.0, p_holm = 1.0;  // statistical
+  double paired_sd = 0.0;        // paired-t: spread of the per-seed differences
   std::size_t pairs = 0;
   double detectable = 0.0;  // t tests: smallest change of the mean seen with 90 % power
-  bool statistical() const { return test == "paired-t" || test == "welch-t" || test == "brown-forsythe"; }
+  // The same for the unpaired test on the baseline's spread: what other seeds or another
+  // build's packings would detect (a paired test on identical numbers has no spread).
+  double detectable_unpaired = 0.0;
+  bool statistical() const {
+    return test == "paired-t" || test == "welch-t" || test == "brown-forsythe";
+  }
   bool regression = false;
   bool moved() const { return baseline != now || baseline_sd != now_sd; }
 };
@@ -72,12 +76,14 @@ struct RegressReport {
   bool passed() const { return regressions() == 0 && missing.empty() && unexpected.empty(); }
 };
 
-RegressReport compare_with_baseline(const nlohmann::ordered_json& baseline, const nlohmann::ordered_json& values,
+RegressReport compare_with_baseline(const nlohmann::ordered_json& baseline,
+                                    const nlohmann::ordered_json& values,
                                     const std::string& platform, double alpha = 0.01);
 
 // The baseline file: provenance (code version, commit, date, host, platform) and values,
 // with each statistical quantity's n, mean and sd beside its values.
-nlohmann::ordered_json make_baseline(const nlohmann::ordered_json& values, const std::string& study);
+nlohmann::ordered_json make_baseline(const nlohmann::ordered_json& values,
+                                     const std::string& study);
 
 // One testcase per check, named by case, place, quantity and test, with its p-value.
 void write_junit(const RegressReport& r, const std::string& suite, const std::string& path);

@@ -4,10 +4,8 @@
 
 namespace rockcut {
 
-
 std::string fingerprint_of(const Specimen& s) {
   Fnv1a h;
-  h.add(s.dim);
   for (const Vec3& p : s.position)
     for (int k = 0; k < 3; ++k) h.add(p[k]);
   for (double r : s.radius) h.add(r);

@@ -11,7 +11,8 @@
 
 namespace rockcut {
 
-// Positions, radii, zones and bonds (ends, radius, strengths), in storage order.
+// Positions, radii, zones and bonds (ends, radius, strengths), in storage order (also the
+// specimen file's checksum).
 std::string fingerprint_of(const Specimen& s);
 
 // Every column's name and values, in column order (attributes left out: they carry

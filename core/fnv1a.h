@@ -1,11 +1,11 @@
 // FNV-1a 64 over bytes: the project's one hash for cache keys, checksums and fingerprints.
 #pragma once
 
+#include <fmt/format.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
-
-#include <fmt/format.h>
 
 namespace rockcut {
 

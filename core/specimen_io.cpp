@@ -1,6 +1,7 @@
 #include "core/specimen_io.h"
 
 #include "core/file_publish.h"
+#include "core/fingerprint.h"
 #include "core/fnv1a.h"
 
 #include <H5Cpp.h>
@@ -26,15 +27,7 @@ constexpr const char* kUnits = "SI: m, Pa";
 
 // Over the values of every dataset: HDF5 notices a truncated file, but not a byte changed
 // inside the data, which would otherwise load as another specimen.
-std::string specimen_checksum(const Specimen& s) {
-  Fnv1a h;
-  for (const Vec3& p : s.position) h.add(p.x()), h.add(p.y()), h.add(p.z());
-  for (const double r : s.radius) h.add(r);
-  for (const std::int32_t z : s.zone) h.add(z);
-  for (const BondRecord& b : s.bonds)
-    h.add(b.i), h.add(b.j), h.add(b.radius), h.add(b.tensile_strength), h.add(b.shear_strength);
-  return "fnv1a64:" + h.hex();
-}
+std::string specimen_checksum(const Specimen& s) { return "fnv1a64:" + fingerprint_of(s); }
 
 // File types are spelled out (little-endian IEEE) so files are identical on every platform;
 // on x86-64 they equal the native types, so no conversion touches the bits.

@@ -51,7 +51,8 @@ TEST(EnsembleStats, PairedTestIsAOneSampleTOnTheDifferences) {
   EXPECT_EQ(paired_t_test({0.5, 0.5}).p, 0.0);       // all moved alike
   // Its detectable shift: (t_{1-a/2} + t_power) sd / sqrt(n) on n - 1 df; for n = 2,
   // alpha = 0.1, power 0.95, both quantiles are t_{0.95, 1} = tan(0.45 pi).
-  EXPECT_NEAR(minimum_detectable_shift(1.0, 2, 0.1, 0.95), 2.0 * std::tan(0.45 * M_PI) / std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(minimum_detectable_shift(1.0, 2, 0.1, 0.95),
+              2.0 * std::tan(0.45 * M_PI) / std::sqrt(2.0), 1e-9);
 }
 
 TEST(EnsembleStats, BrownForsytheIsAnAnovaOfDeviationsFromTheMedians) {
@@ -80,8 +81,8 @@ TEST(EnsembleStats, HolmStepsDown) {
 
 TEST(EnsembleStats, DetectableChangeIsDetectedWithItsPower) {
   // Large samples: (z_0.975 + z_0.9) sd sqrt(2 / n).
-  EXPECT_NEAR(minimum_detectable_change(1.0, 5000, 5000, 0.05, 0.9), (1.959964 + 1.281552) * std::sqrt(2.0 / 5000.0),
-              2e-5);
+  EXPECT_NEAR(minimum_detectable_change(1.0, 5000, 5000, 0.05, 0.9),
+              (1.959964 + 1.281552) * std::sqrt(2.0 / 5000.0), 2e-5);
   // Small samples, by simulation: two normal ensembles of 8 whose means differ by the
   // detectable change are told apart at alpha in ~90 % of the draws.
   const std::size_t n = 8;
@@ -111,7 +112,8 @@ TEST(EnsembleStats, DetectableChangeIsDetectedWithItsPower) {
 TEST(EnsembleStats, StudentIntervalOfTwoValues) {
   // n = 2: t_{0.975, 1} = tan(0.475 pi) = 12.7062, times sd / sqrt(2).
   const SampleSummary s = summarize({0.0, 2.0});
-  EXPECT_NEAR(t_interval_half_width(s), std::tan(0.475 * M_PI) * std::sqrt(2.0) / std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(t_interval_half_width(s), std::tan(0.475 * M_PI) * std::sqrt(2.0) / std::sqrt(2.0),
+              1e-9);
 }
 
 }  // namespace

@@ -2,14 +2,13 @@
 // small change of a contact or bond parameter is caught, round-off tolerances apply only
 // on other numerics, replicate ensembles are judged by their statistics, and missing
 // cases fail.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <random>
-
-#include <fmt/format.h>
 
 #include "campaign/ensemble_stats.h"
 #include "campaign/regress.h"
@@ -31,7 +30,8 @@ defaults: {dim: 2d, fidelity: test, cut_length_mm: 3, velocity_m_s: 4, material:
 points:
   - {doc_mm: 1.0, confinement_mpa: 0}
   - {doc_mm: 1.0, confinement_mpa: 10}
-)", "reg.yaml", cards);
+)",
+                                 "reg.yaml", cards);
     RunOptions o;
     o.threads_per_job = threads;
     o.jobs = threads > 0 ? 1 : 0;
@@ -44,8 +44,8 @@ points:
   }
   // The 2D card with the first value after `key` (e.g. the grains' contact modulus, the
   // cement's tensile strength mean) scaled.
-  std::string card_dir(const std::string& name, const std::string& key = "contact_modulus_gpa:",
-                       double factor = 1.0) {
+  std::string card_dir(const std::string& name,
+                       const std::string& key = "contact_modulus_gpa:", double factor = 1.0) {
     const std::string dir = file(name);
     std::filesystem::create_directories(dir);
     std::ifstream in(ROCKCUT_SOURCE_DIR "/materials/vosges-2d.yaml");
@@ -63,7 +63,8 @@ points:
 
 TEST_F(Regress, IdenticalRunPassesExactlyOnAnyThreadCountAndSmallChangesAreCaught) {
   const nlohmann::ordered_json base = make_baseline(run(card_dir("a"), "a.db", 1), "reg");
-  const RegressReport same = compare_with_baseline(base, run(card_dir("b"), "b.db", 2), platform_signature());
+  const RegressReport same =
+      compare_with_baseline(base, run(card_dir("b"), "b.db", 2), platform_signature());
   EXPECT_TRUE(same.exact);
   EXPECT_EQ(same.cases, 2u);
   EXPECT_GT(same.checks.size(), 10u);
@@ -71,9 +72,10 @@ TEST_F(Regress, IdenticalRunPassesExactlyOnAnyThreadCountAndSmallChangesAreCaugh
   EXPECT_EQ(same.statistical_tests(), 0u);  // each case run once: deterministic checks
   EXPECT_TRUE(same.passed());
   // Contact modulus 1 % stiffer, or the cement 5 % weaker: the same cases, other numbers.
-  for (const auto& [key, factor] : {std::pair{"contact_modulus_gpa:", 1.01}, {"tensile_strength_mpa:", 0.95}}) {
-    const RegressReport changed =
-        compare_with_baseline(base, run(card_dir(fmt::format("c{}", factor), key, factor), "c.db"), platform_signature());
+  for (const auto& [key, factor] :
+       {std::pair{"contact_modulus_gpa:", 1.01}, {"tensile_strength_mpa:", 0.95}}) {
+    const RegressReport changed = compare_with_baseline(
+        base, run(card_dir(fmt::format("c{}", factor), key, factor), "c.db"), platform_signature());
     EXPECT_EQ(changed.cases, 2u);
     EXPECT_GT(changed.regressions(), 0u) << key;
     EXPECT_FALSE(changed.passed());
@@ -88,10 +90,13 @@ TEST_F(Regress, IdenticalRunPassesExactlyOnAnyThreadCountAndSmallChangesAreCaugh
 }
 
 TEST_F(Regress, RoundOffTolerancesApplyOnOtherNumericsOnly) {
-  nlohmann::ordered_json values = {{"case", {{"kind", "lab"}, {"lab", {{"peak_stress_mpa", 70.0}, {"young_modulus_gpa", 8.0}}}}}};
+  nlohmann::ordered_json values = {
+      {"case",
+       {{"kind", "lab"}, {"lab", {{"peak_stress_mpa", 70.0}, {"young_modulus_gpa", 8.0}}}}}};
   nlohmann::ordered_json base = make_baseline(values, "t");
   nlohmann::ordered_json moved = values;
-  moved["case"]["lab"]["peak_stress_mpa"] = 70.00001;  // 1.4e-7: round-off grown over a short horizon
+  moved["case"]["lab"]["peak_stress_mpa"] =
+      70.00001;  // 1.4e-7: round-off grown over a short horizon
   base["provenance"]["platform"] = "gcc 12 | Release | native (another CPU), not portable";
   const RegressReport other = compare_with_baseline(base, moved, platform_signature());
   EXPECT_FALSE(other.exact);
@@ -124,8 +129,12 @@ TEST_F(Regress, EnsemblesAreJudgedByTheirStatistics) {
       lab["peak_stress_mpa"].push_back(scale * (70.0 + spread * (peak(rng) - 70.0)));
       lab["young_modulus_gpa"].push_back(modulus(rng));
     }
-    return nlohmann::ordered_json{{"case", {{"kind", "lab"}, {"check", "statistical"}, {"replicates", n},
-                                            {"job_ids", std::vector<std::string>(n, "j")}, {"lab", lab}}}};
+    return nlohmann::ordered_json{{"case",
+                                   {{"kind", "lab"},
+                                    {"check", "statistical"},
+                                    {"replicates", n},
+                                    {"job_ids", std::vector<std::string>(n, "j")},
+                                    {"lab", lab}}}};
   };
   const nlohmann::ordered_json base = make_baseline(ensemble(1.0, 1.0), "t");
   EXPECT_EQ(base["cases"]["case"]["lab"]["peak_stress_mpa"]["n"], 8);
@@ -139,15 +148,16 @@ TEST_F(Regress, EnsemblesAreJudgedByTheirStatistics) {
       EXPECT_GT(c.detectable, 0.0);
     }
   }
-  const RegressReport weaker = compare_with_baseline(base, ensemble(0.9, 1.0), platform_signature());
+  const RegressReport weaker =
+      compare_with_baseline(base, ensemble(0.9, 1.0), platform_signature());
   ASSERT_EQ(weaker.regressions(), 1u);
   for (const RegressCheck& c : weaker.checks)
     if (c.regression) {
       EXPECT_EQ(c.quantity + " " + c.test, "peak_stress_mpa welch-t");
     }
   // (Brown-Forsythe is robust, not powerful: a spread 4x wider needs ensembles of ~24.)
-  const RegressReport wilder =
-      compare_with_baseline(make_baseline(ensemble(1.0, 1.0, 24), "t"), ensemble(1.0, 4.0, 24), platform_signature());
+  const RegressReport wilder = compare_with_baseline(make_baseline(ensemble(1.0, 1.0, 24), "t"),
+                                                     ensemble(1.0, 4.0, 24), platform_signature());
   bool spread_failed = false;
   for (const RegressCheck& c : wilder.checks) {
     spread_failed |= c.regression && c.test == "brown-forsythe";
@@ -159,8 +169,10 @@ TEST_F(Regress, EnsemblesAreJudgedByTheirStatistics) {
   seeded["case"]["seeds"] = nlohmann::ordered_json::parse("[1, 2, 3, 4, 5, 6, 7, 8]");
   const nlohmann::ordered_json seeded_base = make_baseline(seeded, "t");
   nlohmann::ordered_json weaker_same_specimens = seeded;
-  for (auto& v : weaker_same_specimens["case"]["lab"]["peak_stress_mpa"]) v = v.get<double>() * (0.97 + 0.001 * peak(rng) / 70.0);
-  const RegressReport paired = compare_with_baseline(seeded_base, weaker_same_specimens, platform_signature());
+  for (auto& v : weaker_same_specimens["case"]["lab"]["peak_stress_mpa"])
+    v = v.get<double>() * (0.97 + 0.001 * peak(rng) / 70.0);
+  const RegressReport paired =
+      compare_with_baseline(seeded_base, weaker_same_specimens, platform_signature());
   bool paired_failed = false;
   for (const RegressCheck& c : paired.checks) {
     if (c.quantity == "peak_stress_mpa" && c.test == "paired-t") {
@@ -170,7 +182,8 @@ TEST_F(Regress, EnsemblesAreJudgedByTheirStatistics) {
     }
   }
   EXPECT_TRUE(paired_failed);
-  EXPECT_GT(welch_t_test(summarize(sample(weaker_same_specimens)), summarize(sample(seeded))).p, 0.001);
+  EXPECT_GT(welch_t_test(summarize(sample(weaker_same_specimens)), summarize(sample(seeded))).p,
+            0.001);
   // A run with a replicate failed is missing that replicate.
   nlohmann::ordered_json short_run = ensemble(1.0, 1.0);
   short_run["case"]["replicates"] = 9;
@@ -184,7 +197,8 @@ TEST_F(Regress, ReplicatesFormOneStatisticalCase) {
 kind: cut
 replicates: 3
 defaults: {dim: 2d, fidelity: test, cut_length_mm: 2, velocity_m_s: 4, material: card, doc_mm: 1.0}
-)", "rep.yaml", cards);
+)",
+                               "rep.yaml", cards);
   RunOptions o;
   o.quiet = true;
   o.write_files = false;
@@ -206,7 +220,8 @@ defaults: {dim: 2d, fidelity: test, cut_length_mm: 2, velocity_m_s: 4, material:
 TEST_F(Regress, MissingAndUnexpectedCasesFail) {
   nlohmann::ordered_json values = {{"a", {{"kind", "lab"}, {"lab", {{"peak_stress_mpa", 70.0}}}}}};
   const nlohmann::ordered_json base = make_baseline(values, "t");
-  const RegressReport gone = compare_with_baseline(base, nlohmann::ordered_json::object(), platform_signature());
+  const RegressReport gone =
+      compare_with_baseline(base, nlohmann::ordered_json::object(), platform_signature());
   EXPECT_EQ(gone.missing.size(), 1u);
   EXPECT_FALSE(gone.passed());
   nlohmann::ordered_json more = values;

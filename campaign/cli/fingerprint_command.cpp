@@ -2,13 +2,12 @@
 // and 3D packing, a small UCS test's curve, the force signals of a short 2D and 3D cut).
 // Two machines running the same commit's portable build must print the same hashes;
 // docs/regression.md lists the current ones.
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
 #include <memory>
-
-#include <fmt/format.h>
 
 #include "campaign/cli/commands.h"
 #include "campaign/output.h"
@@ -71,16 +70,18 @@ nlohmann::ordered_json cut_record(int dim, const std::string& scratch, int threa
   job.cache_dir = scratch;
   const CutResult r = run_cut(job);
   const PassResult& p = r.passes.at(0);
-  return {{"what", fmt::format("cut {}D test profile, DOC 1 mm, 10 MPa, 1 mm: the force signals", dim)},
-          {"fingerprint", fingerprint_of(p.signals)},
-          {"value", fmt::format("Ft mean {:.6f} N, {} steps", p.metrics.ft_mean, p.steps)},
-          {"wall_s", seconds_since(t0)}};
+  return {
+      {"what", fmt::format("cut {}D test profile, DOC 1 mm, 10 MPa, 1 mm: the force signals", dim)},
+      {"fingerprint", fingerprint_of(p.signals)},
+      {"value", fmt::format("Ft mean {:.6f} N, {} steps", p.metrics.ft_mean, p.steps)},
+      {"wall_s", seconds_since(t0)}};
 }
 
 void fingerprint(const FingerprintArgs& a) {
   namespace fs = std::filesystem;
   const OutputFormat f = parse_format(a.format);
-  const fs::path scratch = fs::temp_directory_path() / fmt::format("rockcut-fingerprint-{}", ::getpid());
+  const fs::path scratch =
+      fs::temp_directory_path() / fmt::format("rockcut-fingerprint-{}", ::getpid());
   fs::create_directories(scratch);
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   try {
@@ -95,10 +96,12 @@ void fingerprint(const FingerprintArgs& a) {
   }
   fs::remove_all(scratch);
   if (f == OutputFormat::Json)
-    print_records({{"numerics", kNumerics}, {"physics_version", kPhysicsVersion}, {"fingerprints", rows}}, f);
+    print_records(
+        {{"numerics", kNumerics}, {"physics_version", kPhysicsVersion}, {"fingerprints", rows}}, f);
   else {
     print_records(rows, f);
-    if (f == OutputFormat::Table) fmt::print("\nnumerics: {}; physics {}\n", kNumerics, kPhysicsVersion);
+    if (f == OutputFormat::Table)
+      fmt::print("\nnumerics: {}; physics {}\n", kNumerics, kPhysicsVersion);
   }
 }
 
@@ -106,8 +109,9 @@ void fingerprint(const FingerprintArgs& a) {
 
 void add_fingerprint_command(CLI::App& app) {
   auto a = std::make_shared<FingerprintArgs>();
-  CLI::App* c = app.add_subcommand(
-      "fingerprint", "hashes of a few seconds of the engine: equal on every machine running the same portable build");
+  CLI::App* c = app.add_subcommand("fingerprint",
+                                   "hashes of a few seconds of the engine: equal on every machine "
+                                   "running the same portable build");
   c->add_option("--threads", a->threads, "threads (the hashes do not depend on it)");
   c->add_option("--format", a->format, "table | json | csv")->capture_default_str();
   c->callback([a] { fingerprint(*a); });

@@ -1,12 +1,12 @@
 // `rockcut regress SUITE.yaml --baseline FILE [--update-baseline]`: runs the cases afresh
 // (new database, new specimens) and compares every stored quantity with the baseline.
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
-
-#include <fmt/format.h>
 
 #include "campaign/cli/commands.h"
 #include "campaign/output.h"
@@ -47,7 +47,8 @@ void regress(const RegressArgs& a) {
   }
   // A fresh database and specimen cache: a regression run recomputes everything (unless
   // it is told to judge a database already run, e.g. the same suite on another card).
-  const std::string work = a.work.empty() ? std::string(ROCKCUT_SOURCE_DIR) + "/results/regress/" + s.name : a.work;
+  const std::string work =
+      a.work.empty() ? std::string(ROCKCUT_SOURCE_DIR) + "/results/regress/" + s.name : a.work;
   std::string db = a.from_db;
   if (db.empty()) {
     fs::remove_all(work);
@@ -68,7 +69,9 @@ void regress(const RegressArgs& a) {
     fs::path dir = fs::path(a.baseline).parent_path();
     if (!dir.empty()) fs::create_directories(dir);
     std::ofstream(a.baseline) << make_baseline(values, s.name).dump(2) << "\n";
-    print_records({{"baseline", a.baseline}, {"cases", values.size()}, {"platform", platform_signature()}}, f);
+    print_records(
+        {{"baseline", a.baseline}, {"cases", values.size()}, {"platform", platform_signature()}},
+        f);
     return;
   }
   const RegressReport r = compare_with_baseline(baseline, values, platform_signature(), a.alpha);
@@ -81,9 +84,9 @@ void regress(const RegressArgs& a) {
     if (!c.moved() && !c.regression && f != OutputFormat::Json) continue;
     const bool stat = c.statistical();
     const double rel = c.baseline != 0.0 ? (c.now - c.baseline) / std::abs(c.baseline) : NAN;
-    nlohmann::ordered_json j = {{"case", c.case_label}, {"where", c.where}, {"quantity", c.quantity},
-                                {"test", c.test},       {"baseline", c.baseline}, {"now", c.now},
-                                {"change_pct", 100.0 * rel}};
+    nlohmann::ordered_json j = {
+        {"case", c.case_label},   {"where", c.where}, {"quantity", c.quantity},   {"test", c.test},
+        {"baseline", c.baseline}, {"now", c.now},     {"change_pct", 100.0 * rel}};
     if (stat) {
       j["baseline_sd"] = c.baseline_sd;
       j["now_sd"] = c.now_sd;
@@ -91,8 +94,11 @@ void regress(const RegressArgs& a) {
       j["p"] = c.p;
       j["p_holm"] = c.p_holm;
       if (c.test == "paired-t") j["paired_sd"] = c.paired_sd;
-      if (c.test != "brown-forsythe")
-        j["detectable_pct"] = c.baseline != 0.0 ? 100.0 * c.detectable / std::abs(c.baseline) : NAN;
+      if (c.test != "brown-forsythe") {
+        const double scale = c.baseline != 0.0 ? 100.0 / std::abs(c.baseline) : NAN;
+        j["detectable_pct"] = scale * c.detectable;
+        j["detectable_unpaired_pct"] = scale * c.detectable_unpaired;
+      }
     } else {
       j["allowed"] = c.allowed;
     }
@@ -122,14 +128,41 @@ void regress(const RegressArgs& a) {
       print_records(checks, f);
       fmt::print("\n");
     }
+    // What each statistical case could have seen: its main quantities' detectable change.
+    nlohmann::ordered_json power = nlohmann::ordered_json::array();
+    for (const auto& c : r.checks) {
+      if (c.test != "paired-t" && c.test != "welch-t") continue;
+      if (c.quantity != "e_mpa" && c.quantity != "peak_stress_mpa" &&
+          c.quantity != "young_modulus_gpa")
+        continue;
+      const double scale = c.baseline != 0.0 ? 100.0 / std::abs(c.baseline) : NAN;
+      power.push_back({{"case", c.case_label},
+                       {"where", c.where},
+                       {"quantity", c.quantity},
+                       {"test", c.test},
+                       {"n", fmt::format("{}/{}", c.baseline_n, c.now_n)},
+                       {"detectable_pct", fmt::format("{:.3g}", scale * c.detectable)},
+                       {"unpaired_pct", fmt::format("{:.3g}", scale * c.detectable_unpaired)}});
+    }
+    if (!power.empty()) {
+      fmt::print(
+          "smallest change of the mean detected with 90 % probability (paired on these seeds; "
+          "unpaired: "
+          "on other seeds or another build's packings):\n");
+      print_records(power, f);
+      fmt::print("\n");
+    }
     for (const auto& m : r.missing) fmt::print("missing: {}\n", m);
     for (const auto& u : r.unexpected) fmt::print("not in the baseline: {}\n", u);
-    fmt::print("{}: {} cases, {} checks ({} deterministic {}, {} statistical tests at a suite-wide false-alarm rate "
-               "{}), {} moved, {} regressions, {} missing, {} unexpected: {}\n",
-               s.name, r.cases, r.checks.size(), r.checks.size() - r.statistical_tests(),
-               r.exact ? "exact: same numerics as the baseline" : "within round-off: baseline made on " + r.baseline_platform,
-               r.statistical_tests(), r.alpha, r.moved(), r.regressions(), r.missing.size(), r.unexpected.size(),
-               r.passed() ? "PASSED" : "FAILED");
+    fmt::print(
+        "{}: {} cases, {} checks ({} deterministic {}, {} statistical tests at a suite-wide "
+        "false-alarm rate "
+        "{}), {} moved, {} regressions, {} missing, {} unexpected: {}\n",
+        s.name, r.cases, r.checks.size(), r.checks.size() - r.statistical_tests(),
+        r.exact ? "exact: same numerics as the baseline"
+                : "within round-off: baseline made on " + r.baseline_platform,
+        r.statistical_tests(), r.alpha, r.moved(), r.regressions(), r.missing.size(),
+        r.unexpected.size(), r.passed() ? "PASSED" : "FAILED");
   }
   if (!r.passed()) std::exit(1);
 }
@@ -138,13 +171,17 @@ void regress(const RegressArgs& a) {
 
 void add_regress_command(CLI::App& app) {
   auto a = std::make_shared<RegressArgs>();
-  CLI::App* c = app.add_subcommand("regress", "run a regression suite afresh and compare it with its baseline");
+  CLI::App* c = app.add_subcommand(
+      "regress", "run a regression suite afresh and compare it with its baseline");
   c->add_option("study", a->study, "suite or study file")->required()->check(CLI::ExistingFile);
   c->add_option("--baseline", a->baseline, "baseline JSON")->required();
-  c->add_flag("--update-baseline", a->update, "write the baseline from this run (with provenance) instead");
-  c->add_option("--junit", a->junit, "JUnit XML report (default results/regress/<study>/junit.xml)");
+  c->add_flag("--update-baseline", a->update,
+              "write the baseline from this run (with provenance) instead");
+  c->add_option("--junit", a->junit,
+                "JUnit XML report (default results/regress/<study>/junit.xml)");
   c->add_option("--work", a->work, "scratch folder (default results/regress/<study>)");
-  c->add_option("--from-db", a->from_db, "judge this finished database of the suite instead of running it afresh");
+  c->add_option("--from-db", a->from_db,
+                "judge this finished database of the suite instead of running it afresh");
   c->add_option("--jobs", a->jobs, "cases side by side (default: cores)");
   c->add_flag("--quiet", a->quiet, "no progress output");
   c->add_option("--alpha", a->alpha, "suite-wide false-alarm rate of the statistical tests (Holm)")

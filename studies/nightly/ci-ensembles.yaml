@@ -1,8 +1,8 @@
-# Statistical cases of the CI regression: small 2D UCS tests and 2D test-profile cuts,
-# each point as an ensemble of replicate specimens (seeds 1..n), judged by Welch's t and
-# Brown-Forsythe against the baseline's ensemble (docs/regression.md).
+# Statistical lab case of the CI regression: the 2D UCS test on its default 15 mm square,
+# 12 specimens (seeds 1..12), judged by a paired t-test (same seeds) and Brown-Forsythe
+# against the baseline's ensemble (docs/regression.md).
 study: nightly-ci-ensembles
 kind: lab
-replicates: 16
+replicates: 12
 points:
-  - {dim: 2d, test: ucs, size_mm: 6}
+  - {dim: 2d, test: ucs}
