@@ -11,6 +11,9 @@ packages=(build-essential cmake pkg-config git libeigen3-dev libtbb-dev libsqlit
   libsqlitecpp-dev libhdf5-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libspdlog-dev libnlopt-cxx-dev libboost-dev libgtest-dev libgmock-dev libbenchmark-dev sqlite3)
 
+# The test mode reads the VTK files back with Python's vtk (tests/test_vtk_writer.cpp).
+if [ "$mode" = test ]; then packages+=(python3-vtk9); fi
+
 install_missing() {
   local missing=()
   for p in "${packages[@]}"; do

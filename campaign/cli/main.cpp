@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   spdlog::cfg::load_env_levels();  // SPDLOG_LEVEL=debug for the engine's chatter
   CLI::App app{"rockcut: DEM simulation of PDC single-cutter rock cutting under confinement"};
   app.set_version_flag(
-      "--version", fmt::format("rockcut {} (commit {})", rockcut::kVersion, rockcut::git_commit()));
+      "--version", fmt::format("rockcut {} (commit {}; {})", rockcut::kVersion, rockcut::git_commit(),
+                               rockcut::kNumerics));
   app.require_subcommand(1);
   rockcut::cli::add_lab_commands(app);
   rockcut::cli::add_bench_command(app);
