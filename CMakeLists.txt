@@ -52,8 +52,11 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # errno is never read after a math call; without it sqrt is one instruction that the
 # bonded-pair lanes can vectorise (core/simulation.cpp).
 add_compile_options(-fno-math-errno)
-# No a*b+c fused behind the source's back: where FMA is wanted it is written.
-add_compile_options(-ffp-contract=off)
+# No a*b+c fused behind the source's back: where FMA is wanted it is written. (fast is
+# there to build other numerics on purpose, e.g. to measure the regression's round-off
+# tolerances; docs/regression.md.)
+set(ROCKCUT_FP_CONTRACT off CACHE STRING "-ffp-contract: off (portable) or fast (GCC's C++ default, not portable)")
+add_compile_options(-ffp-contract=${ROCKCUT_FP_CONTRACT})
 if(ROCKCUT_NATIVE)
   add_compile_options(-march=native)
   file(STRINGS /proc/cpuinfo _cpu REGEX "^model name" LIMIT_COUNT 1)
@@ -64,7 +67,7 @@ else()
   set(ROCKCUT_NUMERICS "portable ${ROCKCUT_ISA}")
   set(ROCKCUT_ISA_CHECK ${ROCKCUT_ISA})
 endif()
-string(APPEND ROCKCUT_NUMERICS ", fp-contract=off, ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+string(APPEND ROCKCUT_NUMERICS ", fp-contract=${ROCKCUT_FP_CONTRACT}, ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
 if(ROCKCUT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   # GCC 12 under -fsanitize reports false -Wmaybe-uninitialized inside libstdc++'s

@@ -16,24 +16,23 @@
 namespace rockcut {
 
 const std::vector<RegressQuantity>& regress_quantities() {
-  // Round-off tolerances of the deterministic checks on another build (a native or
-  // another compiler's): the short horizons differ there by rounding grown over a few
-  // hundred steps, measured at ~1e-9 relative (docs/regression.md), so 1e-6 leaves
-  // three decades; counts of broken bonds may flip a bond that sat at its threshold.
-  static const std::vector<RegressQuantity> q = {{"ac_mm2", 1e-9, 0.0, false},
-                                                 {"e_mpa", 1e-6, 1e-9, true},
-                                                 {"s_mpa", 1e-6, 1e-9, false},
-                                                 {"m", 1e-6, 1e-9, false},
-                                                 {"ft_mean_n", 1e-6, 1e-9, false},
-                                                 {"fn_mean_n", 1e-6, 1e-9, false},
-                                                 {"ft_std_n", 1e-6, 1e-9, false},
-                                                 {"cracks_tension", 0.0, 2.0, false},
-                                                 {"cracks_shear", 0.0, 2.0, false},
-                                                 {"peak_stress_mpa", 1e-6, 1e-9, true},
-                                                 {"young_modulus_gpa", 1e-6, 1e-9, false},
-                                                 {"poisson_ratio", 1e-6, 1e-9, false},
-                                                 {"lab_cracks_tension", 0.0, 2.0, false},
-                                                 {"lab_cracks_shear", 0.0, 2.0, false}};
+  // Only geometry keeps a meaning on other numerics: there the packing itself is another
+  // one (its generation is a long chaotic DEM run), so a short horizon is another sample
+  // too (docs/regression.md, "Other numerics").
+  static const std::vector<RegressQuantity> q = {{"ac_mm2", true, false},
+                                                 {"e_mpa", false, true},
+                                                 {"s_mpa", false, false},
+                                                 {"m", false, false},
+                                                 {"ft_mean_n", false, false},
+                                                 {"fn_mean_n", false, false},
+                                                 {"ft_std_n", false, false},
+                                                 {"cracks_tension", false, false},
+                                                 {"cracks_shear", false, false},
+                                                 {"peak_stress_mpa", false, true},
+                                                 {"young_modulus_gpa", false, false},
+                                                 {"poisson_ratio", false, false},
+                                                 {"lab_cracks_tension", false, false},
+                                                 {"lab_cracks_shear", false, false}};
   return q;
 }
 
@@ -141,7 +140,13 @@ std::size_t RegressReport::regressions() const {
 
 std::size_t RegressReport::moved() const {
   std::size_t n = 0;
-  for (const auto& c : checks) n += c.moved() ? 1 : 0;
+  for (const auto& c : checks) n += c.moved() && c.test != "not comparable" ? 1 : 0;
+  return n;
+}
+
+std::size_t RegressReport::not_comparable() const {
+  std::size_t n = 0;
+  for (const auto& c : checks) n += c.test == "not comparable";
   return n;
 }
 
@@ -153,11 +158,19 @@ std::size_t RegressReport::statistical_tests() const {
 
 namespace {
 
-// One value against another: bit for bit on the baseline's numerics, within the
-// quantity's round-off tolerance on any other.
+// One value against another: bit for bit on the baseline's numerics. On any other only
+// geometry is compared (to rounding); the rest is not comparable there and says so.
 void compare_value(RegressCheck c, const RegressQuantity& rq, bool exact, RegressReport& r) {
-  c.test = exact ? "exact" : "round-off";
-  c.allowed = exact ? 0.0 : rq.rel * std::abs(c.baseline) + rq.abs;
+  if (exact) {
+    c.test = "exact";
+  } else if (rq.geometry) {
+    c.test = "round-off";
+    c.allowed = 1e-9 * std::abs(c.baseline);
+  } else {
+    c.test = "not comparable";
+    r.checks.push_back(c);
+    return;
+  }
   c.regression = !(std::abs(c.now - c.baseline) <= c.allowed);  // NaN fails
   r.checks.push_back(c);
 }

@@ -1,9 +1,9 @@
 // Regression of stored quantities against a baseline, with two kinds of check chosen per
 // case by what the physics allows (docs/regression.md):
-//  - deterministic: a case run once (a short horizon: a cut of a few hundred steps, a
-//    lab test's elastic part). Exact when this build's numerics are the baseline's (the
-//    portable build gives the same bits on every CPU), within round-off tolerances
-//    otherwise.
+//  - deterministic: a case run once (a short horizon: 1 mm of cut, a small lab test).
+//    Exact when this build's numerics are the baseline's (the portable build gives the
+//    same bits on every CPU); on other numerics only its geometry is comparable (the
+//    packing is another one), and the rest is reported as not comparable.
 //  - statistical: a case run as an ensemble of replicates (seeds), whose whole-cut or
 //    post-peak quantities only have a distribution. The baseline keeps each quantity's
 //    values by seed; a run passes when its ensemble is consistent with the baseline's (a
@@ -20,9 +20,8 @@ namespace rockcut {
 
 struct RegressQuantity {
   std::string name;
-  // Deterministic check on another build: |now - base| <= rel |base| + abs.
-  double rel = 0.0, abs = 0.0;
-  bool spread = false;  // statistical: its spread is tested too, not only its mean
+  bool geometry = false;  // compared to rounding (1e-9) on other numerics too
+  bool spread = false;    // statistical: its spread is tested too, not only its mean
 };
 
 // The compared quantities (cut passes, then lab tests) and their round-off tolerances.
@@ -73,6 +72,7 @@ struct RegressReport {
   std::size_t regressions() const;
   std::size_t moved() const;
   std::size_t statistical_tests() const;
+  std::size_t not_comparable() const;  // deterministic checks on other numerics
   bool passed() const { return regressions() == 0 && missing.empty() && unexpected.empty(); }
 };
 

@@ -89,26 +89,28 @@ TEST_F(Regress, IdenticalRunPassesExactlyOnAnyThreadCountAndSmallChangesAreCaugh
   }
 }
 
-TEST_F(Regress, RoundOffTolerancesApplyOnOtherNumericsOnly) {
+// On other numerics a deterministic case ran on another packing: only its geometry is
+// compared (to rounding), the rest is reported as not comparable and fails nothing.
+TEST_F(Regress, OnOtherNumericsOnlyGeometryIsComparedExactlyOtherwise) {
   nlohmann::ordered_json values = {
-      {"case",
-       {{"kind", "lab"}, {"lab", {{"peak_stress_mpa", 70.0}, {"young_modulus_gpa", 8.0}}}}}};
+      {"case", {{"kind", "cut"}, {"passes", {{"1", {{"ac_mm2", 4.5}, {"e_mpa", 70.0}}}}}}}};
   nlohmann::ordered_json base = make_baseline(values, "t");
   nlohmann::ordered_json moved = values;
-  moved["case"]["lab"]["peak_stress_mpa"] =
-      70.00001;  // 1.4e-7: round-off grown over a short horizon
+  moved["case"]["passes"]["1"]["e_mpa"] = 140.0;  // another packing's sample
   base["provenance"]["platform"] = "gcc 12 | Release | native (another CPU), not portable";
   const RegressReport other = compare_with_baseline(base, moved, platform_signature());
   EXPECT_FALSE(other.exact);
-  ASSERT_EQ(other.moved(), 1u);
   EXPECT_EQ(other.regressions(), 0u);
-  EXPECT_EQ(other.checks[0].test, "round-off");
-  EXPECT_NEAR(other.checks[0].allowed, 1e-6 * 70.0 + 1e-9, 1e-15);
-  moved["case"]["lab"]["peak_stress_mpa"] = 70.01;  // 1.4e-4: not round-off
+  EXPECT_EQ(other.not_comparable(), 1u);
+  EXPECT_EQ(other.moved(), 0u);
+  moved["case"]["passes"]["1"]["ac_mm2"] = 4.5 * (1.0 + 1e-6);  // geometry is geometry
   EXPECT_EQ(compare_with_baseline(base, moved, platform_signature()).regressions(), 1u);
   base["provenance"]["platform"] = platform_signature();
-  moved["case"]["lab"]["peak_stress_mpa"] = 70.000000001;  // exact on the same platform
-  EXPECT_EQ(compare_with_baseline(base, moved, platform_signature()).regressions(), 1u);
+  moved = values;
+  moved["case"]["passes"]["1"]["e_mpa"] = 70.000000001;  // exact on the same numerics
+  const RegressReport same = compare_with_baseline(base, moved, platform_signature());
+  EXPECT_TRUE(same.exact);
+  EXPECT_EQ(same.regressions(), 1u);
 }
 
 std::vector<double> sample(const nlohmann::ordered_json& values) {

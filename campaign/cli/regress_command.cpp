@@ -81,7 +81,8 @@ void regress(const RegressArgs& a) {
   // the smallest change of the mean it could have seen.
   nlohmann::ordered_json checks = nlohmann::ordered_json::array();
   for (const auto& c : r.checks) {
-    if (!c.moved() && !c.regression && f != OutputFormat::Json) continue;
+    if ((!c.moved() || c.test == "not comparable") && !c.regression && f != OutputFormat::Json)
+      continue;
     const bool stat = c.statistical();
     const double rel = c.baseline != 0.0 ? (c.now - c.baseline) / std::abs(c.baseline) : NAN;
     nlohmann::ordered_json j = {
@@ -113,6 +114,7 @@ void regress(const RegressArgs& a) {
                                     {"cases", r.cases},
                                     {"checks", r.checks.size()},
                                     {"statistical_tests", r.statistical_tests()},
+                                    {"not_comparable", r.not_comparable()},
                                     {"alpha", r.alpha},
                                     {"moved", r.moved()},
                                     {"regressions", r.regressions()},
@@ -154,13 +156,17 @@ void regress(const RegressArgs& a) {
     }
     for (const auto& m : r.missing) fmt::print("missing: {}\n", m);
     for (const auto& u : r.unexpected) fmt::print("not in the baseline: {}\n", u);
+    if (!r.exact)
+      fmt::print(
+          "other numerics than the baseline's ({}): {} deterministic checks not comparable (the "
+          "packings differ; compare `rockcut fingerprint` with docs/regression.md), geometry "
+          "and the statistical tests decide\n",
+          r.baseline_platform, r.not_comparable());
     fmt::print(
-        "{}: {} cases, {} checks ({} deterministic {}, {} statistical tests at a suite-wide "
-        "false-alarm rate "
-        "{}), {} moved, {} regressions, {} missing, {} unexpected: {}\n",
+        "{}: {} cases, {} checks ({} deterministic, {}; {} statistical tests at a suite-wide "
+        "false-alarm rate {}), {} moved, {} regressions, {} missing, {} unexpected: {}\n",
         s.name, r.cases, r.checks.size(), r.checks.size() - r.statistical_tests(),
-        r.exact ? "exact: same numerics as the baseline"
-                : "within round-off: baseline made on " + r.baseline_platform,
+        r.exact ? "exact: same numerics as the baseline" : "only geometry comparable",
         r.statistical_tests(), r.alpha, r.moved(), r.regressions(), r.missing.size(),
         r.unexpected.size(), r.passed() ? "PASSED" : "FAILED");
   }
