@@ -37,6 +37,11 @@ TEST(Fingerprint, OneBitAnywhereChangesIt) {
 }
 
 TEST(Fingerprint, TheCommandGivesTheSameHashesOnOneAndTwoThreads) {
+#if defined(__SANITIZE_ADDRESS__)
+  // 5 s of engine twice is ~5 min under the sanitizers; the Release suite runs it, and
+  // the sanitizers see the same code paths in the lab, cut and generation tests.
+  GTEST_SKIP() << "the Release build runs this test";
+#endif
   auto hashes = [](const char* threads) {
     const CommandResult r =
         run_command({ROCKCUT_EXE, "fingerprint", "--threads", threads, "--format", "json"});
