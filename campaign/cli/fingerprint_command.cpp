@@ -31,7 +31,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-nlohmann::ordered_json packing_record(const std::string& card, double side, int threads) {
+nlohmann::ordered_json packing_fingerprint(const std::string& card, double side, int threads) {
   const auto t0 = std::chrono::steady_clock::now();
   const Material m = load_material(card);
   SpecimenSpec spec;
@@ -45,7 +45,7 @@ nlohmann::ordered_json packing_record(const std::string& card, double side, int 
           {"wall_s", seconds_since(t0)}};
 }
 
-nlohmann::ordered_json lab_record(const std::string& scratch, int threads) {
+nlohmann::ordered_json lab_fingerprint(const std::string& scratch, int threads) {
   const auto t0 = std::chrono::steady_clock::now();
   LabOptions o;
   o.size = 6e-3;
@@ -58,7 +58,7 @@ nlohmann::ordered_json lab_record(const std::string& scratch, int threads) {
           {"wall_s", seconds_since(t0)}};
 }
 
-nlohmann::ordered_json cut_record(int dim, const std::string& scratch, int threads) {
+nlohmann::ordered_json cut_fingerprint(int dim, const std::string& scratch, int threads) {
   const auto t0 = std::chrono::steady_clock::now();
   CutJob job;
   job.material = load_material(dim == 3 ? "vosges-3d" : "vosges-2d");
@@ -85,11 +85,11 @@ void fingerprint(const FingerprintArgs& a) {
   fs::create_directories(scratch);
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   try {
-    rows.push_back(packing_record("vosges-2d", 6e-3, a.threads));
-    rows.push_back(packing_record("vosges-3d", 3e-3, a.threads));
-    rows.push_back(lab_record(scratch.string(), a.threads));
-    rows.push_back(cut_record(2, scratch.string(), a.threads));
-    rows.push_back(cut_record(3, scratch.string(), a.threads));
+    rows.push_back(packing_fingerprint("vosges-2d", 6e-3, a.threads));
+    rows.push_back(packing_fingerprint("vosges-3d", 3e-3, a.threads));
+    rows.push_back(lab_fingerprint(scratch.string(), a.threads));
+    rows.push_back(cut_fingerprint(2, scratch.string(), a.threads));
+    rows.push_back(cut_fingerprint(3, scratch.string(), a.threads));
   } catch (...) {
     fs::remove_all(scratch);
     throw;
