@@ -90,11 +90,6 @@ std::optional<double> number(const std::string& s) {
   return v;
 }
 
-double num(const Json& r, const std::string& k) {
-  if (!r.contains(k) || !r.at(k).is_number()) return kNaN;
-  return r.at(k).get<double>();
-}
-
 bool same_value(const Json& model, const std::string& ref) {
   if (model.is_null()) return false;
   if (model.is_number()) {
@@ -105,13 +100,6 @@ bool same_value(const Json& model, const std::string& ref) {
   }
   if (model.is_string()) return lower(model.get<std::string>()) == lower(ref);
   return false;
-}
-
-std::string text_of(const Json& v) {
-  if (v.is_null()) return "-";
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_number()) return fmt::format("{:g}", v.get<double>());
-  return v.dump();
 }
 
 struct Layout {
@@ -175,27 +163,6 @@ Layout layout_of(const TextTable& t, const CompareOptions& o) {
   return l;
 }
 
-struct ModelGroup {
-  Json key = Json::object();
-  std::vector<const Json*> rows;
-};
-
-std::vector<ModelGroup> model_groups(const Json& rows) {
-  std::vector<std::string> keys;
-  for (const auto& c : cut_parameter_columns())
-    if (c != "seed" && c != "block_width_mm") keys.push_back(c);
-  std::vector<ModelGroup> groups;
-  std::map<std::string, std::size_t> index;
-  for (const auto& r : rows) {
-    Json key = Json::object();
-    for (const auto& k : keys) key[k] = r.contains(k) ? r.at(k) : Json();
-    auto [it, fresh] = index.emplace(key.dump(), groups.size());
-    if (fresh) groups.push_back({key, {}});
-    groups[it->second].rows.push_back(&r);
-  }
-  return groups;
-}
-
 Json interval(double lo, double hi) {
   return std::isfinite(lo) && std::isfinite(hi) ? Json::array({lo, hi}) : Json();
 }
@@ -231,11 +198,12 @@ Json plot_comparison(const Json& rows, const std::string& base, const std::strin
   std::map<std::string, std::vector<const Json*>> series;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (const auto& r : rows) {
-    const double ref = num(r, base + "_ref" + u), mean = num(r, base + u + "_mean");
+    const double ref = number_field(r, base + "_ref" + u),
+                 mean = number_field(r, base + u + "_mean");
     if (!std::isfinite(ref) || !std::isfinite(mean)) continue;
     std::string name = r.value("group", std::string());
     if (!split_by.empty() && r.contains(split_by))
-      name += (name.empty() ? "" : ", ") + split_by + " " + text_of(r.at(split_by));
+      name += (name.empty() ? "" : ", ") + split_by + " " + label_text(r.at(split_by));
     series[name.empty() ? "model" : name].push_back(&r);
     lo = std::min({lo, ref, mean}), hi = std::max({hi, ref, mean});
   }
@@ -252,8 +220,8 @@ Json plot_comparison(const Json& rows, const std::string& base, const std::strin
     Column x{fmt::format("ref{}", n), "", {}}, y{fmt::format("mean{}", n), "", {}},
         ylo{fmt::format("lo{}", n), "", {}}, yhi{fmt::format("hi{}", n), "", {}};
     for (const Json* r : rs) {
-      const double mean = num(*r, base + u + "_mean");
-      x.values.push_back(num(*r, base + "_ref" + u));
+      const double mean = number_field(*r, base + u + "_mean");
+      x.values.push_back(number_field(*r, base + "_ref" + u));
       y.values.push_back(mean);
       const Json& ci = r->at(base + u + "_ci95");
       ylo.values.push_back(ci.is_array() ? ci[0].get<double>() : mean);
@@ -303,7 +271,7 @@ Comparison compare_with_reference(const Json& cut_rows, const CompareOptions& o)
     throw ReferenceError(e.what());
   }
   const Layout l = layout_of(t, o);
-  const std::vector<ModelGroup> groups = model_groups(cut_rows);
+  const std::vector<RowGroup> groups = group_rows(cut_rows, {});
   Comparison c;
   c.model_groups = groups.size();
   c.reference_rows = t.rows.size();
@@ -324,7 +292,7 @@ Comparison compare_with_reference(const Json& cut_rows, const CompareOptions& o)
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const auto& ref = t.rows[r];
     for (std::size_t gi = 0; gi < groups.size(); ++gi) {
-      const ModelGroup& g = groups[gi];
+      const RowGroup& g = groups[gi];
       bool match = true;
       for (const auto& [k, model] : l.parameters)
         if (!ref[k].empty() && !same_value(g.key.value(model, Json()), ref[k])) match = false;
@@ -335,7 +303,7 @@ Comparison compare_with_reference(const Json& cut_rows, const CompareOptions& o)
         if (!ref[k].empty()) row[model] = g.key.value(model, Json());
       std::string label;
       for (const auto& key : label_keys)
-        label += (label.empty() ? "" : ", ") + key + "=" + text_of(g.key[key]);
+        label += (label.empty() ? "" : ", ") + key + "=" + label_text(g.key[key]);
       if (!label.empty()) row["group"] = label;
       row["n"] = g.rows.size();
       Json seeds = Json::array();
@@ -343,13 +311,13 @@ Comparison compare_with_reference(const Json& cut_rows, const CompareOptions& o)
       row["seeds"] = seeds;
       for (const auto& [k, q] : l.quantities) {
         std::vector<double> v;
-        for (const Json* m : g.rows) v.push_back(num(*m, q->model));
+        for (const Json* m : g.rows) v.push_back(number_field(*m, q->model));
         add_quantity(row, v, number(ref[k]).value_or(kNaN), q->base, q->unit, o.level);
       }
       for (const auto& [k, km, s] : l.spreads) {
         std::vector<double> v;
         for (const Json* m : g.rows)
-          v.push_back(num(*m, s->model_std) / std::abs(num(*m, s->model_mean)));
+          v.push_back(number_field(*m, s->model_std) / std::abs(number_field(*m, s->model_mean)));
         const double ref_cv = number(ref[k]).value_or(kNaN) / number(ref[km]).value_or(kNaN);
         add_quantity(row, v, ref_cv, s->base, "", o.level);
       }

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "core/material.h"
@@ -42,6 +43,17 @@ nlohmann::ordered_json pass_json(const PassResult& p, int dim) {
   j["fn_max_n"] = p.metrics.fn_max;
   j["fl_mean_n"] = p.metrics.fl_mean;
   j["fl_std_n"] = p.metrics.fl_std;
+  // The steady window's own uncertainty (batch means, core/cut_signal.h): null when the
+  // window is too short to batch.
+  const WindowPrecision& q = p.metrics.precision;
+  auto finite = [](double v) {
+    return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
+  };
+  j["e_ci95_pct"] = finite(q.e_pct);
+  j["m_ci95_pct"] = finite(q.m_pct);
+  j["ft_ci95_n"] = finite(q.ft_half);
+  j["fn_ci95_n"] = finite(q.fn_half);
+  j["precision_batches"] = {{"batches", q.batches}, {"samples_per_batch", q.batch_size}};
   if (dim == 2) {
     j["ft_mean_n_per_cm"] = p.metrics.ft_mean / 100.0;
     j["fn_mean_n_per_cm"] = p.metrics.fn_mean / 100.0;

@@ -28,24 +28,6 @@ constexpr double kEsMinR2 = 0.5;  // the floor below which an E-S line explains 
 const std::vector<std::string> kWear = {"cutter_name", "edge", "wearflat_mm", "chamfer_angle_deg",
                                         "chamfer_length_mm"};
 
-double num(const Records& r, const std::string& k) {
-  if (!r.contains(k) || !r.at(k).is_number()) return kNaN;
-  return r.at(k).get<double>();
-}
-
-std::string text_of(const Records& v) {
-  if (v.is_null()) return "-";
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_number()) return fmt::format("{:g}", v.get<double>());
-  return v.dump();
-}
-
-struct Group {
-  Records key = Records::object();  // the fixed parameters
-  std::vector<const Records*> rows;
-  std::string label;
-};
-
 // Row indices bucketed by a label (rows without one are left out), buckets in order of
 // first appearance.
 template <class LabelOf>
@@ -62,10 +44,21 @@ std::vector<std::pair<std::string, std::vector<std::size_t>>> buckets(const Reco
   return out;
 }
 
-// Groups rows by every parameter column except `free`, the seed (replicates pool) and the
-// 3D block width, which follows the groove (2.5 x its width) and so the DOC and cutter.
-// The label names only the fixed parameters that differ between groups.
-std::vector<Group> group_rows(const Records& rows, const std::vector<std::string>& free) {
+}  // namespace
+
+double number_field(const Records& row, const std::string& key) {
+  if (!row.contains(key) || !row.at(key).is_number()) return kNaN;
+  return row.at(key).get<double>();
+}
+
+std::string label_text(const Records& v) {
+  if (v.is_null()) return "-";
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number()) return fmt::format("{:g}", v.get<double>());
+  return v.dump();
+}
+
+std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::string>& free) {
   std::vector<std::string> keys;
   for (const auto& c : cut_parameter_columns())
     if (std::find(free.begin(), free.end(), c) == free.end() && c != "seed" && c != "block_width_mm")
@@ -75,9 +68,9 @@ std::vector<Group> group_rows(const Records& rows, const std::vector<std::string
     for (const auto& k : keys) key[k] = r.contains(k) ? r.at(k) : Records();
     return key;
   };
-  std::vector<Group> groups;
+  std::vector<RowGroup> groups;
   for (const auto& [id, idx] : buckets(rows, [&](const Records& r) { return std::optional(key_of(r).dump()); })) {
-    Group g{key_of(rows[idx.front()]), {}, ""};
+    RowGroup g{key_of(rows[idx.front()]), {}, ""};
     for (std::size_t i : idx) g.rows.push_back(&rows[i]);
     groups.push_back(std::move(g));
   }
@@ -88,11 +81,14 @@ std::vector<Group> group_rows(const Records& rows, const std::vector<std::string
     if (seen.size() > 1) varying.push_back(k);
   }
   for (auto& g : groups) {
-    for (const auto& k : varying) g.label += (g.label.empty() ? "" : ", ") + k + "=" + text_of(g.key[k]);
+    for (const auto& k : varying)
+      g.label += (g.label.empty() ? "" : ", ") + k + "=" + label_text(g.key[k]);
     if (g.label.empty()) g.label = "all";
   }
   return groups;
 }
+
+namespace {
 
 // Columns of unequal length padded with NaN (gnuplot skips the gaps).
 Table padded(std::vector<Column> cols) {
@@ -127,7 +123,7 @@ struct MeanInterval {
 MeanInterval mean_interval(const std::vector<const Records*>& rows, const std::string& key) {
   std::vector<double> v;
   for (const Records* r : rows)
-    if (const double x = num(*r, key); std::isfinite(x)) v.push_back(x);
+    if (const double x = number_field(*r, key); std::isfinite(x)) v.push_back(x);
   const SampleSummary s = summarize(v);
   MeanInterval out;
   if (s.n == 0) return out;
@@ -187,14 +183,15 @@ Records summarize_es(const Records& rows, const SummaryOptions& o) {
   plot.x_label = "drilling strength S (MPa)";
   plot.y_label = "specific energy E (MPa)";
   int n = 0;
-  for (const Group& g : group_rows(rows, vary)) {
+  for (const RowGroup& g : group_rows(rows, vary)) {
     std::vector<double> s, e;
     std::optional<std::size_t> sharp;
     for (const Records* r : g.rows) {
-      if (!std::isfinite(num(*r, "s_mpa")) || !std::isfinite(num(*r, "e_mpa"))) continue;
+      if (!std::isfinite(number_field(*r, "s_mpa")) || !std::isfinite(number_field(*r, "e_mpa")))
+        continue;
       if (r->value("edge", "") == "sharp" && !sharp) sharp = s.size();
-      s.push_back(num(*r, "s_mpa"));
-      e.push_back(num(*r, "e_mpa"));
+      s.push_back(number_field(*r, "s_mpa"));
+      e.push_back(number_field(*r, "e_mpa"));
     }
     const EsFit f = fit_es(s, e, sharp);
     const std::string why_not = es_fit_meaningless(f);
@@ -245,11 +242,11 @@ Records summarize_optimal_doc(const Records& rows, const SummaryOptions& o) {
   plot.x_label = "depth of cut (mm)";
   plot.y_label = "specific energy E (MPa)";
   int n = 0;
-  for (const Group& g : group_rows(rows, {"doc_mm"})) {
+  for (const RowGroup& g : group_rows(rows, {"doc_mm"})) {
     std::vector<double> d, e;
     for (const Records* r : g.rows)
-      if (std::isfinite(num(*r, "e_mpa")) && std::isfinite(num(*r, "doc_mm")))
-        d.push_back(num(*r, "doc_mm")), e.push_back(num(*r, "e_mpa"));
+      if (std::isfinite(number_field(*r, "e_mpa")) && std::isfinite(number_field(*r, "doc_mm")))
+        d.push_back(number_field(*r, "doc_mm")), e.push_back(number_field(*r, "e_mpa"));
     const OptimalDocFit f = fit_optimal_doc(d, e);
     Records j;
     j["group"] = g.label;
@@ -315,17 +312,20 @@ struct EnvelopeSeries {
 // Lab rows per synthetic rock (dimension and card): two cards never share a fit.
 std::vector<EnvelopeSeries> synthetic_series(const Records& lab) {
   auto name_of = [](const Records& r) -> std::optional<std::string> {
-    if (!std::isfinite(num(r, "sigma3_mpa")) || !std::isfinite(num(r, "peak_stress_mpa"))) return std::nullopt;
+    if (!std::isfinite(number_field(r, "sigma3_mpa")) ||
+        !std::isfinite(number_field(r, "peak_stress_mpa")))
+      return std::nullopt;
     std::string name = r.value("material", std::string("synthetic rock"));
-    if (r.contains("dim") && r.at("dim").is_string()) name += " (" + r.at("dim").get<std::string>() + ")";
+    if (r.contains("dim") && r.at("dim").is_string())
+      name += " (" + r.at("dim").get<std::string>() + ")";
     return name;
   };
   std::vector<EnvelopeSeries> out;
   for (const auto& [name, idx] : buckets(lab, name_of)) {
     EnvelopeSeries s{name, lab[idx.front()].value("material", std::string()), {}, {}};
     for (std::size_t i : idx) {
-      s.s3.push_back(num(lab[i], "sigma3_mpa"));
-      s.s1.push_back(num(lab[i], "peak_stress_mpa"));
+      s.s3.push_back(number_field(lab[i], "sigma3_mpa"));
+      s.s1.push_back(number_field(lab[i], "peak_stress_mpa"));
     }
     out.push_back(std::move(s));
   }
@@ -479,15 +479,16 @@ Records summarize_eopt_model(const Records& rows, const Records& lab, const Summ
   double m_sum = 0.0;
   int m_n = 0;
   for (const auto& r : sharp) {
-    const auto it = dopt.find(num(r, "confinement_mpa"));
-    if (it != dopt.end() && std::abs(num(r, "doc_mm") - it->second) <= 0.3 && std::isfinite(num(r, "m")))
-      m_sum += num(r, "m"), ++m_n;
+    const auto it = dopt.find(number_field(r, "confinement_mpa"));
+    if (it != dopt.end() && std::abs(number_field(r, "doc_mm") - it->second) <= 0.3 &&
+        std::isfinite(number_field(r, "m")))
+      m_sum += number_field(r, "m"), ++m_n;
   }
   if (m_n == 0)
     for (const auto& r : sharp)
-      if (std::isfinite(num(r, "m"))) m_sum += num(r, "m"), ++m_n;
+      if (std::isfinite(number_field(r, "m"))) m_sum += number_field(r, "m"), ++m_n;
   const double m_mean = m_sum / m_n;
-  const double back_rake = num(sharp[0], "back_rake_deg");
+  const double back_rake = number_field(sharp[0], "back_rake_deg");
   EoptModel model{eopt.begin()->second, {{0, 5, phi[0]}, {5, 30, phi[1]}, {30, 70, phi[2]}},
                   theta_f_deg(m_mean, back_rake)};
   out["e0_mpa"] = model.e0_mpa;
@@ -544,7 +545,9 @@ namespace {
 std::vector<std::pair<std::string, Records>> facets(const Records& rows, const std::vector<std::string>& by) {
   auto label_of = [&](const Records& r) {
     std::string label;
-    for (const auto& k : by) label += (label.empty() ? "" : ", ") + k + "=" + text_of(r.contains(k) ? r.at(k) : Records());
+    for (const auto& k : by)
+      label +=
+          (label.empty() ? "" : ", ") + k + "=" + label_text(r.contains(k) ? r.at(k) : Records());
     return std::optional(label);
   };
   std::vector<std::pair<std::string, Records>> out;
@@ -584,9 +587,9 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
     std::vector<std::string> free = o.by;
     free.push_back(o.x);
     int n = 0;
-    for (const Group& g : group_rows(facet_rows, free)) {
+    for (const RowGroup& g : group_rows(facet_rows, free)) {
       std::map<double, std::vector<const Records*>> by_x;
-      for (const Records* r : g.rows) by_x[num(*r, o.x)].push_back(r);
+      for (const Records* r : g.rows) by_x[number_field(*r, o.x)].push_back(r);
       ++n;
       Column cx{fmt::format("x{}", n), "", {}}, ce{fmt::format("e{}", n), "MPa", {}}, cm{fmt::format("m{}", n), "", {}};
       Column elo{fmt::format("elo{}", n), "MPa", {}}, ehi{fmt::format("ehi{}", n), "MPa", {}},
@@ -678,11 +681,12 @@ Records summarize_surface(const Records& rows, const SummaryOptions& o) {
   Records groups = Records::array();
   Records plots = Records::array();
   int n = 0;
-  for (const Group& g : group_rows(rows, {o.surface_x, o.surface_y})) {
+  for (const RowGroup& g : group_rows(rows, {o.surface_x, o.surface_y})) {
     std::vector<double> x, y, e;
     for (const Records* r : g.rows)
-      if (std::isfinite(num(*r, "e_mpa")))
-        x.push_back(num(*r, o.surface_x)), y.push_back(num(*r, o.surface_y)), e.push_back(num(*r, "e_mpa"));
+      if (std::isfinite(number_field(*r, "e_mpa")))
+        x.push_back(number_field(*r, o.surface_x)), y.push_back(number_field(*r, o.surface_y)),
+            e.push_back(number_field(*r, "e_mpa"));
     const QuadraticSurfaceFit f = fit_quadratic_surface(x, y, e);
     Records j;
     j["group"] = g.label;

@@ -39,4 +39,19 @@ Records summarize_surface(const Records& cut_rows, const SummaryOptions& o);
 // The job-parameter columns of a cut row (what groups are made of).
 const std::vector<std::string>& cut_parameter_columns();
 
+// A number field of a result row; NaN when it is absent or not a number.
+double number_field(const Records& row, const std::string& key);
+// A parameter value as a label shows it ("-" for none, %g for numbers).
+std::string label_text(const Records& v);
+
+// Result rows that share every parameter column except `free`, the seed (replicates pool)
+// and the 3D block width (it follows the groove, so the DOC and the cutter), in order of
+// first appearance. The label names only the fixed parameters that differ between groups.
+struct RowGroup {
+  Records key = Records::object();  // the fixed parameters
+  std::vector<const Records*> rows;
+  std::string label;
+};
+std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::string>& free);
+
 }  // namespace rockcut

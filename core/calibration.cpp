@@ -1,18 +1,18 @@
 #include "core/calibration.h"
 
-#include <chrono>
-#include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <limits>
-#include <sstream>
-
 #include <fmt/format.h>
-#include <nlopt.hpp>
 #include <oneapi/tbb/task_group.h>
 #include <yaml-cpp/yaml.h>
 
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <nlopt.hpp>
+#include <sstream>
+
 #include "core/specimen.h"
+#include "core/target_file.h"
 
 namespace rockcut {
 
@@ -34,19 +34,8 @@ double required_number(const YAML::Node& n, const std::string& key, const std::s
 }  // namespace
 
 CalibrationTarget load_target(const std::string& name_or_path) {
-  std::string path = name_or_path;
-  if (!std::filesystem::exists(path))
-    path = std::string(ROCKCUT_SOURCE_DIR) + "/materials/targets/" + name_or_path + ".yaml";
-  if (!std::filesystem::exists(path))
-    throw std::runtime_error(fmt::format(
-        "calibration target '{}' not found (neither a file nor materials/targets/{}.yaml)",
-        name_or_path, name_or_path));
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(fmt::format("{}: {}", path, e.what()));
-  }
+  std::string path;
+  const YAML::Node root = load_target_yaml(name_or_path, "calibration target", path);
   CalibrationTarget t;
   t.name = root["name"] ? root["name"].as<std::string>() : name_or_path;
   t.source = root["source"] ? root["source"].as<std::string>() : "";

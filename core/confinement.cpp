@@ -257,10 +257,6 @@ void ShiningLamp::shine(int lamp, const std::vector<Vec3>& x, const std::vector<
           }
         }
       }
-      if (tri_start_[b + 1] > tri_start_[b]) {
-        for (std::size_t t = 0; t < tiles_u; ++t) refresh(t);
-      }
-
       for (std::uint32_t k = band_start_[b]; k < band_start_[b + 1]; ++k) {
         const std::uint32_t i = band_items_[k];
         const auto [uc, vc, wc] = uvw_[i];

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -298,7 +299,60 @@ CutMetrics cut_metrics(const std::vector<double>& x, const std::vector<double>& 
   c.m = nn.mean != 0.0 ? t.mean / nn.mean : std::numeric_limits<double>::quiet_NaN();
   c.cracks_penetration = cracks[w.begin] - cracks.front();
   c.cracks_per_mm = rate_per_mm(x, cracks, w);
+  c.precision = window_precision(ft, fn, w);
   return c;
+}
+
+WindowPrecision window_precision(const std::vector<double>& ft, const std::vector<double>& fn,
+                                 const SteadyWindow& w, std::size_t batches, double level) {
+  if (ft.size() != fn.size())
+    throw std::invalid_argument(
+        fmt::format("window_precision: Ft has {} samples, Fn {}", ft.size(), fn.size()));
+  check_window(w, ft.size(), "window_precision");
+  if (batches < 2 || !(level > 0.0 && level < 1.0))
+    throw std::invalid_argument(
+        fmt::format("window_precision: need 2 or more batches and a level in (0, 1), got {} and {}",
+                    batches, level));
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  WindowPrecision p;
+  p.ft_half = p.fn_half = p.e_pct = p.m_pct = kNaN;
+  const std::size_t n = w.end - w.begin, b = n / batches;
+  if (b < 2) return p;
+  p.batches = batches;
+  p.batch_size = b;
+  // The remainder is dropped at the start, next to the transient the window cut off.
+  const std::size_t first = w.end - batches * b;
+  std::vector<double> mt(batches), mn(batches);
+  for (std::size_t k = 0; k < batches; ++k) {
+    double st = 0.0, sn = 0.0;
+    for (std::size_t i = first + k * b; i < first + (k + 1) * b; ++i) st += ft[i], sn += fn[i];
+    mt[k] = st / static_cast<double>(b);
+    mn[k] = sn / static_cast<double>(b);
+  }
+  const auto kd = static_cast<double>(batches);
+  auto mean_of = [&](const std::vector<double>& v) {
+    double s = 0.0;
+    for (double x : v) s += x;
+    return s / kd;
+  };
+  auto sd_of = [&](const std::vector<double>& v, double mean) {
+    double ss = 0.0;
+    for (double x : v) ss += (x - mean) * (x - mean);
+    return std::sqrt(ss / (kd - 1.0));
+  };
+  const double t = boost::math::quantile(boost::math::students_t(kd - 1.0), 0.5 + level / 2.0);
+  const double ft_mean = mean_of(mt), fn_mean = mean_of(mn);
+  p.ft_half = t * sd_of(mt, ft_mean) / std::sqrt(kd);
+  p.fn_half = t * sd_of(mn, fn_mean) / std::sqrt(kd);
+  p.e_pct = ft_mean != 0.0 ? 100.0 * p.ft_half / std::abs(ft_mean) : kNaN;
+  if (fn_mean != 0.0 && ft_mean != 0.0) {
+    const double m = ft_mean / fn_mean;
+    std::vector<double> r(batches);
+    for (std::size_t k = 0; k < batches; ++k) r[k] = mt[k] - m * mn[k];
+    const double m_half = t * sd_of(r, 0.0) / std::sqrt(kd) / std::abs(fn_mean);
+    p.m_pct = 100.0 * m_half / std::abs(m);
+  }
+  return p;
 }
 
 }  // namespace rockcut

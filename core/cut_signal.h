@@ -103,6 +103,31 @@ SignalStats stats(const std::vector<double>& v, std::size_t begin, std::size_t e
 double rate_per_mm(const std::vector<double>& x, const std::vector<double>& cumulative,
                    const SteadyWindow& w, double mm_per_x_unit = 1e3);
 
+// How well a window pins the mean forces down. The samples of a cut are serially
+// correlated (a chip or a crushing event spans many samples), so their standard error
+// would be far too small; the estimator is non-overlapping batch means (Schmeiser 1982;
+// Law & Kelton, "Simulation Modeling and Analysis", ch. 9): the window is cut into
+// `batches` consecutive batches of equal size (the remainder dropped at the window's
+// start), the batch means are taken as independent, and the half-width is
+// t(level, k - 1) x sd(batch means) / sqrt(k). With k = 10 batches (Schmeiser's 10-30,
+// the low end because a window holds 50-200 samples), a batch spans 0.5-2 mm of travel,
+// longer than a chip at the DOCs cut here. M = mean Ft / mean Fn is a ratio of means: its
+// half-width is the ratio estimator's, from the batch residuals Ft_j - M Fn_j divided by
+// mean Fn. E = Ft/Ac with a fixed Ac, so E's relative half-width is Ft's.
+struct WindowPrecision {
+  std::size_t batches = 0, batch_size = 0;  // 0 batches: the window is too short
+  double ft_half = 0, fn_half = 0;          // N, half-widths of the window means
+  double e_pct = 0, m_pct = 0;              // 100 x half-width / mean, for E and M
+};
+
+// Batch-means half-widths of mean Ft, mean Fn, E and M over window `w` (see
+// WindowPrecision). NaN half-widths, with batches = 0, for a window shorter than
+// 2 x `batches` samples. Throws std::invalid_argument for mismatched sizes, a window
+// outside the signals, fewer than 2 batches or a level outside (0, 1).
+WindowPrecision window_precision(const std::vector<double>& ft, const std::vector<double>& fn,
+                                 const SteadyWindow& w, std::size_t batches = 10,
+                                 double level = 0.95);
+
 // E = Ft/Ac, S = Fn/Ac, M = Ft/Fn, from the window means; in Pa for forces in N and Ac
 // in m^2 (2D: forces per 1 m thickness with Ac = d x 1 m).
 struct CutMetrics {
@@ -112,6 +137,7 @@ struct CutMetrics {
   double e = 0, s = 0, m = 0;                  // M is NaN when fn_mean is 0
   double cracks_penetration = 0;  // cracks[begin] - cracks[0]: formed before the window
   double cracks_per_mm = 0;       // rate_per_mm over the window
+  WindowPrecision precision;      // window_precision with its defaults
 };
 
 // Metrics of one cut over window `w` of the raw (or, for 2D, already smoothed) signals.

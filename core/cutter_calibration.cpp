@@ -8,10 +8,10 @@
 #include <boost/math/tools/minima.hpp>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 
 #include "core/cutting.h"
+#include "core/target_file.h"
 
 namespace rockcut {
 
@@ -41,16 +41,11 @@ void only_keys(const std::string& path, const YAML::Node& map, const std::string
   }
 }
 
-std::string target_path(const std::string& name_or_path) {
-  if (std::filesystem::exists(name_or_path)) return name_or_path;
-  return std::string(ROCKCUT_SOURCE_DIR) + "/materials/targets/" + name_or_path + ".yaml";
-}
-
 }  // namespace
 
 bool is_cutting_target(const std::string& name_or_path) {
   try {
-    const YAML::Node root = YAML::LoadFile(target_path(name_or_path));
+    const YAML::Node root = YAML::LoadFile(target_file(name_or_path));
     return root.IsMap() && root["kind"] && root["kind"].as<std::string>() == "cutting";
   } catch (const YAML::Exception&) {
     return false;  // the lab loader reports what is wrong with it
@@ -58,17 +53,8 @@ bool is_cutting_target(const std::string& name_or_path) {
 }
 
 CuttingTarget load_cutting_target(const std::string& name_or_path) {
-  const std::string path = target_path(name_or_path);
-  if (!std::filesystem::exists(path))
-    throw std::runtime_error(
-        fmt::format("cutting target '{}' not found (neither a file nor materials/targets/{}.yaml)",
-                    name_or_path, name_or_path));
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(fmt::format("{}: {}", path, e.what()));
-  }
+  std::string path;
+  const YAML::Node root = load_target_yaml(name_or_path, "cutting target", path);
   if (!root.IsMap()) throw std::runtime_error(path + ": a cutting target is a map");
   only_keys(path, root, "",
             {"name", "kind", "source", "held_out", "cutter", "fidelity", "seeds", "friction_range",

@@ -334,45 +334,6 @@ std::vector<std::string> csv_fields(const std::string& line) {
 
 }  // namespace
 
-Table read_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(fmt::format("read_csv: cannot open '{}'", path));
-  Table t;
-  std::string line;
-  if (!std::getline(in, line)) throw std::runtime_error(fmt::format("{}: empty file, no header", path));
-  for (const std::string& h : csv_fields(line)) {
-    Column c;
-    const auto open = h.rfind(" [");
-    if (open != std::string::npos && h.size() > open + 2 && h.back() == ']') {
-      c.name = h.substr(0, open);
-      c.unit = h.substr(open + 2, h.size() - open - 3);
-    } else {
-      c.name = h;
-    }
-    t.columns.push_back(std::move(c));
-  }
-  for (int n = 2; std::getline(in, line); ++n) {
-    if (line.empty() || line == "\r") continue;
-    const auto fields = csv_fields(line);
-    if (fields.size() != t.columns.size())
-      throw std::runtime_error(
-          fmt::format("{}:{}: {} fields where the header has {}", path, n, fields.size(), t.columns.size()));
-    for (std::size_t k = 0; k < fields.size(); ++k) {
-      const std::string& f = fields[k];
-      double v = std::numeric_limits<double>::quiet_NaN();
-      if (!f.empty()) {
-        char* end = nullptr;
-        v = std::strtod(f.c_str(), &end);
-        if (end == f.c_str() || *end != '\0')
-          throw std::runtime_error(
-              fmt::format("{}:{}: column '{}': '{}' is not a number", path, n, t.columns[k].name, f));
-      }
-      t.columns[k].values.push_back(v);
-    }
-  }
-  return t;
-}
-
 TextTable read_csv_text(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(fmt::format("cannot open '{}'", path));
@@ -384,10 +345,41 @@ TextTable read_csv_text(const std::string& path) {
     if (line.empty() || line == "\r") continue;
     auto fields = csv_fields(line);
     if (fields.size() != t.header.size())
-      throw std::runtime_error(
-          fmt::format("{}:{}: {} fields where the header has {}", path, n, fields.size(), t.header.size()));
+      throw std::runtime_error(fmt::format("{}:{}: {} fields where the header has {}", path, n,
+                                           fields.size(), t.header.size()));
     t.rows.push_back(std::move(fields));
     t.lines.push_back(n);
+  }
+  return t;
+}
+
+Table read_csv(const std::string& path) {
+  const TextTable text = read_csv_text(path);
+  Table t;
+  for (const std::string& h : text.header) {
+    Column c;
+    const auto open = h.rfind(" [");
+    if (open != std::string::npos && h.size() > open + 2 && h.back() == ']') {
+      c.name = h.substr(0, open);
+      c.unit = h.substr(open + 2, h.size() - open - 3);
+    } else {
+      c.name = h;
+    }
+    t.columns.push_back(std::move(c));
+  }
+  for (std::size_t r = 0; r < text.rows.size(); ++r) {
+    for (std::size_t k = 0; k < text.header.size(); ++k) {
+      const std::string& f = text.rows[r][k];
+      double v = std::numeric_limits<double>::quiet_NaN();
+      if (!f.empty()) {
+        char* end = nullptr;
+        v = std::strtod(f.c_str(), &end);
+        if (end == f.c_str() || *end != '\0')
+          throw std::runtime_error(fmt::format("{}:{}: column '{}': '{}' is not a number", path,
+                                               text.lines[r], t.columns[k].name, f));
+      }
+      t.columns[k].values.push_back(v);
+    }
   }
   return t;
 }

@@ -305,5 +305,72 @@ TEST(CutSignalMetrics, CrackRateFromLinearCumulativeCount) {
   EXPECT_THROW(rate_per_mm(x, std::vector<double>(5), w), std::invalid_argument);
 }
 
+// Batch means by hand: 10 batches of 10 samples alternating 90 / 110 N, with 5 samples
+// before them (the remainder, dropped at the window's start) at an absurd value.
+TEST(CutSignalPrecision, BatchMeansHalfWidthByHand) {
+  std::vector<double> ft(105), fn(105);
+  for (std::size_t i = 0; i < 5; ++i) ft[i] = 1e6;
+  for (std::size_t k = 0; k < 10; ++k)
+    for (std::size_t i = 0; i < 10; ++i) ft[5 + 10 * k + i] = k % 2 ? 110.0 : 90.0;
+  for (std::size_t i = 0; i < ft.size(); ++i) fn[i] = ft[i] / 2.0;  // M = 2 exactly
+  SteadyWindow w;
+  w.begin = 0;
+  w.end = 105;
+  const WindowPrecision p = window_precision(ft, fn, w);
+  EXPECT_EQ(p.batches, 10U);
+  EXPECT_EQ(p.batch_size, 10U);
+  // Batch means +-10 about 100: sd = 10 sqrt(10/9); t(0.975, 9) = 2.2621571628.
+  const double half = 2.2621571628 * 10.0 * std::sqrt(10.0 / 9.0) / std::sqrt(10.0);
+  EXPECT_NEAR(p.ft_half, half, 1e-8);
+  EXPECT_NEAR(p.fn_half, half / 2.0, 1e-8);
+  EXPECT_NEAR(p.e_pct, half, 1e-8);  // mean 100 N: the half-width in N is the %
+  EXPECT_NEAR(p.m_pct, 0.0, 1e-9);   // Ft and Fn move together: M is exact
+  // Fn constant instead: the ratio's batch residuals are Ft's, over mean Fn = 50.
+  const std::vector<double> flat(105, 50.0);
+  const WindowPrecision q = window_precision(ft, flat, w);
+  EXPECT_NEAR(q.m_pct, half, 1e-8);  // (half / 50) / M 2, in %
+
+  // Too short to batch: 19 samples make batches of one.
+  w.end = 19;
+  const WindowPrecision s = window_precision(ft, fn, w);
+  EXPECT_EQ(s.batches, 0U);
+  EXPECT_TRUE(std::isnan(s.e_pct));
+  EXPECT_THROW(window_precision(ft, std::vector<double>(3), w), std::invalid_argument);
+  EXPECT_THROW(window_precision(ft, fn, w, 1), std::invalid_argument);
+  EXPECT_THROW(window_precision(ft, fn, w, 10, 1.0), std::invalid_argument);
+}
+
+// Correlated samples (AR(1), phi 0.8: an integrated correlation time of 9 samples): the naive
+// standard error of the window mean is far too small, batch means are not. Over 400
+// windows of 300 samples about a known mean, the batch-means 95 % interval covers it
+// close to 95 % of the time; the i.i.d. interval with the same samples covers it far
+// less often.
+TEST(CutSignalPrecision, BatchMeansCoverCorrelatedSignals) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  constexpr double kMean = 100.0, kPhi = 0.8;
+  int covered = 0, covered_iid = 0;
+  constexpr int kWindows = 400;
+  for (int r = 0; r < kWindows; ++r) {
+    std::vector<double> ft(300), fn(300, 1.0);
+    double e = noise(rng) / std::sqrt(1.0 - kPhi * kPhi);  // stationary from the start
+    for (double& v : ft) {
+      v = kMean + 5.0 * e;
+      e = kPhi * e + noise(rng);
+    }
+    SteadyWindow w;
+    w.begin = 0;
+    w.end = ft.size();
+    const WindowPrecision p = window_precision(ft, fn, w);
+    const SignalStats st = stats(ft, 0, ft.size());
+    if (std::abs(st.mean - kMean) <= p.ft_half) ++covered;
+    if (std::abs(st.mean - kMean) <= 1.968 * st.std / std::sqrt(300.0)) ++covered_iid;
+  }
+  const double coverage = static_cast<double>(covered) / kWindows;
+  EXPECT_GT(coverage, 0.88);
+  EXPECT_LT(coverage, 0.99);
+  EXPECT_LT(static_cast<double>(covered_iid) / kWindows, 0.6);
+}
+
 }  // namespace
 }  // namespace rockcut
