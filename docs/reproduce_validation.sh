@@ -26,6 +26,18 @@ $rc compare results/validation-protocol-1-3d.db --reference "$ref" --out docs/va
 $rc compare results/validation-protocol-1-2d.db --reference "$ref" --skip cutter \
   --out docs/validation/compare-2d-standard
 $rc summary results/validation-protocol-1-2d.db --x confinement_mpa --by doc_mm
+# The 3D standard profile (18 cuts, ~40 min here): ROCKCUT_STANDARD=1.
+if [ -n "${ROCKCUT_STANDARD:-}" ]; then
+  if [ -z "${ROCKCUT_NO_RUN:-}" ]; then
+    rm -rf results/validation-protocol-1-3d-standard results/validation-protocol-1-3d-standard.db*
+    $rc run studies/validation-protocol-1-3d-standard.yaml --quiet
+  fi
+  $rc query results/validation-protocol-1-3d-standard.db --columns $cols,seed \
+    --format csv > docs/data/validation-3d-standard.csv
+  $rc compare results/validation-protocol-1-3d-standard.db --reference "$ref" \
+    --out docs/validation/compare-3d-standard
+  python3 docs/experiments/along_cut.py results/validation-protocol-1-3d-standard.db
+fi
 # A 2D snapshot at the end of a cut: the crushed ribbon under pressure.
 $rc cut --dim 2d --doc-mm 0.5 --confinement-mpa 20 --fidelity standard --seed 1 --snapshots \
   --out results/validation-snapshot-2d --quiet --format json > /dev/null

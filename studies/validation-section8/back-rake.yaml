@@ -1,0 +1,9 @@
+# Brief section 8: E increases and M decreases with back rake (sharp circular, DOC 1 mm).
+study: section8-back-rake
+kind: cut
+defaults: {dim: 3d, material: vosges-3d, fidelity: quick, cutter: circular, edge: sharp,
+           doc_mm: 1, side_rake_deg: 0, velocity_m_s: 1}
+factors:
+  confinement_mpa: [0, 20]
+  back_rake_deg: [15, 30, 45]
+replicates: 3

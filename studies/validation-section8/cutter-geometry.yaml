@@ -1,0 +1,17 @@
+# Brief section 8: a chamfer lowers M strongly and raises E mildly; a wear flat raises Fn
+# more than Ft (M falls with wear) and the (Ft, Fn) points of growing wear line up.
+# Back rake 15, side rake 0, DOC 1 mm.
+study: section8-cutter-geometry
+kind: cut
+defaults: {dim: 3d, material: vosges-3d, fidelity: quick, doc_mm: 1, back_rake_deg: 15,
+           side_rake_deg: 0, velocity_m_s: 1}
+cutters:
+  circ-sharp: {cutter: circular, edge: sharp}
+  circ-45x0.5: {cutter: circular, edge: chamfered, chamfer_angle_deg: 45, chamfer_length_mm: 0.5}
+  rect-sharp: {cutter: rectangular, edge: sharp}
+  rect-worn-1: {cutter: rectangular, edge: blunt, wearflat_mm: 1.0}
+  rect-worn-2: {cutter: rectangular, edge: blunt, wearflat_mm: 2.0}
+factors:
+  confinement_mpa: [0, 20]
+  cutter: [circ-sharp, circ-45x0.5, rect-sharp, rect-worn-1, rect-worn-2]
+replicates: 3

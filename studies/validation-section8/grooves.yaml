@@ -1,0 +1,11 @@
+# Brief section 8: a second pass in a groove needs much less energy than the first, less
+# so at high confinement (sharp circular, 1 mm then 1 mm at 50 % overlap).
+study: section8-grooves
+kind: cut
+defaults: {dim: 3d, material: vosges-3d, fidelity: quick, cutter: circular, edge: sharp,
+           back_rake_deg: 15, side_rake_deg: 0, velocity_m_s: 1}
+factors:
+  confinement_mpa: [0, 20]
+  passes:
+    - [{doc_mm: 1}, {doc_mm: 1, overlap_pct: 50}]
+replicates: 3

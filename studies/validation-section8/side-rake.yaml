@@ -1,0 +1,10 @@
+# Brief section 8: side rake matters little up to ~20 deg, then raises E (sharp circular,
+# back rake 15, DOC 1 mm).
+study: section8-side-rake
+kind: cut
+defaults: {dim: 3d, material: vosges-3d, fidelity: quick, cutter: circular, edge: sharp,
+           doc_mm: 1, back_rake_deg: 15, velocity_m_s: 1}
+factors:
+  confinement_mpa: [0, 20]
+  side_rake_deg: [0, 20, 40, 60]
+replicates: 3
