@@ -94,20 +94,31 @@ class SequentialPlacement {
     cells_.resize(static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2]);
   }
   Vec3 place(Rng& rng, const Vec3& zlo, const Vec3& zhi, double r) {
+    // Random sequential placement. A large ball drawn late in a zone can find few free
+    // spots among the small ones already there; it keeps trying rather than being put
+    // down overlapping (an overlap at the start of the growth blows the packing up).
+    // Balls that find room within the first 200 tries draw exactly as before.
     Vec3 x;
-    for (int attempt = 0; attempt < 200; ++attempt) {
+    bool ok = false;
+    for (int attempt = 0; attempt < kMaxAttempts && !ok; ++attempt) {
       for (int a = 0; a < 3; ++a) {
         const double margin = std::min(r, 0.5 * (zhi[a] - zlo[a]));
         x[a] = rng.uniform(zlo[a] + margin, zhi[a] - margin);
       }
       if constexpr (Dim::kDim == 2) x.y() = 0.0;
-      if (free(x, r)) break;
+      ok = free(x, r);
     }
+    if (!ok)
+      throw std::runtime_error(fmt::format(
+          "specimen generation: no room for a ball of radius {:.3g} mm between z = {:.3g} and "
+          "{:.3g} mm after {} random tries",
+          r * 1e3, zlo.z() * 1e3, zhi.z() * 1e3, kMaxAttempts));
     cells_[index(x)].push_back({x, r});
     return x;
   }
 
  private:
+  static constexpr int kMaxAttempts = 1'000'000;
   int coord(const Vec3& x, int a) const {
     return std::clamp(static_cast<int>((x[a] - lo_[a]) / cell_), 0, dims_[a] - 1);
   }

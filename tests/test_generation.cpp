@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/cutting.h"
 #include "core/material.h"
 #include "core/specimen.h"
 #include "core/specimen_generation.h"
@@ -218,6 +219,23 @@ INSTANTIATE_TEST_SUITE_P(Generation, Generation, ::testing::Values(2, 3),
                          [](const ::testing::TestParamInfo<int>& info) {
                            return std::to_string(info.param) + "D";
                          });
+
+// A late large ball that found no room in 200 random tries used to be put down where the
+// last try fell, overlapping its neighbours, and the growth then blew up (the quick 3D
+// block of a 60 deg side-rake cut, seed 2: a ball at 523 m/s in step 7). It keeps
+// trying now, and the packing grows and settles.
+TEST(GenerationPlacement, ALateLargeBallIsNotPutDownOverlapping) {
+  CutJob job;
+  job.material = load_material("vosges-3d");
+  job.cutter.side_rake_deg = 60.0;
+  job.seed = 2;
+  const CutBlock b = plan_cut_block(job);
+  GenerationReport report;
+  Specimen s;
+  ASSERT_NO_THROW(s = generate_specimen(b.material, b.spec, 1, &report));
+  EXPECT_GT(s.size(), 300U);
+  EXPECT_NEAR(report.porosity_after_growth, b.material.porosity, 0.01 * b.material.porosity);
+}
 
 TEST(GenerationZones, CoarserRadiiInTheLowerZone) {
   // 2D 4 x 4 mm, lower half x2 radii (0.12-0.36 mm), upper half the card's (0.06-0.18 mm):
