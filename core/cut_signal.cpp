@@ -315,8 +315,21 @@ WindowPrecision window_precision(const std::vector<double>& ft, const std::vecto
                     batches, level));
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   WindowPrecision p;
-  p.ft_half = p.fn_half = p.e_pct = p.m_pct = kNaN;
+  p.ft_half = p.fn_half = p.e_pct = p.m_pct = p.ft_drift_pct = kNaN;
   const std::size_t n = w.end - w.begin, b = n / batches;
+  if (n >= 2) {
+    // Least-squares slope against the sample index (samples are equally spaced).
+    const double c = 0.5 * static_cast<double>(n - 1);
+    double sy = 0.0, sxy = 0.0, sxx = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double u = static_cast<double>(i) - c;
+      sy += ft[w.begin + i];
+      sxy += u * ft[w.begin + i];
+      sxx += u * u;
+    }
+    const double mean = sy / static_cast<double>(n);
+    if (mean != 0.0) p.ft_drift_pct = 100.0 * (sxy / sxx) * static_cast<double>(n - 1) / std::abs(mean);
+  }
   if (b < 2) return p;
   p.batches = batches;
   p.batch_size = b;

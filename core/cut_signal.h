@@ -118,11 +118,16 @@ struct WindowPrecision {
   std::size_t batches = 0, batch_size = 0;  // 0 batches: the window is too short
   double ft_half = 0, fn_half = 0;          // N, half-widths of the window means
   double e_pct = 0, m_pct = 0;              // 100 x half-width / mean, for E and M
+  // How far the window is from stationary: the change of Ft's least-squares line from
+  // the window's first sample to its last, in % of mean Ft. Batch means assume a
+  // stationary window; a drift of the order of e_pct or more says the interval is not
+  // the whole story (a cut whose force still rises, docs/cutting-experiments.md, E5).
+  double ft_drift_pct = 0;
 };
 
-// Batch-means half-widths of mean Ft, mean Fn, E and M over window `w` (see
-// WindowPrecision). NaN half-widths, with batches = 0, for a window shorter than
-// 2 x `batches` samples. Throws std::invalid_argument for mismatched sizes, a window
+// Batch-means half-widths of mean Ft, mean Fn, E and M over window `w`, and Ft's drift
+// (see WindowPrecision). NaN half-widths, with batches = 0, for a window shorter than
+// 2 x `batches` samples (the drift is computed from 2 samples on). Throws std::invalid_argument for mismatched sizes, a window
 // outside the signals, fewer than 2 batches or a level outside (0, 1).
 WindowPrecision window_precision(const std::vector<double>& ft, const std::vector<double>& fn,
                                  const SteadyWindow& w, std::size_t batches = 10,

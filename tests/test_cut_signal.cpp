@@ -330,6 +330,14 @@ TEST(CutSignalPrecision, BatchMeansHalfWidthByHand) {
   const WindowPrecision q = window_precision(ft, flat, w);
   EXPECT_NEAR(q.m_pct, half, 1e-8);  // (half / 50) / M 2, in %
 
+  // A ramp 100 -> 199 N over 100 samples: the line rises by 99 N, mean 149.5 N.
+  std::vector<double> ramp(100), ones(100, 1.0);
+  for (std::size_t i = 0; i < ramp.size(); ++i) ramp[i] = 100.0 + static_cast<double>(i);
+  SteadyWindow all;
+  all.end = ramp.size();
+  EXPECT_NEAR(window_precision(ramp, ones, all).ft_drift_pct, 100.0 * 99.0 / 149.5, 1e-9);
+  EXPECT_NEAR(window_precision(ones, ones, all).ft_drift_pct, 0.0, 1e-12);
+
   // Too short to batch: 19 samples make batches of one.
   w.end = 19;
   const WindowPrecision s = window_precision(ft, fn, w);
