@@ -99,8 +99,8 @@ void validate_job(const CutJob& job) {
   if (job.confinement < 0.0) throw std::invalid_argument("confinement must not be negative");
   if (job.cut_length < 0.0) throw std::invalid_argument("cut length must not be negative");
   if (job.confinement_loads != "touching" && job.confinement_loads != "bonded" &&
-      job.confinement_loads != "below-surface")
-    throw std::invalid_argument("confinement_loads: touching | bonded | below-surface");
+      job.confinement_loads != "below-surface" && job.confinement_loads != "compacted")
+    throw std::invalid_argument("confinement_loads: touching | bonded | below-surface | compacted");
   if (job.setup == CutSetup::Slab) {
     if (job.material.dim != 3)
       throw std::invalid_argument(
@@ -344,7 +344,12 @@ class CutTest {
   void apply_confinement(Simulation<Dim>& sim, int cutter_wall) {
     if (!confinement_) return;
     ParticleArrays& p = sim.particles();
-    confine_largest_fragment(*confinement_, p.x, p.radius, sim.fragments(job_.confinement_loads == "bonded"),
+    // "compacted": loose debris (fewer touching neighbours than a grain needs to be held
+    // in a packing, 4 in 3D, 3 in 2D) lets the mud through and is neither loaded nor
+    // shading; compacted debris on the body is.
+    const int min_contacts = job_.confinement_loads == "compacted" ? Dim::kDim + 1 : 0;
+    confine_largest_fragment(*confinement_, p.x, p.radius,
+                             sim.fragments(job_.confinement_loads == "bonded", min_contacts),
                              cutter_wall >= 0 ? occluder(sim, cutter_wall) : Occluder{}, pressure_);
     if (job_.confinement_loads == "below-surface")  // the pile above the surface: no load
       for (std::size_t i = 0; i < pressure_.size(); ++i)

@@ -65,7 +65,8 @@ struct CutJob {
   // every grain in contact with it (the debris piled on the face too), or "bonded", the
   // body held by intact bonds (broken grains are permeable to the mud and carry none), or
   // "below-surface", touching but not the grains wholly above the initial surface (the
-  // pile on the face).
+  // pile on the face), or "compacted", touching but not through loose debris (a grain
+  // with no intact bond touching fewer than 4 grains, 3 in 2D: the mud flows through it).
   std::string confinement_loads = "touching";
   // The mud's pressure on the cutter's uncovered faces counts in its forces (along x and
   // y; Confinement::occluder_force). Off by default: the cutter's forces are its contact

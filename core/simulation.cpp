@@ -1373,7 +1373,7 @@ std::size_t Simulation<Dim>::intact_bonds() const {
 }
 
 template <class Dim>
-std::vector<std::uint32_t> Simulation<Dim>::fragments(bool bonded_only) const {
+std::vector<std::uint32_t> Simulation<Dim>::fragments(bool bonded_only, int min_debris_contacts) const {
   const std::size_t n = p_.size();
   std::vector<std::uint32_t> parent(n);
   std::iota(parent.begin(), parent.end(), 0u);
@@ -1390,11 +1390,32 @@ std::vector<std::uint32_t> Simulation<Dim>::fragments(bool bonded_only) const {
     const double reach = p_.radius[i] + p_.radius[j];
     return (p_.x[j] - p_.x[i]).squaredNorm() < reach * reach;
   };
+  // Grains without an intact bond and with fewer touching neighbours than asked are loose.
+  std::vector<int> touches;
+  std::vector<char> held;
+  if (min_debris_contacts > 0) {
+    touches.assign(n, 0);
+    held.assign(n, 0);
+    for (const BondedPair& b : bonds_) {
+      if (b.mode == BondMode::Intact) {
+        held[b.i] = held[b.j] = 1;
+      } else if (touching(b.i, b.j)) {
+        ++touches[b.i], ++touches[b.j];
+      }
+    }
+    for (const ContactPair& c : contacts_)
+      if (touching(c.i, c.j)) ++touches[c.i], ++touches[c.j];
+  }
+  auto loose = [&](std::uint32_t i) {
+    return min_debris_contacts > 0 && !held[i] && touches[i] < min_debris_contacts;
+  };
   for (const BondedPair& b : bonds_)
-    if (b.mode == BondMode::Intact || (!bonded_only && touching(b.i, b.j))) join(b.i, b.j);
+    if (b.mode == BondMode::Intact ||
+        (!bonded_only && touching(b.i, b.j) && !loose(b.i) && !loose(b.j)))
+      join(b.i, b.j);
   if (!bonded_only)
     for (const ContactPair& c : contacts_)
-      if (touching(c.i, c.j)) join(c.i, c.j);
+      if (touching(c.i, c.j) && !loose(c.i) && !loose(c.j)) join(c.i, c.j);
   for (std::uint32_t i = 0; i < n; ++i) parent[i] = root(i);
   return parent;
 }

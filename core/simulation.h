@@ -175,7 +175,9 @@ class Simulation {
   // another (walls join nothing) share a label, the smallest index among them; escaped
   // debris is a fragment of its own.
   // bonded_only: pieces held by intact bonds alone (broken, merely touching grains apart).
-  std::vector<std::uint32_t> fragments(bool bonded_only = false) const;
+  // min_debris_contacts > 0: a grain with no intact bond joins through contacts only when
+  // it touches at least that many grains (compacted debris; looser grains stay apart).
+  std::vector<std::uint32_t> fragments(bool bonded_only = false, int min_debris_contacts = 0) const;
   std::size_t cracks_of(BondMode m) const;
   double kinetic_energy() const;
   double strain_energy() const;

@@ -567,6 +567,43 @@ TEST(Bonds, DrawWithoutScatterIsTheMean) {
   for (int k = 0; k < 5000; ++k) ASSERT_GE(draw_strength(rng, 50e6, 35e6, true), 0.0);
 }
 
+// The "compacted" rule of the confinement: a grain without an intact bond joins through
+// its contacts only when it touches enough grains. Eight unbonded balls on the corners of
+// a cube (spacing 1.9 r: each touches its 3 edge neighbours, no diagonal), ball 8 touching
+// corner 0 from outside (so corner 0 touches 4), ball 9 bonded to ball 8 across a gap.
+TEST(Bonds, LooseDebrisJoinsNothingWhenCompactionIsAsked) {
+  Simulation<Space3D> sim(testing_support::hand_check_params(kEc, 3.0, 0.5));
+  const double r = 1e-3, a = 1.9 * r;
+  for (int k = 0; k < 8; ++k) sim.add_particle(Vec3(a * (k & 1), a * ((k >> 1) & 1), a * (k >> 2)), r);
+  sim.add_particle(Vec3(-a, 0, 0), r);                  // 8: touches corner 0 only
+  sim.add_particle(Vec3(-2 * a - 0.3 * r, 0, 0), r);  // 9: no contact with 8, bonded to it
+  sim.step();
+  std::vector<std::uint32_t> at(10);  // storage index of each ball as added
+  for (std::uint32_t k = 0; k < 10; ++k) at[sim.particles().id[k]] = k;
+  auto count = [](const std::vector<std::uint32_t>& f) {
+    return std::set<std::uint32_t>(f.begin(), f.end()).size();
+  };
+  // No rule: 0-8 are one fragment, 9 (not touching, not yet bonded) is alone.
+  EXPECT_EQ(count(sim.fragments()), 2u);
+  // 3 contacts needed: the cube holds, ball 8 (one contact) is loose, and so is 9.
+  const auto f3 = sim.fragments(false, 3);
+  EXPECT_EQ(count(f3), 3u);
+  for (int k = 1; k < 8; ++k) EXPECT_EQ(f3[at[k]], f3[at[0]]);
+  EXPECT_NE(f3[at[8]], f3[at[0]]);
+  // 4 contacts: only corner 0 touches 4 grains, and all its neighbours are loose.
+  EXPECT_EQ(count(sim.fragments(false, 4)), 10u);
+
+  // A grain held by an intact bond is never loose: 8, bonded to 9, joins the cube again.
+  Simulation<Space3D> held(testing_support::hand_check_params(kEc, 3.0, 0.5));
+  for (int k = 0; k < 8; ++k) held.add_particle(Vec3(a * (k & 1), a * ((k >> 1) & 1), a * (k >> 2)), r);
+  held.add_particle(Vec3(-a, 0, 0), r);
+  held.add_particle(Vec3(-2 * a - 0.3 * r, 0, 0), r);
+  held.add_bond(8, 9, r, 1e30, 1e30);
+  held.step();
+  ASSERT_EQ(held.intact_bonds(), 1u);
+  EXPECT_EQ(count(held.fragments(false, 3)), 1u);
+}
+
 TEST(Bonds, FragmentsAreJoinedByIntactBondsAndTouchingBalls) {
   // 0-1 bonded across a 1 um gap, 2-3 overlapping without a bond, 4 alone, 5-6 bonded
   // across a gap by a bond without tensile strength, which breaks in the first step:

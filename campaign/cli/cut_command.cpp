@@ -151,7 +151,8 @@ void add_cut_command(CLI::App& app) {
   c->add_option("--confinement-loads", a->confinement_loads,
                 "what the mud pressure loads: touching (the body and the debris in contact with "
                 "it) | bonded (intact rock only) | below-surface (not the pile above the initial "
-                "surface); a numerical experiment")
+                "surface) | compacted (debris only where it touches 4 grains or more, 3 in 2D); "
+                "a numerical experiment")
       ->capture_default_str();
   c->add_flag("--mud-on-cutter", a->mud_on_cutter,
               "add the mud's pressure on the cutter's uncovered faces to its forces (a "
