@@ -13,6 +13,7 @@
 
 #include "campaign/ensemble_stats.h"
 #include "campaign/summary.h"
+#include "core/cut_signal.h"
 #include "core/table_io.h"
 
 namespace rockcut {
@@ -189,6 +190,35 @@ void add_quantity(Json& row, const std::vector<double>& values, double ref, cons
       std::isfinite(half) && std::isfinite(ref) ? Json(std::abs(ref - mean) <= half) : Json();
 }
 
+// Whether a point's cuts had settled. One cut's drift test (core/cut_signal.h) is weak:
+// its ten batch means scatter by 10-20 % in a chipping or crushing cut. The replicates'
+// drifts pin a common trend down far better: the point is "drifting" when their mean
+// drift's interval excludes 0 and the mean exceeds WindowPrecision::kSteadyDriftPct (one
+// cut: its own test). Its E then depends on how far the cut went.
+void add_drift(Json& row, const std::vector<const Json*>& cuts, double level) {
+  std::vector<double> v;
+  std::size_t flagged = 0;
+  for (const Json* m : cuts) {
+    const double d = number_field(*m, "ft_drift_pct");
+    if (std::isfinite(d)) v.push_back(d);
+    flagged += m->value("steady_state", Json()) == "drifting";
+  }
+  const SampleSummary s = summarize(v);
+  const double half = s.n >= 2 ? t_interval_half_width(s, level) : kNaN;
+  row["ft_drift_pct_mean"] = s.n > 0 ? Json(s.mean) : Json();
+  row["ft_drift_pct_ci95"] = s.n >= 2 ? interval(s.mean - half, s.mean + half) : Json();
+  row["drifting_cuts"] = flagged;
+  std::string state = "unknown";
+  if (s.n >= 2)
+    state = std::abs(s.mean) > half && std::abs(s.mean) > WindowPrecision::kSteadyDriftPct
+                ? "drifting"
+                : "steady";
+  else if (cuts.size() == 1 && cuts.front()->contains("steady_state") &&
+           (*cuts.front())["steady_state"].is_string())
+    state = (*cuts.front())["steady_state"].get<std::string>();
+  row["steady_state"] = state;
+}
+
 Json plot_comparison(const Json& rows, const std::string& base, const std::string& unit,
                      const std::string& label, const std::string& split_by,
                      const CompareOptions& o) {
@@ -326,6 +356,7 @@ Comparison compare_with_reference(const Json& cut_rows, const CompareOptions& o)
         for (const Json* m : g.rows) found += m->value("window_found", 0) != 0 ? 1 : 0;
         return found;
       }();
+      add_drift(row, g.rows, o.level);
       row["reference_line"] = t.lines[r];
       for (std::size_t k : l.annotations)
         if (!ref[k].empty()) row["reference_" + t.header[k]] = ref[k];

@@ -64,11 +64,29 @@ Material card(const std::string& name, const std::string& dir) { return load_mat
 
 std::string card_key(const Material& m) { return hash_key(material_fingerprint(m)); }
 
-const std::set<std::string> kCutKeys = {
-    "kind", "dim", "material", "material_key", "cutter", "cutter_name", "edge", "diameter_mm",
-    "chamfer_angle_deg", "chamfer_length_mm", "wearflat_mm", "doc_mm", "back_rake_deg",
-    "side_rake_deg", "velocity_m_s", "confinement_mpa", "cut_length_mm", "block_width_mm",
-    "setup", "fidelity", "seed", "passes"};
+const std::set<std::string> kCutKeys = {"kind",
+                                        "dim",
+                                        "material",
+                                        "material_key",
+                                        "cutter",
+                                        "cutter_name",
+                                        "edge",
+                                        "diameter_mm",
+                                        "chamfer_angle_deg",
+                                        "chamfer_length_mm",
+                                        "wearflat_mm",
+                                        "doc_mm",
+                                        "back_rake_deg",
+                                        "side_rake_deg",
+                                        "velocity_m_s",
+                                        "confinement_mpa",
+                                        "cut_length_mm",
+                                        "block_width_mm",
+                                        "block_length_mm",
+                                        "setup",
+                                        "fidelity",
+                                        "seed",
+                                        "passes"};
 const std::set<std::string> kLabKeys = {"kind", "dim", "material", "material_key", "test",
                                         "sigma3_mpa", "size_mm", "strain_rate_per_s", "seed"};
 
@@ -164,6 +182,8 @@ CutJob cut_job_on(const Params& p, const Material& m) {
   job.fidelity = p.at("fidelity").get<std::string>();
   job.cut_length = p.at("cut_length_mm").get<double>() * 1e-3;
   job.block_width = p.at("block_width_mm").get<double>() * 1e-3;
+  if (p.contains("block_length_mm"))
+    job.block_length = p.at("block_length_mm").get<double>() * 1e-3;
   if (p.contains("setup")) job.setup = cut_setup(p.at("setup").get<std::string>());
   job.seed = p.at("seed").get<std::uint64_t>();
   return job;
@@ -203,6 +223,12 @@ Params resolve_cut_params(const Params& given, const std::string& materials_dir)
   p["confinement_mpa"] = number(given, "confinement_mpa", 0.0);
   p["cut_length_mm"] = number(given, "cut_length_mm", 0.0);
   p["block_width_mm"] = number(given, "block_width_mm", 0.0);
+  // Stored only when given, so the jobs on the profile's block keep their identities.
+  if (given.contains("block_length_mm")) {
+    const double length = number(given, "block_length_mm", 0.0);
+    if (!(length > 0.0)) bad("block_length_mm", "the block's length must be positive");
+    p["block_length_mm"] = length;
+  }
   // Stored only when it is not the default block, so the block jobs keep their identities.
   const std::string setup = text(given, "setup", "block");
   try {

@@ -54,6 +54,10 @@ nlohmann::ordered_json pass_json(const PassResult& p, int dim) {
   j["ft_ci95_n"] = finite(q.ft_half);
   j["fn_ci95_n"] = finite(q.fn_half);
   j["ft_drift_pct"] = finite(q.ft_drift_pct);
+  j["ft_drift_ci95_pct"] = finite(q.ft_drift_half_pct);
+  j["steady_state"] = !std::isfinite(q.ft_drift_half_pct) ? "unknown"
+                      : q.drifting()                      ? "drifting"
+                                                          : "steady";
   j["precision_batches"] = {{"batches", q.batches}, {"samples_per_batch", q.batch_size}};
   if (dim == 2) {
     j["ft_mean_n_per_cm"] = p.metrics.ft_mean / 100.0;

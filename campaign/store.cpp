@@ -95,11 +95,31 @@ void insert_row(SQLite::Database& db, const std::string& table, const std::vecto
   q.exec();
 }
 
-const std::vector<std::string> kJobColumns = {
-    "dim", "material", "material_key", "fidelity", "seed", "cutter", "cutter_name", "edge",
-    "diameter_mm", "chamfer_angle_deg", "chamfer_length_mm", "wearflat_mm", "back_rake_deg",
-    "side_rake_deg", "doc_mm", "velocity_m_s", "confinement_mpa", "cut_length_mm",
-    "block_width_mm", "setup", "test", "sigma3_mpa", "size_mm", "strain_rate_per_s"};
+const std::vector<std::string> kJobColumns = {"dim",
+                                              "material",
+                                              "material_key",
+                                              "fidelity",
+                                              "seed",
+                                              "cutter",
+                                              "cutter_name",
+                                              "edge",
+                                              "diameter_mm",
+                                              "chamfer_angle_deg",
+                                              "chamfer_length_mm",
+                                              "wearflat_mm",
+                                              "back_rake_deg",
+                                              "side_rake_deg",
+                                              "doc_mm",
+                                              "velocity_m_s",
+                                              "confinement_mpa",
+                                              "cut_length_mm",
+                                              "block_width_mm",
+                                              "block_length_mm",
+                                              "setup",
+                                              "test",
+                                              "sigma3_mpa",
+                                              "size_mm",
+                                              "strain_rate_per_s"};
 
 }  // namespace
 

@@ -137,10 +137,26 @@ MeanInterval mean_interval(const std::vector<const Records*>& rows, const std::s
 }  // namespace
 
 const std::vector<std::string>& cut_parameter_columns() {
-  static const std::vector<std::string> cols = {
-      "dim", "material", "fidelity", "seed", "cutter", "cutter_name", "edge", "diameter_mm",
-      "chamfer_angle_deg", "chamfer_length_mm", "wearflat_mm", "back_rake_deg", "side_rake_deg",
-      "doc_mm", "velocity_m_s", "confinement_mpa", "cut_length_mm", "block_width_mm", "setup"};
+  static const std::vector<std::string> cols = {"dim",
+                                                "material",
+                                                "fidelity",
+                                                "seed",
+                                                "cutter",
+                                                "cutter_name",
+                                                "edge",
+                                                "diameter_mm",
+                                                "chamfer_angle_deg",
+                                                "chamfer_length_mm",
+                                                "wearflat_mm",
+                                                "back_rake_deg",
+                                                "side_rake_deg",
+                                                "doc_mm",
+                                                "velocity_m_s",
+                                                "confinement_mpa",
+                                                "cut_length_mm",
+                                                "block_width_mm",
+                                                "block_length_mm",
+                                                "setup"};
   return cols;
 }
 

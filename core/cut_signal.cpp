@@ -315,7 +315,7 @@ WindowPrecision window_precision(const std::vector<double>& ft, const std::vecto
                     batches, level));
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   WindowPrecision p;
-  p.ft_half = p.fn_half = p.e_pct = p.m_pct = p.ft_drift_pct = kNaN;
+  p.ft_half = p.fn_half = p.e_pct = p.m_pct = p.ft_drift_pct = p.ft_drift_half_pct = kNaN;
   const std::size_t n = w.end - w.begin, b = n / batches;
   if (n >= 2) {
     // Least-squares slope against the sample index (samples are equally spaced).
@@ -355,6 +355,28 @@ WindowPrecision window_precision(const std::vector<double>& ft, const std::vecto
   };
   const double t = boost::math::quantile(boost::math::students_t(kd - 1.0), 0.5 + level / 2.0);
   const double ft_mean = mean_of(mt), fn_mean = mean_of(mn);
+  if (batches >= 3 && ft_mean != 0.0) {
+    // The drift's half-width from the batch means' least-squares line (k - 2 degrees of
+    // freedom): batch means are nearly independent where samples are not.
+    const double c = 0.5 * (kd - 1.0);
+    double sxy = 0.0, sxx = 0.0;
+    for (std::size_t k = 0; k < batches; ++k) {
+      const double u = static_cast<double>(k) - c;
+      sxy += u * mt[k];
+      sxx += u * u;
+    }
+    const double slope = sxy / sxx;  // N per batch
+    double ssr = 0.0;
+    for (std::size_t k = 0; k < batches; ++k) {
+      const double e = mt[k] - ft_mean - slope * (static_cast<double>(k) - c);
+      ssr += e * e;
+    }
+    const double se = std::sqrt(ssr / (kd - 2.0) / sxx);
+    const double t2 = boost::math::quantile(boost::math::students_t(kd - 2.0), 0.5 + level / 2.0);
+    // Per batch -> over the window's n - 1 sample spacings, as ft_drift_pct.
+    p.ft_drift_half_pct =
+        100.0 * t2 * se / static_cast<double>(b) * static_cast<double>(n - 1) / std::abs(ft_mean);
+  }
   p.ft_half = t * sd_of(mt, ft_mean) / std::sqrt(kd);
   p.fn_half = t * sd_of(mn, fn_mean) / std::sqrt(kd);
   p.e_pct = ft_mean != 0.0 ? 100.0 * p.ft_half / std::abs(ft_mean) : kNaN;
@@ -366,6 +388,11 @@ WindowPrecision window_precision(const std::vector<double>& ft, const std::vecto
     p.m_pct = 100.0 * m_half / std::abs(m);
   }
   return p;
+}
+
+bool WindowPrecision::drifting(double practical_pct) const {
+  if (!std::isfinite(ft_drift_pct) || !std::isfinite(ft_drift_half_pct)) return false;
+  return std::abs(ft_drift_pct) > ft_drift_half_pct && std::abs(ft_drift_pct) > practical_pct;
 }
 
 }  // namespace rockcut

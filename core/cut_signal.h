@@ -123,6 +123,16 @@ struct WindowPrecision {
   // stationary window; a drift of the order of e_pct or more says the interval is not
   // the whole story (a cut whose force still rises, docs/cutting-experiments.md, E5).
   double ft_drift_pct = 0;
+  // 95 % half-width of that drift, from the least-squares line through the batch means
+  // (t with k - 2 degrees of freedom); NaN with fewer than 3 batches.
+  double ft_drift_half_pct = 0;
+  // The window is not steady: its drift is both significant (larger than its
+  // half-width) and larger than `practical_pct` of mean Ft. A single chip late in an
+  // atmospheric cut tilts the line too, but its batch means scatter as much, so it is
+  // not significant; a pile that keeps growing is (E5). 10 % is two thirds of the
+  // window detector's band (15 %): a drift below it moves the window mean by < 5 %.
+  bool drifting(double practical_pct = kSteadyDriftPct) const;
+  static constexpr double kSteadyDriftPct = 10.0;
 };
 
 // Batch-means half-widths of mean Ft, mean Fn, E and M over window `w`, and Ft's drift

@@ -98,6 +98,7 @@ void validate_job(const CutJob& job) {
   if (!(job.velocity > 0.0)) throw std::invalid_argument("velocity must be positive");
   if (job.confinement < 0.0) throw std::invalid_argument("confinement must not be negative");
   if (job.cut_length < 0.0) throw std::invalid_argument("cut length must not be negative");
+  if (job.block_length < 0.0) throw std::invalid_argument("block length must not be negative");
   if (job.confinement_loads != "touching" && job.confinement_loads != "bonded" &&
       job.confinement_loads != "below-surface" && job.confinement_loads != "compacted")
     throw std::invalid_argument("confinement_loads: touching | bonded | below-surface | compacted");
@@ -156,7 +157,8 @@ CutBlock plan_cut_block(const CutJob& job) {
   const double mult = k3 ? f.radius_multiplier_3d : f.radius_multiplier_2d;
   b.material.radius_min *= mult;
   b.material.radius_max *= mult;
-  b.length = k3 ? f.block_length_3d : f.block_length_2d;
+  b.length =
+      job.block_length > 0.0 ? job.block_length : (k3 ? f.block_length_3d : f.block_length_2d);
   b.height = k3 ? f.block_height_3d : f.block_height_2d;
   b.cut_length = job.cut_length > 0.0 ? job.cut_length : (k3 ? f.cut_length_3d : f.cut_length_2d);
   if (b.cut_length > b.length - 2.0 * b.material.radius_max * 2.0)

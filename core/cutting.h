@@ -52,6 +52,7 @@ struct CutJob {
   std::string fidelity = "quick";
   double cut_length = 0.0;   // m; 0 = the profile's
   double block_width = 0.0;  // 3D, m; 0 = 2.5 x the widest groove (slab: the groove)
+  double block_length = 0.0;  // m; 0 = the profile's (a longer block for a longer cut)
   CutSetup setup = CutSetup::Block;
   std::uint64_t seed = 1;
   int threads = 0;

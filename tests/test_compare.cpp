@@ -103,6 +103,40 @@ TEST_F(Compare, ReferenceOutsideTheIntervalSaysNo) {
   EXPECT_FALSE(c.rows[0]["m_ref_inside"].get<bool>());
 }
 
+// The replicates' drifts decide whether a point settled: +25/+27/+29 % (mean 27, sd 2,
+// half-width 4.97) is drifting although no single cut's test said so; -20/+5/+15 % is
+// not (its interval holds 0); +4/+5/+6 % is significant but below the 10 % that matters.
+TEST_F(Compare, ThePointIsDriftingWhenItsReplicatesDriftTogether) {
+  auto point = [&](double p, std::initializer_list<double> drifts) {
+    Json rows = Json::array();
+    int seed = 1;
+    for (double d : drifts) {
+      Json r = row(p, 1, seed++, 300, 1.5);
+      r["ft_drift_pct"] = d;
+      r["steady_state"] = "steady";
+      rows.push_back(r);
+    }
+    return rows;
+  };
+  CompareOptions o;
+  o.reference = reference(kAppendixC);
+  const Json a = compare_with_reference(point(20, {25, 27, 29}), o).rows.at(0);
+  EXPECT_EQ(a["steady_state"], "drifting");
+  EXPECT_NEAR(a["ft_drift_pct_mean"].get<double>(), 27.0, 1e-12);
+  EXPECT_NEAR(a["ft_drift_pct_ci95"][0].get<double>(),
+              27.0 - 4.302652729749464 * 2.0 / std::sqrt(3.0), 1e-9);
+  EXPECT_EQ(a["drifting_cuts"].get<int>(), 0);
+  EXPECT_EQ(compare_with_reference(point(20, {-20, 5, 15}), o).rows.at(0)["steady_state"],
+            "steady");
+  EXPECT_EQ(compare_with_reference(point(20, {4, 5, 6}), o).rows.at(0)["steady_state"], "steady");
+  // One cut: its own test; records without a drift (older ones): unknown.
+  Json one = point(40, {30});
+  one[0]["steady_state"] = "drifting";
+  EXPECT_EQ(compare_with_reference(one, o).rows.at(0)["steady_state"], "drifting");
+  Json old = Json::array({row(40, 1, 1, 600, 1.2), row(40, 1, 2, 610, 1.2)});
+  EXPECT_EQ(compare_with_reference(old, o).rows.at(0)["steady_state"], "unknown");
+}
+
 TEST_F(Compare, GroupsOutsideTheReferenceAreLabelled) {
   Json rows = Json::array();
   rows.push_back(row(20, 1, 1, 300, 1.5, "card-a"));

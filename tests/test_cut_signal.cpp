@@ -380,5 +380,65 @@ TEST(CutSignalPrecision, BatchMeansCoverCorrelatedSignals) {
   EXPECT_LT(static_cast<double>(covered_iid) / kWindows, 0.6);
 }
 
+// The drift's half-width by hand: batch means 100 + 2k + (+-1) (k = 0..9, the sign
+// alternating), batches of 10 samples. Their least-squares line has slope
+// 2 + 1 x sum(u_k (-1)^k) / sum(u_k^2) per batch, u_k = k - 4.5: sum(u (-1)^k) = -5,
+// sum(u^2) = 82.5. The residuals about it give se; the drift over the window's 99
+// sample spacings is slope / 10 x 99.
+TEST(CutSignalPrecision, DriftHalfWidthByHand) {
+  std::vector<double> ft(100), fn(100, 1.0);
+  for (std::size_t k = 0; k < 10; ++k)
+    for (std::size_t i = 0; i < 10; ++i)
+      ft[10 * k + i] = 100.0 + 2.0 * static_cast<double>(k) + (k % 2 ? -1.0 : 1.0);
+  SteadyWindow w;
+  w.end = ft.size();
+  const WindowPrecision p = window_precision(ft, fn, w);
+  const double slope = 2.0 - 5.0 / 82.5;
+  double ssr = 0.0;
+  for (int k = 0; k < 10; ++k) {
+    const double u = k - 4.5;
+    const double r = (k % 2 ? -1.0 : 1.0) - (slope - 2.0) * u;
+    ssr += r * r;
+  }
+  const double se = std::sqrt(ssr / 8.0 / 82.5);
+  const double t8 = 2.3060041350;  // t(0.975, 8)
+  EXPECT_NEAR(p.ft_drift_half_pct, 100.0 * t8 * se / 10.0 * 99.0 / 109.0, 1e-8);
+  // The drift (18 % of the mean) is far above its half-width (~1.7 %) and above 10 %.
+  EXPECT_GT(p.ft_drift_pct, 15.0);
+  EXPECT_TRUE(p.drifting());
+  EXPECT_FALSE(p.drifting(20.0));  // below a practical threshold of 20 %: not drifting
+  // Too few batches for a line with scatter: NaN, and never called drifting.
+  const WindowPrecision q = window_precision(ft, fn, w, 2);
+  EXPECT_TRUE(std::isnan(q.ft_drift_half_pct));
+  EXPECT_FALSE(q.drifting());
+}
+
+// A stationary correlated signal is called drifting rarely, a ramp of +30 % under the
+// same noise nearly always: the E5 cuts' drift against their chipping (windows of 250
+// samples, a CV of ~8 %). The nominal false-alarm rate is 5 %; batches of 25 samples are
+// still slightly correlated at phi 0.8, which the bound allows for.
+TEST(CutSignalPrecision, DriftTestSeparatesARampFromNoise) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  constexpr double kPhi = 0.8;
+  int false_alarms = 0, detected = 0;
+  constexpr int kWindows = 300;
+  for (int r = 0; r < kWindows; ++r) {
+    std::vector<double> flat(250), ramp(250), fn(250, 1.0);
+    double e = noise(rng) / std::sqrt(1.0 - kPhi * kPhi);
+    for (std::size_t i = 0; i < flat.size(); ++i) {
+      flat[i] = 100.0 + 5.0 * e;
+      ramp[i] = 85.0 + 30.0 * static_cast<double>(i) / 249.0 + 5.0 * e;
+      e = kPhi * e + noise(rng);
+    }
+    SteadyWindow w;
+    w.end = flat.size();
+    if (window_precision(flat, fn, w).drifting()) ++false_alarms;
+    if (window_precision(ramp, fn, w).drifting()) ++detected;
+  }
+  EXPECT_LT(static_cast<double>(false_alarms) / kWindows, 0.07);
+  EXPECT_GT(static_cast<double>(detected) / kWindows, 0.95);
+}
+
 }  // namespace
 }  // namespace rockcut

@@ -5,7 +5,9 @@
 #include <set>
 #include <string>
 
+#include "campaign/job.h"
 #include "campaign/study.h"
+#include "core/cutting.h"
 
 namespace rockcut {
 namespace {
@@ -202,6 +204,25 @@ TEST(JobIdentity, TheDefaultSetupIsNotStoredSoBlockJobsKeepTheirIdentities) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("setup"), std::string::npos) << e.what();
   }
+}
+
+// A block length is stored only when given (the profile's block keeps its identities),
+// reaches the block the job cuts, and must leave room for the cut.
+TEST(JobIdentity, ABlockLengthIsStoredOnlyWhenGiven) {
+  const Params plain = resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}});
+  EXPECT_FALSE(plain.contains("block_length_mm"));
+  const Params longer = resolve_cut_params(
+      {{"dim", "3d"}, {"fidelity", "test"}, {"block_length_mm", 20}, {"cut_length_mm", 12}});
+  EXPECT_NEAR(longer.at("block_length_mm").get<double>(), 20.0, 1e-12);
+  EXPECT_NE(job_id(plain), job_id(longer));
+  const CutBlock b = plan_cut_block(cut_job_from(longer));
+  EXPECT_NEAR(b.length, 20e-3, 1e-15);
+  EXPECT_NEAR(b.cut_length, 12e-3, 1e-15);
+  EXPECT_NEAR(plan_cut_block(cut_job_from(plain)).length, 12e-3, 1e-15);  // the test profile's
+  EXPECT_THROW(resolve_cut_params({{"dim", "3d"}, {"block_length_mm", 0}}), std::invalid_argument);
+  // The test profile's 5 mm cut does not fit a 6 mm block.
+  EXPECT_THROW(resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}, {"block_length_mm", 6}}),
+               std::invalid_argument);
 }
 
 TEST(JobIdentity, PinnedForFixedParameters) {

@@ -10,6 +10,7 @@
 #include "campaign/compare.h"
 #include "campaign/output.h"
 #include "campaign/summary.h"
+#include "core/cut_signal.h"
 
 namespace rockcut::cli {
 
@@ -65,6 +66,8 @@ nlohmann::ordered_json readable(const Comparison& c) {
       o["CV(Ft)"] = fixed(r["ft_cv_mean"], 2);
       o["CV ref"] = fixed(r["ft_cv_ref"], 2);
     }
+    o["drift %"] = ci(r["ft_drift_pct_ci95"], 0);
+    o["steady"] = r.value("steady_state", "unknown");
     t.push_back(o);
   }
   return t;
@@ -112,7 +115,11 @@ void compare(const CompareArgs& a) {
       c.rows.size(), c.model_groups, c.unmatched_groups, c.reference_rows);
   fmt::print(
       "intervals: 95 % Student t over the replicates (seeds) of each point; ratio = model mean / "
-      "reference\n");
+      "reference\n"
+      "drift %: the change of Ft across the steady window, 95 % interval over the replicates; "
+      "steady = drifting when it excludes 0 and its mean exceeds {:g} %: E then depends on the "
+      "cut length\n",
+      WindowPrecision::kSteadyDriftPct);
   for (const auto& p : c.plots) fmt::print("plot: {}\n", p.get<std::string>());
 }
 

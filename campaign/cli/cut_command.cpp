@@ -137,6 +137,7 @@ void add_cut_command(CLI::App& app) {
   param_flag<double>(c, a, "velocity-m-s", "cutting velocity (default 1)");
   param_flag<double>(c, a, "confinement-mpa", "mud pressure (default 0)");
   param_flag<double>(c, a, "cut-length-mm", "cut length (default: the profile's)");
+  param_flag<double>(c, a, "block-length-mm", "block length (default: the profile's)");
   param_flag<double>(c, a, "block-width-mm",
                      "3D block width (default 2.5 x groove; slab: the groove)");
   param_flag<std::string>(

@@ -6,15 +6,27 @@ against E over the steady window the product chose. A cut that has reached its s
 state shows the same E in every stretch.
 
     python3 docs/experiments/along_cut.py results/STUDY.db [stretch_mm=4]
+    python3 docs/experiments/along_cut.py results/FOLDER [stretch_mm=4]   # NAME.json + NAME/ of `rockcut cut`
 """
 import collections, csv, os, sqlite3, statistics, sys
 
+import glob, json
+
 db = sys.argv[1]
 step = float(sys.argv[2]) if len(sys.argv) > 2 else 4.0
-folder = os.path.splitext(db)[0]
-con = sqlite3.connect(db)
-rows = con.execute("select job_id, confinement_mpa, doc_mm, seed, ac_mm2, e_mpa, window_begin_mm, "
-                   "window_end_mm from v_cut_results where pass = 1").fetchall()
+if os.path.isdir(db):
+    # Cuts run one by one: NAME.json (`rockcut cut --format json`) next to NAME/ (its --out).
+    rows = []
+    for f in sorted(glob.glob(os.path.join(db, "*.json"))):
+        j = json.load(open(f))  # the first pass's fields are the record's own
+        rows.append((os.path.splitext(f)[0], j["confinement_mpa"], j["doc_mm"], None,
+                     j["ac_mm2"], j["e_mpa"], j["steady_window_mm"][0], j["steady_window_mm"][1]))
+    folder = ""
+else:
+    folder = os.path.splitext(db)[0]
+    con = sqlite3.connect(db)
+    rows = con.execute("select job_id, confinement_mpa, doc_mm, seed, ac_mm2, e_mpa, window_begin_mm, "
+                       "window_end_mm from v_cut_results where pass = 1").fetchall()
 acc = collections.defaultdict(list)
 for job, p, doc, seed, ac, e, wb, we in rows:
     sig = list(csv.DictReader(open(os.path.join(folder, job, "pass1_signals.csv"))))
