@@ -12,6 +12,8 @@
 #include <set>
 
 #include "campaign/ensemble_stats.h"
+#include "campaign/job.h"
+#include "campaign/output.h"
 #include "campaign/summary.h"
 #include "core/cut_signal.h"
 #include "core/table_io.h"
@@ -83,13 +85,7 @@ std::string lower(std::string s) {
   return s;
 }
 
-std::optional<double> number(const std::string& s) {
-  if (s.empty()) return std::nullopt;
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end == s.c_str() || *end != '\0') return std::nullopt;
-  return v;
-}
+std::optional<double> number(const std::string& s) { return parse_number(s); }
 
 bool same_value(const Json& model, const std::string& ref) {
   if (model.is_null()) return false;
@@ -177,13 +173,12 @@ void add_quantity(Json& row, const std::vector<double>& values, double ref, cons
   const SampleSummary s = summarize(v);
   const double half = s.n >= 2 ? t_interval_half_width(s, level) : kNaN;
   const double mean = s.n > 0 ? s.mean : kNaN;
-  auto finite = [](double x) { return std::isfinite(x) ? Json(x) : Json(); };
-  row[base + u + "_mean"] = finite(mean);
+  row[base + u + "_mean"] = finite_or_null(mean);
   row[base + u + "_sd"] = s.n >= 2 ? Json(s.sd) : Json();
   row[base + u + "_ci95"] = interval(mean - half, mean + half);
-  row[base + "_ref" + u] = finite(ref);
+  row[base + "_ref" + u] = finite_or_null(ref);
   const bool ratio_ok = std::isfinite(ref) && ref != 0.0;
-  row[base + "_ratio"] = ratio_ok ? finite(mean / ref) : Json();
+  row[base + "_ratio"] = ratio_ok ? finite_or_null(mean / ref) : Json();
   row[base + "_ratio_ci95"] =
       ratio_ok ? interval((mean - half) / ref, (mean + half) / ref) : Json();
   row[base + "_ref_inside"] =
@@ -311,7 +306,7 @@ Comparison compare_with_reference(const Json& cut_rows, const CompareOptions& o)
   // Parameters outside the reference that still tell model groups apart (a material, a
   // fidelity): they label the rows.
   std::vector<std::string> label_keys;
-  for (const auto& col : cut_parameter_columns()) {
+  for (const auto& col : cut_parameter_keys()) {
     if (col == "seed" || col == "block_width_mm") continue;
     if (std::find(c.matched_on.begin(), c.matched_on.end(), col) != c.matched_on.end()) continue;
     std::set<std::string> seen;

@@ -22,6 +22,36 @@
 
 namespace rockcut {
 
+const std::vector<std::string>& cut_parameter_keys() {
+  static const std::vector<std::string> keys = {"dim",
+                                                "material",
+                                                "fidelity",
+                                                "seed",
+                                                "cutter",
+                                                "cutter_name",
+                                                "edge",
+                                                "diameter_mm",
+                                                "chamfer_angle_deg",
+                                                "chamfer_length_mm",
+                                                "wearflat_mm",
+                                                "back_rake_deg",
+                                                "side_rake_deg",
+                                                "doc_mm",
+                                                "velocity_m_s",
+                                                "confinement_mpa",
+                                                "cut_length_mm",
+                                                "block_width_mm",
+                                                "block_length_mm",
+                                                "setup"};
+  return keys;
+}
+
+const std::vector<std::string>& lab_parameter_keys() {
+  static const std::vector<std::string> keys = {"test", "sigma3_mpa", "size_mm",
+                                                "strain_rate_per_s"};
+  return keys;
+}
+
 namespace {
 
 [[noreturn]] void bad(const std::string& key, const std::string& why) {
@@ -64,31 +94,14 @@ Material card(const std::string& name, const std::string& dir) { return load_mat
 
 std::string card_key(const Material& m) { return hash_key(material_fingerprint(m)); }
 
-const std::set<std::string> kCutKeys = {"kind",
-                                        "dim",
-                                        "material",
-                                        "material_key",
-                                        "cutter",
-                                        "cutter_name",
-                                        "edge",
-                                        "diameter_mm",
-                                        "chamfer_angle_deg",
-                                        "chamfer_length_mm",
-                                        "wearflat_mm",
-                                        "doc_mm",
-                                        "back_rake_deg",
-                                        "side_rake_deg",
-                                        "velocity_m_s",
-                                        "confinement_mpa",
-                                        "cut_length_mm",
-                                        "block_width_mm",
-                                        "block_length_mm",
-                                        "setup",
-                                        "fidelity",
-                                        "seed",
-                                        "passes"};
-const std::set<std::string> kLabKeys = {"kind", "dim", "material", "material_key", "test",
-                                        "sigma3_mpa", "size_mm", "strain_rate_per_s", "seed"};
+std::set<std::string> with(const std::vector<std::string>& keys, std::set<std::string> more) {
+  more.insert(keys.begin(), keys.end());
+  return more;
+}
+const std::set<std::string> kCutKeys =
+    with(cut_parameter_keys(), {"kind", "material_key", "passes"});
+const std::set<std::string> kLabKeys =
+    with(lab_parameter_keys(), {"kind", "dim", "material", "material_key", "seed"});
 
 // The cutter part of a CutJob from resolved (or partly resolved) parameters.
 CutterParams cutter_of(const Params& p) {

@@ -24,6 +24,11 @@ Params resolve_lab_params(const Params& given, const std::string& materials_dir 
 Params resolve_params(const std::string& kind, const Params& given,
                       const std::string& materials_dir = "");
 
+// The parameters a resolved cut job is stored and grouped by (the database's job
+// columns, the summaries' groups), in display order; and those only a lab job has.
+const std::vector<std::string>& cut_parameter_keys();
+const std::vector<std::string>& lab_parameter_keys();
+
 // Hash (16 hex digits) of the canonical parameters and the physics version.
 std::string job_id(const Params& resolved);
 

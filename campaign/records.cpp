@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "campaign/output.h"
 #include "core/material.h"
 #include "core/table_io.h"
 
@@ -46,15 +47,12 @@ nlohmann::ordered_json pass_json(const PassResult& p, int dim) {
   // The steady window's own uncertainty (batch means, core/cut_signal.h): null when the
   // window is too short to batch.
   const WindowPrecision& q = p.metrics.precision;
-  auto finite = [](double v) {
-    return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json();
-  };
-  j["e_ci95_pct"] = finite(q.e_pct);
-  j["m_ci95_pct"] = finite(q.m_pct);
-  j["ft_ci95_n"] = finite(q.ft_half);
-  j["fn_ci95_n"] = finite(q.fn_half);
-  j["ft_drift_pct"] = finite(q.ft_drift_pct);
-  j["ft_drift_ci95_pct"] = finite(q.ft_drift_half_pct);
+  j["e_ci95_pct"] = finite_or_null(q.e_pct);
+  j["m_ci95_pct"] = finite_or_null(q.m_pct);
+  j["ft_ci95_n"] = finite_or_null(q.ft_half);
+  j["fn_ci95_n"] = finite_or_null(q.fn_half);
+  j["ft_drift_pct"] = finite_or_null(q.ft_drift_pct);
+  j["ft_drift_ci95_pct"] = finite_or_null(q.ft_drift_half_pct);
   j["steady_state"] = !std::isfinite(q.ft_drift_half_pct) ? "unknown"
                       : q.drifting()                      ? "drifting"
                                                           : "steady";
@@ -93,6 +91,7 @@ nlohmann::ordered_json cut_record(const CutJob& job, const CutResult& r) {
   j["cutter_friction"] = job.material.cutter_friction;
   j["confinement_interval_steps"] = effective_confinement_interval(job);
   j["confinement_loads"] = job.confinement_loads;
+  if (job.confinement_loads == "compacted") j["debris_contact_gap"] = job.debris_contact_gap;
   j["mud_on_cutter"] = job.mud_on_cutter;
   j["cutting_damping"] = job.material.cutting_damping >= 0.0 ? job.material.cutting_damping
                                                              : job.material.local_damping;

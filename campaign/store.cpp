@@ -1,6 +1,9 @@
 #include "campaign/store.h"
 
+#include <SQLiteCpp/Statement.h>
+#include <SQLiteCpp/Transaction.h>
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -13,10 +16,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include <SQLiteCpp/Statement.h>
-#include <SQLiteCpp/Transaction.h>
-#include <fmt/format.h>
-
+#include "campaign/job.h"
 #include "campaign/schemas.h"
 #include "core/version.h"
 
@@ -95,31 +95,12 @@ void insert_row(SQLite::Database& db, const std::string& table, const std::vecto
   q.exec();
 }
 
-const std::vector<std::string> kJobColumns = {"dim",
-                                              "material",
-                                              "material_key",
-                                              "fidelity",
-                                              "seed",
-                                              "cutter",
-                                              "cutter_name",
-                                              "edge",
-                                              "diameter_mm",
-                                              "chamfer_angle_deg",
-                                              "chamfer_length_mm",
-                                              "wearflat_mm",
-                                              "back_rake_deg",
-                                              "side_rake_deg",
-                                              "doc_mm",
-                                              "velocity_m_s",
-                                              "confinement_mpa",
-                                              "cut_length_mm",
-                                              "block_width_mm",
-                                              "block_length_mm",
-                                              "setup",
-                                              "test",
-                                              "sigma3_mpa",
-                                              "size_mm",
-                                              "strain_rate_per_s"};
+const std::vector<std::string> kJobColumns = [] {
+  std::vector<std::string> cols = cut_parameter_keys();
+  cols.push_back("material_key");
+  for (const auto& k : lab_parameter_keys()) cols.push_back(k);
+  return cols;
+}();
 
 }  // namespace
 

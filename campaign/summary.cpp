@@ -1,6 +1,9 @@
 #include "campaign/summary.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <boost/math/distributions/students_t.hpp>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -10,11 +13,9 @@
 #include <set>
 #include <stdexcept>
 
-#include <boost/math/distributions/students_t.hpp>
-#include <fmt/format.h>
-
 #include "campaign/analysis.h"
 #include "campaign/ensemble_stats.h"
+#include "campaign/job.h"
 #include "campaign/query.h"
 #include "core/table_io.h"
 
@@ -60,7 +61,7 @@ std::string label_text(const Records& v) {
 
 std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::string>& free) {
   std::vector<std::string> keys;
-  for (const auto& c : cut_parameter_columns())
+  for (const auto& c : cut_parameter_keys())
     if (std::find(free.begin(), free.end(), c) == free.end() && c != "seed" && c != "block_width_mm")
       keys.push_back(c);
   auto key_of = [&](const Records& r) {
@@ -135,30 +136,6 @@ MeanInterval mean_interval(const std::vector<const Records*>& rows, const std::s
 }
 
 }  // namespace
-
-const std::vector<std::string>& cut_parameter_columns() {
-  static const std::vector<std::string> cols = {"dim",
-                                                "material",
-                                                "fidelity",
-                                                "seed",
-                                                "cutter",
-                                                "cutter_name",
-                                                "edge",
-                                                "diameter_mm",
-                                                "chamfer_angle_deg",
-                                                "chamfer_length_mm",
-                                                "wearflat_mm",
-                                                "back_rake_deg",
-                                                "side_rake_deg",
-                                                "doc_mm",
-                                                "velocity_m_s",
-                                                "confinement_mpa",
-                                                "cut_length_mm",
-                                                "block_width_mm",
-                                                "block_length_mm",
-                                                "setup"};
-  return cols;
-}
 
 Records load_cut_rows(const std::string& db) {
   QueryOptions q;
@@ -584,7 +561,7 @@ std::string file_safe(const std::string& s) {
 }  // namespace
 
 Records summarize_factor(const Records& rows, const SummaryOptions& o) {
-  const auto& params = cut_parameter_columns();
+  const auto& params = cut_parameter_keys();
   if (o.x.empty()) throw std::invalid_argument("--x: name the factor for the x axis (e.g. doc_mm)");
   for (const auto& f : [&] { auto v = o.by; v.push_back(o.x); return v; }())
     if (std::find(params.begin(), params.end(), f) == params.end())
@@ -690,7 +667,7 @@ Records plot_surface(const QuadraticSurfaceFit& f, const std::vector<double>& x,
 }  // namespace
 
 Records summarize_surface(const Records& rows, const SummaryOptions& o) {
-  const auto& params = cut_parameter_columns();
+  const auto& params = cut_parameter_keys();
   for (const auto& f : {o.surface_x, o.surface_y})
     if (std::find(params.begin(), params.end(), f) == params.end())
       throw std::invalid_argument(fmt::format("--surface: '{}' is not a job parameter", f));

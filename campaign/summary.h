@@ -36,9 +36,6 @@ Records summarize_eopt_model(const Records& cut_rows, const Records& lab_rows, c
 Records summarize_factor(const Records& cut_rows, const SummaryOptions& o);
 Records summarize_surface(const Records& cut_rows, const SummaryOptions& o);
 
-// The job-parameter columns of a cut row (what groups are made of).
-const std::vector<std::string>& cut_parameter_columns();
-
 // A number field of a result row; NaN when it is absent or not a number.
 double number_field(const Records& row, const std::string& key);
 // A parameter value as a label shows it ("-" for none, %g for numbers).

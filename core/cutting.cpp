@@ -98,6 +98,9 @@ void validate_job(const CutJob& job) {
   if (!(job.velocity > 0.0)) throw std::invalid_argument("velocity must be positive");
   if (job.confinement < 0.0) throw std::invalid_argument("confinement must not be negative");
   if (job.cut_length < 0.0) throw std::invalid_argument("cut length must not be negative");
+  if (!(job.debris_contact_gap >= 0.0 && job.debris_contact_gap <= 0.25))
+    throw std::invalid_argument(
+        "debris contact gap: a fraction of the smallest radius in [0, 0.25]");
   if (job.block_length < 0.0) throw std::invalid_argument("block length must not be negative");
   if (job.confinement_loads != "touching" && job.confinement_loads != "bonded" &&
       job.confinement_loads != "below-surface" && job.confinement_loads != "compacted")
@@ -255,6 +258,7 @@ class CutTest {
     width_ = block.width;
     height_ = block.height;
     cut_length_ = block.cut_length;
+    min_radius_ = block.material.radius_min;
     const double doc_max = block.doc_max;
     const double kn_grain = Dim::ball_normal_stiffness(m.contact_modulus, m.radius_max);
     if (m.cutter_normal_stiffness < kn_grain)
@@ -350,8 +354,9 @@ class CutTest {
     // in a packing, 4 in 3D, 3 in 2D) lets the mud through and is neither loaded nor
     // shading; compacted debris on the body is.
     const int min_contacts = job_.confinement_loads == "compacted" ? Dim::kDim + 1 : 0;
+    const double gap = job_.debris_contact_gap * min_radius_;
     confine_largest_fragment(*confinement_, p.x, p.radius,
-                             sim.fragments(job_.confinement_loads == "bonded", min_contacts),
+                             sim.fragments(job_.confinement_loads == "bonded", min_contacts, gap),
                              cutter_wall >= 0 ? occluder(sim, cutter_wall) : Occluder{}, pressure_);
     if (job_.confinement_loads == "below-surface")  // the pile above the surface: no load
       for (std::size_t i = 0; i < pressure_.size(); ++i)
@@ -604,6 +609,7 @@ class CutTest {
   CutJob job_;
   const FidelityProfile& f_;
   double length_ = 0, width_ = 0, height_ = 0, cut_length_ = 0;
+  double min_radius_ = 0;  // the block's smallest grain
   std::unique_ptr<Confinement> confinement_;
   std::vector<Vec3> pressure_;
   Vec3 mud_ = Vec3::Zero();  // the mud's force on the cutter, from the last evaluation

@@ -69,6 +69,9 @@ struct CutJob {
   // pile on the face), or "compacted", touching but not through loose debris (a grain
   // with no intact bond touching fewer than 4 grains, 3 in 2D: the mud flows through it).
   std::string confinement_loads = "touching";
+  // "compacted": neighbours within this fraction of the smallest grain radius count as
+  // touching (0: real contacts only; at most the Verlet skin, a quarter of it).
+  double debris_contact_gap = 0.0;
   // The mud's pressure on the cutter's uncovered faces counts in its forces (along x and
   // y; Confinement::occluder_force). Off by default: the cutter's forces are its contact
   // forces, as in the study, and the lamp cannot tell rock touching the face from rock

@@ -1373,7 +1373,8 @@ std::size_t Simulation<Dim>::intact_bonds() const {
 }
 
 template <class Dim>
-std::vector<std::uint32_t> Simulation<Dim>::fragments(bool bonded_only, int min_debris_contacts) const {
+std::vector<std::uint32_t> Simulation<Dim>::fragments(bool bonded_only, int min_debris_contacts,
+                                                      double debris_gap) const {
   const std::size_t n = p_.size();
   std::vector<std::uint32_t> parent(n);
   std::iota(parent.begin(), parent.end(), 0u);
@@ -1391,6 +1392,11 @@ std::vector<std::uint32_t> Simulation<Dim>::fragments(bool bonded_only, int min_
     return (p_.x[j] - p_.x[i]).squaredNorm() < reach * reach;
   };
   // Grains without an intact bond and with fewer touching neighbours than asked are loose.
+  // The pair lists hold every pair within the skin, so a gap up to it is seen.
+  auto near = [&](std::uint32_t i, std::uint32_t j) {
+    const double reach = p_.radius[i] + p_.radius[j] + debris_gap;
+    return (p_.x[j] - p_.x[i]).squaredNorm() < reach * reach;
+  };
   std::vector<int> touches;
   std::vector<char> held;
   if (min_debris_contacts > 0) {
@@ -1399,12 +1405,12 @@ std::vector<std::uint32_t> Simulation<Dim>::fragments(bool bonded_only, int min_
     for (const BondedPair& b : bonds_) {
       if (b.mode == BondMode::Intact) {
         held[b.i] = held[b.j] = 1;
-      } else if (touching(b.i, b.j)) {
+      } else if (near(b.i, b.j)) {
         ++touches[b.i], ++touches[b.j];
       }
     }
     for (const ContactPair& c : contacts_)
-      if (touching(c.i, c.j)) ++touches[c.i], ++touches[c.j];
+      if (near(c.i, c.j)) ++touches[c.i], ++touches[c.j];
   }
   auto loose = [&](std::uint32_t i) {
     return min_debris_contacts > 0 && !held[i] && touches[i] < min_debris_contacts;

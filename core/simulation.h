@@ -176,8 +176,11 @@ class Simulation {
   // debris is a fragment of its own.
   // bonded_only: pieces held by intact bonds alone (broken, merely touching grains apart).
   // min_debris_contacts > 0: a grain with no intact bond joins through contacts only when
-  // it touches at least that many grains (compacted debris; looser grains stay apart).
-  std::vector<std::uint32_t> fragments(bool bonded_only = false, int min_debris_contacts = 0) const;
+  // it touches at least that many grains (compacted debris; looser grains stay apart),
+  // counting as touching the neighbours within `debris_gap` (m) of it; joins themselves
+  // are through real contacts only.
+  std::vector<std::uint32_t> fragments(bool bonded_only = false, int min_debris_contacts = 0,
+                                       double debris_gap = 0.0) const;
   std::size_t cracks_of(BondMode m) const;
   double kinetic_energy() const;
   double strain_energy() const;

@@ -372,16 +372,24 @@ Table read_csv(const std::string& path) {
       const std::string& f = text.rows[r][k];
       double v = std::numeric_limits<double>::quiet_NaN();
       if (!f.empty()) {
-        char* end = nullptr;
-        v = std::strtod(f.c_str(), &end);
-        if (end == f.c_str() || *end != '\0')
+        const std::optional<double> n = parse_number(f);
+        if (!n)
           throw std::runtime_error(fmt::format("{}:{}: column '{}': '{}' is not a number", path,
                                                text.lines[r], t.columns[k].name, f));
+        v = *n;
       }
       t.columns[k].values.push_back(v);
     }
   }
   return t;
+}
+
+std::optional<double> parse_number(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0') return std::nullopt;
+  return v;
 }
 
 void write_hdf5(const Table& t, const std::string& path, const std::string& group) {

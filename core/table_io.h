@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,9 @@ void write_csv(const Table& t, const std::string& path);
 // std::runtime_error naming the file and line for a missing file, a ragged row or a field
 // that is not a number.
 Table read_csv(const std::string& path);
+// A CSV cell as a number: the whole text must be one (strtod's syntax); empty or
+// trailing text gives nullopt.
+std::optional<double> parse_number(const std::string& text);
 
 // A CSV table of text (mixed columns: a reference table's names and numbers): the header,
 // then each record's fields and its line in the file (for messages). Throws

@@ -572,8 +572,10 @@ TEST(Bonds, DrawWithoutScatterIsTheMean) {
 // a cube (spacing 1.9 r: each touches its 3 edge neighbours, no diagonal), ball 8 touching
 // corner 0 from outside (so corner 0 touches 4), ball 9 bonded to ball 8 across a gap.
 TEST(Bonds, LooseDebrisJoinsNothingWhenCompactionIsAsked) {
-  Simulation<Space3D> sim(testing_support::hand_check_params(kEc, 3.0, 0.5));
   const double r = 1e-3, a = 1.9 * r;
+  SimulationParams params = testing_support::hand_check_params(kEc, 3.0, 0.5);
+  params.skin = r;  // the pair lists reach the face diagonals (a gap of 0.687 r)
+  Simulation<Space3D> sim(params);
   for (int k = 0; k < 8; ++k) sim.add_particle(Vec3(a * (k & 1), a * ((k >> 1) & 1), a * (k >> 2)), r);
   sim.add_particle(Vec3(-a, 0, 0), r);                  // 8: touches corner 0 only
   sim.add_particle(Vec3(-2 * a - 0.3 * r, 0, 0), r);  // 9: no contact with 8, bonded to it
@@ -592,6 +594,16 @@ TEST(Bonds, LooseDebrisJoinsNothingWhenCompactionIsAsked) {
   EXPECT_NE(f3[at[8]], f3[at[0]]);
   // 4 contacts: only corner 0 touches 4 grains, and all its neighbours are loose.
   EXPECT_EQ(count(sim.fragments(false, 4)), 10u);
+  // Neighbours within a gap of 0.8 r count too: the face diagonals (1.9 sqrt(2) r apart,
+  // a gap of 0.687 r) give every corner 6, so the cube holds together through its edges;
+  // ball 8 counts 4 (corner 0, corners 2 and 4 across 0.687 r, ball 9 across 0.2 r) and
+  // joins through its contact with 0; 9 (one neighbour) stays loose.
+  const auto g = sim.fragments(false, 4, 0.8 * r);
+  EXPECT_EQ(count(g), 2u);
+  for (int k = 1; k < 9; ++k) EXPECT_EQ(g[at[k]], g[at[0]]);
+  EXPECT_NE(g[at[9]], g[at[0]]);
+  // A gap short of the diagonals changes nothing.
+  EXPECT_EQ(count(sim.fragments(false, 4, 0.6 * r)), 10u);
 
   // A grain held by an intact bond is never loose: 8, bonded to 9, joins the cube again.
   Simulation<Space3D> held(testing_support::hand_check_params(kEc, 3.0, 0.5));

@@ -284,5 +284,14 @@ TEST_F(TableIoTest, WritePlotWithoutGnuplotReturnsFalse) {
   EXPECT_FALSE(fs::exists(file("p.png")));
 }
 
+// A cell is a number only when all of it is: what read_csv and `rockcut compare` accept.
+TEST(TableIo, ParseNumberTakesWholeCellsOnly) {
+  EXPECT_EQ(parse_number("304"), 304.0);
+  EXPECT_EQ(parse_number("-1.5e3"), -1500.0);
+  EXPECT_FALSE(parse_number(""));
+  EXPECT_FALSE(parse_number("12 MPa"));
+  EXPECT_FALSE(parse_number("sharp"));
+}
+
 }  // namespace
 }  // namespace rockcut

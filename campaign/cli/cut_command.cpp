@@ -23,6 +23,7 @@ struct CutArgs {
   int threads = 0;
   int confinement_interval = 0;
   std::string confinement_loads = "touching";
+  double debris_contact_gap = 0.0;
   bool mud_on_cutter = false;
   std::string out;
   bool snapshots = false, no_files = false, quiet = false;
@@ -76,6 +77,7 @@ void run(const CutArgs& a) {
   job.threads = a.threads;
   job.confinement_interval = a.confinement_interval;
   job.confinement_loads = a.confinement_loads;
+  job.debris_contact_gap = a.debris_contact_gap;
   job.mud_on_cutter = a.mud_on_cutter;
   if (snapshots) job.snapshot_dir = dir + "/snapshots";
   // One bar a pass, in mm of cutter travel.
@@ -154,6 +156,11 @@ void add_cut_command(CLI::App& app) {
                 "it) | bonded (intact rock only) | below-surface (not the pile above the initial "
                 "surface) | compacted (debris only where it touches 4 grains or more, 3 in 2D); "
                 "a numerical experiment")
+      ->capture_default_str();
+  c->add_option("--debris-contact-gap", a->debris_contact_gap,
+                "with --confinement-loads compacted: neighbours within this fraction of the "
+                "smallest grain radius count as touching (0..0.25; a numerical experiment)")
+      ->check(CLI::Range(0.0, 0.25))
       ->capture_default_str();
   c->add_flag("--mud-on-cutter", a->mud_on_cutter,
               "add the mud's pressure on the cutter's uncovered faces to its forces (a "
