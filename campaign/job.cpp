@@ -339,7 +339,8 @@ double estimate_job_cost(const Params& p, const std::string& materials_dir) {
 }
 
 double estimate_job_seconds(const Params& p, const std::string& materials_dir) {
-  // Measured on the 2-core dev box: ~5 M particle-steps/s per thread in 3D, ~8 M in 2D.
+  if (p.at("kind") == "cut") return estimate_cut_cost(cut_job_from(p, materials_dir)).seconds;
+  // Lab tests: ~5 M particle-steps/s per thread in 3D, ~8 M in 2D (the 2-core dev box).
   const double rate = p.at("dim") == "3d" ? 5e6 : 8e6;
   return estimate_job_cost(p, materials_dir) / rate;
 }

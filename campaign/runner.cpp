@@ -261,12 +261,13 @@ RunSummary run_study(const Study& study, const std::string& db_path, const RunOp
   const StopSignals stop_signals;  // before the first job is marked running
   WriterLock lock(db_path);
   CampaignStore store(db_path);
-  std::vector<double> cost(study.jobs.size(), 0.0);
+  std::vector<double> cost(study.jobs.size(), 0.0), seconds(study.jobs.size(), 0.0);
   for (std::size_t i = 0; i < study.jobs.size(); ++i) {
     try {
       cost[i] = estimate_job_cost(study.jobs[i].params, opt.materials_dir);
+      seconds[i] = estimate_job_seconds(study.jobs[i].params, opt.materials_dir);
     } catch (const std::exception&) {
-      cost[i] = 0.0;  // the job itself will say what is wrong when it runs
+      cost[i] = seconds[i] = 0.0;  // the job itself will say what is wrong when it runs
     }
   }
   const int campaign = store.register_study(study, cost);
@@ -306,9 +307,17 @@ RunSummary run_study(const Study& study, const std::string& db_path, const RunOp
           : (std::filesystem::path(db_path).parent_path() / study.name).string();
   Progress progress(fmt::format("run {}", study.name), static_cast<double>(n), "jobs");
   if (opt.quiet) progress.set_enabled(false);
-  if (!opt.quiet)
+  if (!opt.quiet) {
     spdlog::info("{}: {} job(s) planned, {} done before, {} to run ({} side by side, {} thread(s) each)",
                  study.name, sum.planned, sum.already_done, n, sum.jobs, sum.threads_per_job);
+    // `rockcut plan`'s model, before the first job has finished (one core per job).
+    double core_s = 0.0;
+    for (std::size_t i : todo) core_s += seconds[i];
+    if (n > 0)
+      spdlog::info(
+          "{}: expected ~{:.0f} core-seconds, ETA ~{:.0f} s ({} side by side; rockcut plan)",
+          study.name, core_s, core_s / sum.jobs, sum.jobs);
+  }
   const std::string resume =
       opt.resume_command.empty() ? "rockcut run " + study.file : opt.resume_command;
   if (n > 0) {

@@ -204,6 +204,18 @@ Specimen cut_specimen(const CutJob& job, bool* was_cached) {
                              was_cached);
 }
 
+namespace {
+// One core of the 2-core AMD EPYC development VM, portable build, 2026-12-20, two jobs
+// side by side: fitted on the 36 cuts of studies/validation-protocol-1-3d{,-standard}.yaml
+// against the estimated particles and steps (so the estimates' own bias is absorbed;
+// docs/cutting.md). 3D: 5.1e-8 s a particle-step at 600 balls, +0.86e-8 per e-fold of
+// balls, x1.5 under pressure. 2D: 16.6 M estimated particle-steps a second over the 24
+// cuts of studies/quickstart.yaml (14-19 M by job, with or without pressure).
+constexpr double kParticleStepSeconds3d = 5.1e-8, kPerEfoldOfBalls3d = 0.86e-8;
+constexpr double kConfinedCostFactor3d = 1.5;
+constexpr double kParticleStepSeconds2d = 1.0 / 16.6e6;
+}  // namespace
+
 CutCost estimate_cut_cost(const CutJob& job) {
   const CutBlock b = plan_cut_block(job);
   const Material& m = b.material;
@@ -235,9 +247,18 @@ CutCost estimate_cut_cost(const CutJob& job) {
   c.dt = 0.8 * std::sqrt(mass / (coordination * (kn + kn_bond)));
   double travel = 0.0;
   for (std::size_t k = 0; k < job.passes.size(); ++k) travel += b.cut_length + 2.0 * hi;
-  c.steps = static_cast<std::int64_t>(travel / job.velocity / c.dt *
-                                      (job.confinement > 0.0 ? 1.3 : 1.05));
+  // The equilibrium under pressure is a few thousand steps: within the 5 % margin.
+  c.steps = static_cast<std::int64_t>(travel / job.velocity / c.dt * 1.05);
   c.particle_steps = static_cast<double>(c.particles) * static_cast<double>(c.steps);
+  if (k3) {
+    const double balls = std::max(100.0, static_cast<double>(c.particles));
+    const double per =
+        std::max(0.6 * kParticleStepSeconds3d,
+                 kParticleStepSeconds3d + kPerEfoldOfBalls3d * std::log(balls / 600.0));
+    c.seconds = c.particle_steps * per * (job.confinement > 0.0 ? kConfinedCostFactor3d : 1.0);
+  } else {
+    c.seconds = c.particle_steps * kParticleStepSeconds2d;
+  }
   return c;
 }
 

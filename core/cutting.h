@@ -147,6 +147,11 @@ struct CutCost {
   double dt = 0.0;  // estimated automatic time step, s
   std::int64_t steps = 0;
   double particle_steps = 0.0;
+  // One core's wall seconds: particle-steps x the cost of one, which grows slowly with
+  // the block (caches) and by half under pressure (the lamp, the debris' rebuilds),
+  // fitted on the protocol-1 studies at the quick and standard profiles (docs/cutting.md,
+  // "What a study costs").
+  double seconds = 0.0;
 };
 CutCost estimate_cut_cost(const CutJob& job);
 

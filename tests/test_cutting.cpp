@@ -127,6 +127,26 @@ TEST(Cutting, CostEstimateCountsTheGrainsOfEachZone) {
   }
 }
 
+// The time estimate: under pressure half as much again as the same cut dry (same steps:
+// the equilibrium is within the 5 % margin), and a particle-step of a bigger block costs
+// more (the standard block against the quick one).
+TEST(Cutting, TimeEstimateCostsTheMudAndTheBlock) {
+  CutJob job = tiny_2d_job();
+  job.material = load_material("vosges-3d");
+  job.cutter.shape = "circular";
+  job.fidelity = "quick";
+  job.confinement = 0.0;
+  const CutCost dry = estimate_cut_cost(job);
+  job.confinement = 20e6;
+  const CutCost wet = estimate_cut_cost(job);
+  EXPECT_EQ(wet.steps, dry.steps);
+  EXPECT_NEAR(wet.seconds / dry.seconds, 1.5, 1e-12);
+  job.fidelity = "standard";
+  const CutCost big = estimate_cut_cost(job);
+  EXPECT_GT(big.particles, 3 * wet.particles);
+  EXPECT_GT(big.seconds / big.particle_steps, wet.seconds / wet.particle_steps);
+}
+
 // The step count, and so `rockcut plan` and the Slurm shards, rests on the step estimate
 // (measured: 0.77 and 0.81 of the real step on these coarse blocks, 1.03 on the 3D
 // thesis block of 29,805 balls).

@@ -1,10 +1,10 @@
 // plan, run, status and query: campaigns from study files into a database.
+#include <fmt/format.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "campaign/cli/commands.h"
 #include "campaign/interrupt.h"
@@ -13,6 +13,7 @@
 #include "campaign/runner.h"
 #include "campaign/slurm.h"
 #include "campaign/study.h"
+#include "core/cutting.h"
 
 namespace rockcut::cli {
 
@@ -56,6 +57,11 @@ void plan(const PlanArgs& a) {
     try {
       cost = estimate_job_cost(j.params);
       secs = estimate_job_seconds(j.params);
+      if (j.params.at("kind") == "cut") {  // what the estimate is made of
+        const CutCost c = estimate_cut_cost(cut_job_from(j.params));
+        row["est_particles"] = c.particles;
+        row["est_steps"] = c.steps;
+      }
     } catch (const std::exception& e) {
       row["plan_note"] = e.what();
     }
