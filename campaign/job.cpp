@@ -338,11 +338,18 @@ double estimate_job_cost(const Params& p, const std::string& materials_dir) {
   return estimate_lab_particle_steps(m, lab_options_from(p));
 }
 
-double estimate_job_seconds(const Params& p, const std::string& materials_dir) {
-  if (p.at("kind") == "cut") return estimate_cut_cost(cut_job_from(p, materials_dir)).seconds;
+JobEstimate estimate_job(const Params& p, const std::string& materials_dir) {
+  if (p.at("kind") == "cut") {
+    const CutCost c = estimate_cut_cost(cut_job_from(p, materials_dir));
+    return {c.particle_steps, c.seconds};
+  }
   // Lab tests: ~5 M particle-steps/s per thread in 3D, ~8 M in 2D (the 2-core dev box).
-  const double rate = p.at("dim") == "3d" ? 5e6 : 8e6;
-  return estimate_job_cost(p, materials_dir) / rate;
+  const double cost = estimate_job_cost(p, materials_dir);
+  return {cost, cost / (p.at("dim") == "3d" ? 5e6 : 8e6)};
+}
+
+double estimate_job_seconds(const Params& p, const std::string& materials_dir) {
+  return estimate_job(p, materials_dir).seconds;
 }
 
 std::string file_checksum(const std::string& path) {

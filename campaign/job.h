@@ -44,6 +44,11 @@ void prepare_job_specimen(const Params& resolved, int threads, const std::string
 double estimate_job_cost(const Params& resolved, const std::string& materials_dir = "");
 // Estimated wall seconds on one thread of this class of machine.
 double estimate_job_seconds(const Params& resolved, const std::string& materials_dir = "");
+// Both at once (the card is read and the block planned once).
+struct JobEstimate {
+  double particle_steps = 0.0, seconds = 0.0;
+};
+JobEstimate estimate_job(const Params& resolved, const std::string& materials_dir = "");
 
 struct JobFile {
   std::string kind;  // signals_h5, signals_csv, plot, curve_csv, curve_h5

@@ -264,8 +264,9 @@ RunSummary run_study(const Study& study, const std::string& db_path, const RunOp
   std::vector<double> cost(study.jobs.size(), 0.0), seconds(study.jobs.size(), 0.0);
   for (std::size_t i = 0; i < study.jobs.size(); ++i) {
     try {
-      cost[i] = estimate_job_cost(study.jobs[i].params, opt.materials_dir);
-      seconds[i] = estimate_job_seconds(study.jobs[i].params, opt.materials_dir);
+      const JobEstimate e = estimate_job(study.jobs[i].params, opt.materials_dir);
+      cost[i] = e.particle_steps;
+      seconds[i] = e.seconds;
     } catch (const std::exception&) {
       cost[i] = seconds[i] = 0.0;  // the job itself will say what is wrong when it runs
     }

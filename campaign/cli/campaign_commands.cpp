@@ -55,12 +55,16 @@ void plan(const PlanArgs& a) {
     row["label"] = j.label();
     double cost = 0.0, secs = 0.0;
     try {
-      cost = estimate_job_cost(j.params);
-      secs = estimate_job_seconds(j.params);
-      if (j.params.at("kind") == "cut") {  // what the estimate is made of
+      if (j.params.at("kind") == "cut") {  // with what the estimate is made of
         const CutCost c = estimate_cut_cost(cut_job_from(j.params));
+        cost = c.particle_steps;
+        secs = c.seconds;
         row["est_particles"] = c.particles;
         row["est_steps"] = c.steps;
+      } else {
+        const JobEstimate e = estimate_job(j.params);
+        cost = e.particle_steps;
+        secs = e.seconds;
       }
     } catch (const std::exception& e) {
       row["plan_note"] = e.what();
