@@ -125,6 +125,14 @@ if(ROCKCUT_ISA_CHECK)
 endif()
 target_link_libraries(rockcut PRIVATE rockcut_campaign CLI11::CLI11)
 
+# `cmake --install build --prefix DIR`: the binary, and beside it (DIR/share/rockcut) the
+# material cards with their calibration targets, the schemas and the shipped studies. The
+# installed binary finds them relative to itself (core/data_paths.h).
+include(GNUInstallDirs)
+install(TARGETS rockcut RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY materials schemas studies DESTINATION ${CMAKE_INSTALL_DATADIR}/rockcut)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DATADIR}/rockcut)
+
 if(ROCKCUT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

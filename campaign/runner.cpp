@@ -1,5 +1,10 @@
 #include "campaign/runner.h"
 
+#include <fmt/format.h>
+#include <oneapi/tbb/info.h>
+#include <oneapi/tbb/task_arena.h>
+#include <oneapi/tbb/task_group.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,20 +19,15 @@
 #include <set>
 #include <thread>
 
-#include <fmt/format.h>
-#include <oneapi/tbb/info.h>
-#include <oneapi/tbb/task_arena.h>
-#include <oneapi/tbb/task_group.h>
-#include <spdlog/spdlog.h>
-
 #include "campaign/interrupt.h"
 #include "campaign/progress.h"
 #include "campaign/store.h"
+#include "core/data_paths.h"
 
 namespace rockcut {
 
 std::string default_database(const Study& study) {
-  return std::string(ROCKCUT_SOURCE_DIR) + "/results/" + study.name + ".db";
+  return results_dir() + "/" + study.name + ".db";
 }
 
 double stop_grace_seconds() {
@@ -56,8 +56,8 @@ struct Task {
   double cost = 0.0;
   std::size_t order = 0;  // ties: design order, so scheduling is reproducible
   bool specimen = false;
-  std::string key;        // specimen key
-  std::size_t job = 0;    // index into the study's jobs
+  std::string key;                       // specimen key
+  std::size_t job = 0;                   // index into the study's jobs
   bool operator<(const Task& o) const {  // priority_queue: largest first
     if (cost != o.cost) return cost < o.cost;
     return order > o.order;
@@ -118,8 +118,10 @@ class Scheduler {
         ready_.pop();
         if (!t.specimen) running_.insert(study_.jobs[t.job].id);
       }
-      if (t.specimen) build(t);
-      else execute(t);
+      if (t.specimen)
+        build(t);
+      else
+        execute(t);
     }
   }
 
@@ -145,7 +147,8 @@ class Scheduler {
         const std::string now = utc_now();
         store_.record(study_.jobs[j.job], o, now, now, host_);
         ++failed_;
-        spdlog::error("job {} ({}) failed: {}", study_.jobs[j.job].id, study_.jobs[j.job].label(), o.error);
+        spdlog::error("job {} ({}) failed: {}", study_.jobs[j.job].id, study_.jobs[j.job].label(),
+                      o.error);
       }
     }
     report();
@@ -255,8 +258,8 @@ class Scheduler {
 RunSummary run_study(const Study& study, const std::string& db_path, const RunOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   if (opt.shard_count < 1 || opt.shard_index < 0 || opt.shard_index >= opt.shard_count)
-    throw std::invalid_argument(fmt::format("--shard {}/{}: the index must be in 0..{}", opt.shard_index,
-                                            opt.shard_count, opt.shard_count - 1));
+    throw std::invalid_argument(fmt::format("--shard {}/{}: the index must be in 0..{}",
+                                            opt.shard_index, opt.shard_count, opt.shard_count - 1));
   const double grace = stop_grace_seconds();
   const StopSignals stop_signals;  // before the first job is marked running
   WriterLock lock(db_path);
@@ -281,7 +284,8 @@ RunSummary run_study(const Study& study, const std::string& db_path, const RunOp
   const std::vector<JobState> states = store.jobs_of(campaign);
   for (const JobState& s : states) {
     const std::size_t i = static_cast<std::size_t>(s.position);
-    if (static_cast<int>(i % static_cast<std::size_t>(opt.shard_count)) != opt.shard_index) continue;
+    if (static_cast<int>(i % static_cast<std::size_t>(opt.shard_count)) != opt.shard_index)
+      continue;
     ++sum.planned;
     if (s.status == "done" && !opt.force) {
       ++sum.already_done;
@@ -301,16 +305,17 @@ RunSummary run_study(const Study& study, const std::string& db_path, const RunOp
   // Job-level parallelism first (a job scales worse than jobs do); what is left over
   // goes inside the jobs. Results do not depend on the split.
   sum.jobs = opt.jobs > 0 ? opt.jobs : std::max(1, std::min(cores, n));
-  sum.threads_per_job = opt.threads_per_job > 0 ? opt.threads_per_job : std::max(1, cores / sum.jobs);
+  sum.threads_per_job =
+      opt.threads_per_job > 0 ? opt.threads_per_job : std::max(1, cores / sum.jobs);
   const std::string files_dir =
-      !opt.files_dir.empty()
-          ? opt.files_dir
-          : (std::filesystem::path(db_path).parent_path() / study.name).string();
+      !opt.files_dir.empty() ? opt.files_dir
+                             : (std::filesystem::path(db_path).parent_path() / study.name).string();
   Progress progress(fmt::format("run {}", study.name), static_cast<double>(n), "jobs");
   if (opt.quiet) progress.set_enabled(false);
   if (!opt.quiet) {
-    spdlog::info("{}: {} job(s) planned, {} done before, {} to run ({} side by side, {} thread(s) each)",
-                 study.name, sum.planned, sum.already_done, n, sum.jobs, sum.threads_per_job);
+    spdlog::info(
+        "{}: {} job(s) planned, {} done before, {} to run ({} side by side, {} thread(s) each)",
+        study.name, sum.planned, sum.already_done, n, sum.jobs, sum.threads_per_job);
     // `rockcut plan`'s model, before the first job has finished (one core per job).
     double core_s = 0.0;
     for (std::size_t i : todo) core_s += seconds[i];

@@ -24,7 +24,6 @@ namespace rockcut {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kEsMinR2 = 0.5;  // the floor below which an E-S line explains too little
 
 const std::vector<std::string> kWear = {"cutter_name", "edge", "wearflat_mm", "chamfer_angle_deg",
                                         "chamfer_length_mm"};
@@ -71,7 +70,7 @@ std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::str
   };
   std::vector<RowGroup> groups;
   for (const auto& [id, idx] : buckets(rows, [&](const Records& r) { return std::optional(key_of(r).dump()); })) {
-    RowGroup g{key_of(rows[idx.front()]), {}, ""};
+    RowGroup g{key_of(rows[idx.front()]), {}, "", ""};
     for (std::size_t i : idx) g.rows.push_back(&rows[i]);
     groups.push_back(std::move(g));
   }
@@ -81,12 +80,46 @@ std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::str
     for (const auto& g : groups) seen.insert(g.key[k].dump());
     if (seen.size() > 1) varying.push_back(k);
   }
+  // The cutter's name stands for its edge and wear in a legend.
+  const bool named_cutters =
+      std::find(varying.begin(), varying.end(), "cutter_name") != varying.end();
   for (auto& g : groups) {
-    for (const auto& k : varying)
+    for (const auto& k : varying) {
       g.label += (g.label.empty() ? "" : ", ") + k + "=" + label_text(g.key[k]);
+      if (named_cutters && (k == "edge" || k == "wearflat_mm" || k == "chamfer_angle_deg" ||
+                            k == "chamfer_length_mm" || k == "cutter"))
+        continue;
+      g.title += (g.title.empty() ? "" : ", ") + factor_words(k, g.key[k]);
+    }
     if (g.label.empty()) g.label = "all";
+    if (g.title.empty()) g.title = g.label;
   }
   return groups;
+}
+
+std::string factor_words(const std::string& key, const Records& value) {
+  static const std::map<std::string, std::pair<std::string, std::string>> kWords = {
+      {"doc_mm", {"DOC", "mm"}},
+      {"confinement_mpa", {"p", "MPa"}},
+      {"back_rake_deg", {"back rake", "deg"}},
+      {"side_rake_deg", {"side rake", "deg"}},
+      {"wearflat_mm", {"wear flat", "mm"}},
+      {"chamfer_angle_deg", {"chamfer", "deg"}},
+      {"chamfer_length_mm", {"chamfer", "mm"}},
+      {"velocity_m_s", {"V", "m/s"}},
+      {"diameter_mm", {"diameter", "mm"}},
+      {"cut_length_mm", {"cut", "mm"}},
+      {"block_length_mm", {"block", "mm"}},
+      {"pass_count", {"passes", ""}},
+  };
+  const std::string v = label_text(value);
+  if (key == "cutter_name" || key == "material" || key == "fidelity" || key == "cutter" ||
+      key == "edge" || key == "setup")
+    return v;
+  const auto it = kWords.find(key);
+  if (it == kWords.end()) return key + " " + v;
+  if (value.is_null()) return "no " + it->second.first;
+  return it->second.first + " " + v + (it->second.second.empty() ? "" : " " + it->second.second);
 }
 
 namespace {
@@ -166,6 +199,24 @@ std::string es_fit_meaningless(const EsFit& f) {
   return "";
 }
 
+// Why a fitted E(d) gives no optimum worth reporting, or "": a minimum inside the sampled
+// depths, R^2 of kOptimalDocMinR2 or more, and a DOC_opt and a positive E_opt whose standard
+// errors are finite and smaller than themselves (an optimum known only to within its own
+// size is no optimum).
+std::string optimal_doc_meaningless(const OptimalDocFit& f) {
+  if (!f.ok) return f.note.empty() ? "no fit" : f.note;
+  if (f.status != OptimumStatus::minimum) return describe(f.status);
+  if (f.r2 < kOptimalDocMinR2)
+    return fmt::format("R^2 {:.2f} below {:.2f}", f.r2, kOptimalDocMinR2);
+  if (!std::isfinite(f.doc_opt_se_mm) || !(f.doc_opt_se_mm < f.doc_opt_mm))
+    return fmt::format("DOC_opt {:.2f} mm +- {:.2f}: not determined", f.doc_opt_mm,
+                       f.doc_opt_se_mm);
+  if (!(f.e_opt_mpa > 0.0)) return fmt::format("E_opt {:.1f} MPa not positive", f.e_opt_mpa);
+  if (!(f.e_opt_se_mpa < f.e_opt_mpa))
+    return fmt::format("E_opt {:.1f} MPa +- {:.1f}: not determined", f.e_opt_mpa, f.e_opt_se_mpa);
+  return "";
+}
+
 Records summarize_es(const Records& rows, const SummaryOptions& o) {
   const std::vector<std::string> vary = o.vary.empty() ? kWear : o.vary;
   Records out = Records::object();
@@ -194,7 +245,7 @@ Records summarize_es(const Records& rows, const SummaryOptions& o) {
     // "ok": a line that means something (es_fit_meaningless); "fitted": a line was drawn.
     j["ok"] = f.ok && why_not.empty();
     j["fitted"] = f.ok;
-    j["why_not_ok"] = f.ok ? Records(why_not) : Records(f.note);
+    j["reason"] = f.ok ? Records(why_not) : Records(f.note);
     j["mu"] = f.ok ? Records(f.mu) : Records();
     j["mu_se"] = f.ok ? Records(f.mu_se) : Records();
     j["e0_mpa"] = f.ok ? Records(f.e0_mpa) : Records();
@@ -209,7 +260,7 @@ Records summarize_es(const Records& rows, const SummaryOptions& o) {
     const std::string sx = fmt::format("s{}", n), ex = fmt::format("e{}", n);
     cols.push_back({sx, "MPa", s});
     cols.push_back({ex, "MPa", e});
-    plot.series.push_back({sx, ex, short_label(g.label), true, n});
+    plot.series.push_back({sx, ex, short_label(g.title), true, n});
     if (f.ok && why_not.empty()) {
       const auto [lo, hi] = std::minmax_element(s.begin(), s.end());
       const std::string lx = fmt::format("ls{}", n), ly = fmt::format("le{}", n);
@@ -241,10 +292,13 @@ Records summarize_optimal_doc(const Records& rows, const SummaryOptions& o) {
       if (std::isfinite(number_field(*r, "e_mpa")) && std::isfinite(number_field(*r, "doc_mm")))
         d.push_back(number_field(*r, "doc_mm")), e.push_back(number_field(*r, "e_mpa"));
     const OptimalDocFit f = fit_optimal_doc(d, e);
+    const std::string why_not = optimal_doc_meaningless(f);
     Records j;
     j["group"] = g.label;
     j["confinement_mpa"] = g.key.value("confinement_mpa", Records());
     j["points"] = d.size();
+    j["ok"] = why_not.empty();
+    j["reason"] = why_not;
     j["status"] = describe(f.status);
     const bool min = f.status == OptimumStatus::minimum;
     j["doc_opt_mm"] = min ? Records(f.doc_opt_mm) : Records();
@@ -259,8 +313,9 @@ Records summarize_optimal_doc(const Records& rows, const SummaryOptions& o) {
     ++n;
     cols.push_back({fmt::format("d{}", n), "mm", d});
     cols.push_back({fmt::format("e{}", n), "MPa", e});
-    plot.series.push_back({fmt::format("d{}", n), fmt::format("e{}", n), short_label(g.label), true, n});
-    if (f.ok) {
+    plot.series.push_back(
+        {fmt::format("d{}", n), fmt::format("e{}", n), short_label(g.title), true, n});
+    if (why_not.empty()) {  // a curve only where the optimum means something
       std::vector<double> cd, ce;
       const auto [lo, hi] = std::minmax_element(d.begin(), d.end());
       for (int k = 0; k <= 40; ++k) {
@@ -269,7 +324,8 @@ Records summarize_optimal_doc(const Records& rows, const SummaryOptions& o) {
       }
       cols.push_back({fmt::format("cd{}", n), "mm", cd});
       cols.push_back({fmt::format("ce{}", n), "MPa", ce});
-      plot.series.push_back({fmt::format("cd{}", n), fmt::format("ce{}", n), "fit", false, n});
+      plot.series.push_back({fmt::format("cd{}", n), fmt::format("ce{}", n),
+                             fmt::format("fit: DOC_opt {:.2f} mm", f.doc_opt_mm), false, n});
     }
     if (min && j["confinement_mpa"].is_number()) {
       opt_cols[0].values.push_back(j["confinement_mpa"].get<double>());
@@ -601,9 +657,9 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
         cx.values.push_back(x), ce.values.push_back(e.mean), cm.values.push_back(m.mean);
         elo.values.push_back(e.lo), ehi.values.push_back(e.hi), mlo.values.push_back(m.lo), mhi.values.push_back(m.hi);
       }
-      pe.series.push_back({cx.name, ce.name, short_label(g.label), false, n});
-      pm.series.push_back({cx.name, cm.name, short_label(g.label), false, n});
-      const std::string bars = fmt::format("{} (95 % interval)", short_label(g.label));
+      pe.series.push_back({cx.name, ce.name, short_label(g.title), false, n});
+      pm.series.push_back({cx.name, cm.name, short_label(g.title), false, n});
+      const std::string bars = fmt::format("{} (95 % interval)", short_label(g.title));
       pe.series.push_back({cx.name, ce.name + "b", bars, true, n});
       pm.series.push_back({cx.name, cm.name + "b", bars, true, n});
       pe.intervals[ce.name + "b"] = {elo.name, ehi.name};

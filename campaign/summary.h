@@ -44,11 +44,21 @@ std::string label_text(const Records& v);
 // Result rows that share every parameter column except `free`, the seed (replicates pool)
 // and the 3D block width (it follows the groove, so the DOC and the cutter), in order of
 // first appearance. The label names only the fixed parameters that differ between groups.
+// The floors below which a fit explains too little to be reported as ok (R^2): an E-S line
+// and an E(d) curve for the optimal depth of cut.
+inline constexpr double kEsMinR2 = 0.5;
+inline constexpr double kOptimalDocMinR2 = 0.5;
+
 struct RowGroup {
   Records key = Records::object();  // the fixed parameters
   std::vector<const Records*> rows;
-  std::string label;
+  std::string label;  // the full key of what varies between groups: "doc_mm=1, cutter_name=sharp"
+  std::string title;  // the same in words, for legends: "DOC 1 mm, sharp"
 };
 std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::string>& free);
+
+// A factor's value in words for a legend: "DOC 1 mm", "p 20 MPa", "wear flat 0.5 mm", a
+// cutter by its name.
+std::string factor_words(const std::string& key, const Records& value);
 
 }  // namespace rockcut

@@ -24,9 +24,7 @@
 #include <utility>
 #include <vector>
 
-#ifndef ROCKCUT_SOURCE_DIR
-#define ROCKCUT_SOURCE_DIR "."
-#endif
+#include "core/data_paths.h"
 
 namespace rockcut {
 
@@ -533,7 +531,7 @@ Material load_material(const std::string& name_or_path, const std::string& mater
   std::string dir = materials_dir;
   if (dir.empty()) {
     const char* env = std::getenv("ROCKCUT_MATERIALS_DIR");
-    dir = (env != nullptr && *env != '\0') ? env : ROCKCUT_SOURCE_DIR "/materials";
+    dir = (env != nullptr && *env != '\0') ? env : data_dir() + "/materials";
   }
   // Accept "vosges-3d" and "vosges-3d.yaml" alike.
   std::string stem = name_or_path;
@@ -592,16 +590,16 @@ std::string material_to_yaml(const Material& m) {
 std::string material_fingerprint(const Material& m) {
   // SI values, shortest round-trip text: equal fingerprints <=> equal physics.
   return fmt::format(
-      "material/v1 dim={} density={} radius_min={} radius_max={} contact_modulus={} "
-      "contact_kn_ks={} friction={} bond_radius_multiplier={} bond_modulus={} bond_kn_ks={} "
-      "bond_tensile={}+-{} bond_shear={}+-{} negative_draw={} porosity={} "
-      "bond_gap_tolerance={} local_damping={} cutter_normal_stiffness={} cutter_kn_ks={} "
-      "cutter_friction={}",
-      m.dim, m.density, m.radius_min, m.radius_max, m.contact_modulus, m.contact_kn_ks, m.friction,
-      m.bond_radius_multiplier, m.bond_modulus, m.bond_kn_ks, m.bond_tensile.mean,
-      m.bond_tensile.std, m.bond_shear.mean, m.bond_shear.std, to_string(m.negative_draw),
-      m.porosity, m.bond_gap_tolerance, m.local_damping, m.cutter_normal_stiffness, m.cutter_kn_ks,
-      m.cutter_friction) +
+             "material/v1 dim={} density={} radius_min={} radius_max={} contact_modulus={} "
+             "contact_kn_ks={} friction={} bond_radius_multiplier={} bond_modulus={} bond_kn_ks={} "
+             "bond_tensile={}+-{} bond_shear={}+-{} negative_draw={} porosity={} "
+             "bond_gap_tolerance={} local_damping={} cutter_normal_stiffness={} cutter_kn_ks={} "
+             "cutter_friction={}",
+             m.dim, m.density, m.radius_min, m.radius_max, m.contact_modulus, m.contact_kn_ks,
+             m.friction, m.bond_radius_multiplier, m.bond_modulus, m.bond_kn_ks,
+             m.bond_tensile.mean, m.bond_tensile.std, m.bond_shear.mean, m.bond_shear.std,
+             to_string(m.negative_draw), m.porosity, m.bond_gap_tolerance, m.local_damping,
+             m.cutter_normal_stiffness, m.cutter_kn_ks, m.cutter_friction) +
          // Only when set, so that the cards without it keep their job identities.
          (m.cutting_damping >= 0.0 ? fmt::format(" cutting_damping={}", m.cutting_damping) : "");
 }

@@ -1,14 +1,15 @@
 #include "core/specimen_generation.h"
 
-#include <boost/math/distributions/normal.hpp>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <boost/math/distributions/normal.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 
+#include "core/data_paths.h"
 #include "core/material.h"
 #include "core/random.h"
 #include "core/simulation.h"
@@ -57,7 +58,8 @@ double draw_strength(Rng& rng, double mean, double std, bool resample_negative) 
   while (u <= 0.0) u = rng.uniform();
   // Upper-tail probabilities, kept away from 0 and accurate in the tail.
   const double above = 1.0 - u;
-  if (!resample_negative) return std::max(0.0, boost::math::quantile(boost::math::complement(n, above)));
+  if (!resample_negative)
+    return std::max(0.0, boost::math::quantile(boost::math::complement(n, above)));
   // The normal truncated at zero: the upper tail from 0 on, 1 - Phi(0), shared out by u.
   const double tail = boost::math::cdf(boost::math::complement(n, 0.0));
   return std::max(0.0, boost::math::quantile(boost::math::complement(n, above * tail)));
@@ -367,7 +369,7 @@ Specimen generate_specimen(const Material& m, const SpecimenSpec& spec, int thre
 
 std::string default_specimen_cache_dir() {
   if (const char* env = std::getenv("ROCKCUT_CACHE_DIR"); env && *env) return env;
-  return std::string(ROCKCUT_SOURCE_DIR) + "/results/specimens";
+  return results_dir() + "/specimens";
 }
 
 Specimen cached_or_generated(const Material& m, const SpecimenSpec& spec, int threads,

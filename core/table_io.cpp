@@ -1,10 +1,10 @@
 #include "core/table_io.h"
 
-#include "core/file_publish.h"
-
 #include <H5Cpp.h>
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <spawn.h>
+#include <spdlog/spdlog.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,6 +21,8 @@
 #include <set>
 #include <stdexcept>
 #include <system_error>
+
+#include "core/file_publish.h"
 
 extern char** environ;  // NOLINT: POSIX provides it undeclared
 
@@ -266,17 +268,39 @@ std::string gp_quote(const std::string& s) {
 }
 
 // Runs `program script` and waits; true when it exits with status 0.
-bool run_program(const std::string& program, const std::string& script) {
+// Runs `program script` with its stdout and stderr in `log` (gnuplot's warnings, such as
+// "empty x range" for a one-point series, are not the user's business; its errors are
+// read back from the log when it fails).
+bool run_program(const std::string& program, const std::string& script, const std::string& log) {
   std::string arg0 = program;
   std::string arg1 = script;
   char* argv[] = {arg0.data(), arg1.data(), nullptr};
+  posix_spawn_file_actions_t actions;
+  if (posix_spawn_file_actions_init(&actions) != 0) return false;
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   pid_t pid = 0;
-  if (posix_spawn(&pid, program.c_str(), nullptr, nullptr, argv, environ) != 0) return false;
+  const int spawned = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) return false;
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) return false;
   }
   return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+// The first line of gnuplot's log that is not a warning: what stopped the plot.
+std::string gnuplot_error(const std::string& log) {
+  std::ifstream in(log);
+  std::string first, line;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t^") == std::string::npos) continue;
+    if (first.empty()) first = line;
+    if (line.find("arning") == std::string::npos) return line;
+  }
+  return first;
 }
 
 }  // namespace
@@ -478,20 +502,29 @@ bool write_plot(const Table& t, const PlotSpec& spec, const std::string& png_or_
     return used.size();
   };
   std::vector<std::string> plots;
+  // Each measured series its own marker as well as its colour (a grey print, colour-blind
+  // readers): filled circle, square, triangles up and down, diamond, pentagon.
+  constexpr int kMarkers[] = {7, 5, 9, 11, 13, 15};
+  std::size_t measured = 0;
+  auto marker = [&](const PlotSeries& s) {
+    const std::size_t k = s.colour > 0 ? static_cast<std::size_t>(s.colour - 1) : measured;
+    ++measured;
+    return fmt::format("pt {} ps 1.2", kMarkers[k % std::size(kMarkers)]);
+  };
   auto add = [&](const std::vector<PlotSeries>& series, const char* axes) {
     for (const PlotSeries& s : series) {
       const std::size_t x = index_of(s.x_column);
       const std::size_t y = index_of(s.y_column);
       if (const auto bars = spec.intervals.find(s.y_column); bars != spec.intervals.end()) {
         const std::size_t lo = index_of(bars->second.low_column), hi = index_of(bars->second.high_column);
-        plots.push_back(fmt::format("using {}:{}:{}:{} with yerrorbars pt 7 ps 1.2{} title {} axes {}",
-                                    x, y, lo, hi,
+        plots.push_back(fmt::format("using {}:{}:{}:{} with yerrorbars {}{} title {} axes {}", x, y,
+                                    lo, hi, marker(s),
                                     s.colour > 0 ? fmt::format(" lc {}", s.colour) : "",
                                     gp_quote(s.title.empty() ? s.y_column : s.title), axes));
         continue;
       }
       plots.push_back(fmt::format("using {}:{} with {}{} title {} axes {}", x, y,
-                                  s.points ? "points pt 7 ps 1.2" : "lines lw 1.5",
+                                  s.points ? "points " + marker(s) : std::string("lines lw 1.5"),
                                   s.colour > 0 ? fmt::format(" lc {}", s.colour) : "",
                                   gp_quote(s.title.empty() ? s.y_column : s.title), axes));
     }
@@ -500,11 +533,18 @@ bool write_plot(const Table& t, const PlotSpec& spec, const std::string& png_or_
   add(spec.series_y2, "x1y2");
 
   const std::string gnuplot = find_on_path("gnuplot");
-  if (gnuplot.empty()) return false;
+  if (gnuplot.empty()) {
+    static std::atomic<bool> said{false};
+    if (!said.exchange(true))
+      spdlog::warn("no plots: gnuplot is not on PATH (apt-get install gnuplot-nox)");
+    return false;
+  }
 
   const fs::path base = unique_temp_path((fs::temp_directory_path() / "rockcut_plot").string());
   const std::string data = base.string() + ".dat";
   const std::string script = base.string() + ".gp";
+  const std::string log = base.string() + ".log";
+  std::string why;
   const std::string out_tmp = unique_temp_path(png_or_svg_path);
   bool ok = false;
   try {
@@ -527,6 +567,7 @@ bool write_plot(const Table& t, const PlotSpec& spec, const std::string& png_or_
       line("set xlabel " + gp_quote(spec.x_label));
       line("set ylabel " + gp_quote(spec.y_label));
       line("set grid");
+      line("set key outside right top");  // the legend beside the data, never over it
       if (!spec.series_y2.empty()) {
         line("set y2label " + gp_quote(spec.y2_label));
         line("set ytics nomirror");
@@ -542,14 +583,18 @@ bool write_plot(const Table& t, const PlotSpec& spec, const std::string& png_or_
       out.close();
     }
     std::error_code ec;
-    ok = run_program(gnuplot, script) && fs::file_size(out_tmp, ec) > 0 && !ec;
-  } catch (const std::runtime_error&) {
+    ok = run_program(gnuplot, script, log) && fs::file_size(out_tmp, ec) > 0 && !ec;
+    if (!ok) why = gnuplot_error(log);
+  } catch (const std::runtime_error& e) {
     ok = false;  // temp files could not be written: same as a failed plot
+    why = e.what();
   }
   remove_quietly(data);
   remove_quietly(script);
+  remove_quietly(log);
   if (!ok) {
     remove_quietly(out_tmp);
+    spdlog::warn("plot {} not drawn: {}", png_or_svg_path, why.empty() ? "gnuplot failed" : why);
     return false;
   }
   std::error_code ec;

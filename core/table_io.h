@@ -87,7 +87,8 @@ struct PlotSpec {
 
 // Renders with gnuplot, looked up on PATH: ".png" gives pngcairo at 1000x700, ".svg" gives
 // svg at 1000x700 (extension case-insensitive). Returns false, without throwing, when
-// gnuplot is not installed or fails (a missing plot should not stop a campaign). Throws
+// gnuplot is not installed or fails (a missing plot should not stop a campaign), and says
+// why in one warning line; gnuplot's own output never reaches the terminal. Throws
 // std::invalid_argument for an unknown extension, no series, or an unknown column.
 // Text is drawn literally (gnuplot's "enhanced" markup is off, so "F_c" stays "F_c").
 bool write_plot(const Table& t, const PlotSpec& spec, const std::string& png_or_svg_path);

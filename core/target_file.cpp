@@ -5,11 +5,13 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/data_paths.h"
+
 namespace rockcut {
 
 std::string target_file(const std::string& name_or_path) {
   if (std::filesystem::exists(name_or_path)) return name_or_path;
-  return std::string(ROCKCUT_SOURCE_DIR) + "/materials/targets/" + name_or_path + ".yaml";
+  return data_dir() + "/materials/targets/" + name_or_path + ".yaml";
 }
 
 YAML::Node load_target_yaml(const std::string& name_or_path, const std::string& what,

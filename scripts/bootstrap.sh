@@ -4,6 +4,8 @@
 #   scripts/bootstrap.sh test   install what is missing, build (Release and ASan+UBSan), run the tests
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
+# rockcut writes results/ under the current directory: the repository's, here.
+cd "$here"
 mode=${1:-run}
 jobs=$(nproc)
 
@@ -11,8 +13,9 @@ packages=(build-essential cmake pkg-config git libeigen3-dev libtbb-dev libsqlit
   libsqlitecpp-dev libhdf5-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libspdlog-dev libnlopt-cxx-dev libboost-dev libgtest-dev libgmock-dev libbenchmark-dev sqlite3)
 
-# The test mode reads the VTK files back with Python's vtk (tests/test_vtk_writer.cpp).
-if [ "$mode" = test ]; then packages+=(python3-vtk9); fi
+# The test mode reads the VTK files back with Python's vtk (tests/test_vtk_writer.cpp)
+# and renders the HTML report in a real browser (tests/report_html.sh).
+if [ "$mode" = test ]; then packages+=(python3-vtk9 chromium); fi
 
 install_missing() {
   local missing=()

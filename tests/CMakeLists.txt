@@ -9,3 +9,11 @@ gtest_discover_tests(rockcut_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 # The campaign tests start the real executable (resume after SIGKILL, concurrent runs).
 add_dependencies(rockcut_tests rockcut)
 target_compile_definitions(rockcut_tests PRIVATE ROCKCUT_EXE="$<TARGET_FILE:rockcut>")
+# The installed tree (cmake --install) runs a study from another directory.
+add_test(NAME InstallTree.RunsAStudyFromAnotherDirectory
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_tree.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+set_tests_properties(InstallTree.RunsAStudyFromAnotherDirectory PROPERTIES TIMEOUT 300)
+# rockcut report's index.html: parsed, self-contained, rendered by chromium where installed.
+add_test(NAME ReportHtml.OnePageEveryPlotInlineAndRendered
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_html.sh $<TARGET_FILE:rockcut>)
+set_tests_properties(ReportHtml.OnePageEveryPlotInlineAndRendered PROPERTIES TIMEOUT 300)

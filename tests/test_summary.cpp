@@ -71,16 +71,16 @@ TEST(Summary, EsFitIsOkOnlyWhenItMeansSomething) {
   const Records steep = group({{100, 120}, {110, 144}, {120, 168}});  // mu 2.4
   EXPECT_TRUE(steep["fitted"].get<bool>());
   EXPECT_FALSE(steep["ok"].get<bool>());
-  EXPECT_NE(steep["why_not_ok"].get<std::string>().find("outside (0, 1)"), std::string::npos);
+  EXPECT_NE(steep["reason"].get<std::string>().find("outside (0, 1)"), std::string::npos);
   const Records flat = group({{100, 120}, {150, 90}, {200, 125}, {250, 95}});  // no slope
   EXPECT_FALSE(flat["ok"].get<bool>());
-  EXPECT_NE(flat["why_not_ok"].get<std::string>().find("R^2"), std::string::npos) << flat.dump();
+  EXPECT_NE(flat["reason"].get<std::string>().find("R^2"), std::string::npos) << flat.dump();
   const Records two = group({{100, 120}, {150, 150}});
   EXPECT_FALSE(two["ok"].get<bool>());
-  EXPECT_NE(two["why_not_ok"].get<std::string>().find("2 points"), std::string::npos);
+  EXPECT_NE(two["reason"].get<std::string>().find("2 points"), std::string::npos);
   const Records negative = group({{100, 20}, {150, 60}, {200, 100}});  // mu 0.8, E0 -60
   EXPECT_FALSE(negative["ok"].get<bool>());
-  EXPECT_NE(negative["why_not_ok"].get<std::string>().find("E0"), std::string::npos);
+  EXPECT_NE(negative["reason"].get<std::string>().find("E0"), std::string::npos);
 }
 
 TEST(Summary, OptimalDocPerPressureFindsTheKnownMinimum) {

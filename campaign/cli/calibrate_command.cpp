@@ -1,14 +1,15 @@
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
 #include <filesystem>
 #include <fstream>
 #include <memory>
-
-#include <fmt/format.h>
-#include <spdlog/spdlog.h>
 
 #include "campaign/cli/commands.h"
 #include "campaign/output.h"
 #include "core/calibration.h"
 #include "core/cutter_calibration.h"
+#include "core/data_paths.h"
 #include "core/version.h"
 
 namespace rockcut::cli {
@@ -55,7 +56,8 @@ nlohmann::ordered_json cutter_evaluation_json(const CuttingTarget& t, const Cutt
   nlohmann::ordered_json j;
   j["friction"] = e.friction;
   for (std::size_t i = 0; i < t.points.size(); ++i) {
-    const std::string at = fmt::format("p{:g}_doc{:g}", t.points[i].confinement * 1e-6, t.points[i].doc * 1e3);
+    const std::string at =
+        fmt::format("p{:g}_doc{:g}", t.points[i].confinement * 1e-6, t.points[i].doc * 1e3);
     j["e_mpa_" + at] = e.e[i] * 1e-6;
     j["m_" + at] = e.m[i];
   }
@@ -71,7 +73,8 @@ void run_cutting(const CalibrateArgs& a, OutputFormat f) {
   const std::string start_card = a.start.empty() ? "vosges-" + a.dim : a.start;
   const Material start = load_material(start_card);
   if (start.dim != 3 || t.cutter.shape == "polyline2d")
-    throw UsageError("--target " + a.target + ": the cutting calibration is 3D (a 3D card and cutter)");
+    throw UsageError("--target " + a.target +
+                     ": the cutting calibration is 3D (a 3D card and cutter)");
   CutterCalibrationOptions o;
   o.max_evaluations = std::min(a.max_evaluations, 20);
   o.on_evaluation = [&](const CutterEvaluation& e, int n) {
@@ -80,31 +83,30 @@ void run_cutting(const CalibrateArgs& a, OutputFormat f) {
       pts += fmt::format("; {:g} MPa {:g} mm: E {:.0f} MPa (ref {:.0f}), M {:.2f} (ref {:.2f})",
                          t.points[i].confinement * 1e-6, t.points[i].doc * 1e3, e.e[i] * 1e-6,
                          t.points[i].e * 1e-6, e.m[i], t.points[i].m);
-    spdlog::info("evaluation {}: friction {:.4f} -> J {:.4f}{}, {:.0f} s", n, e.friction, e.objective,
-                 pts, e.wall_s);
+    spdlog::info("evaluation {}: friction {:.4f} -> J {:.4f}{}, {:.0f} s", n, e.friction,
+                 e.objective, pts, e.wall_s);
   };
   const CutterCalibrationResult r = calibrate_cutter_friction(start, t, o);
   Material m = r.material;
   if (!a.name.empty()) m.name = a.name;
   std::string seeds;
   for (auto s : t.seeds) seeds += (seeds.empty() ? "" : ",") + std::to_string(s);
-  m.provenance["cutter_calibrated_by"] = fmt::format(
-      "rockcut calibrate --target {} --start {} (rockcut {}, commit {})", a.target, start_card,
-      kVersion, git_commit());
+  m.provenance["cutter_calibrated_by"] =
+      fmt::format("rockcut calibrate --target {} --start {} (rockcut {}, commit {})", a.target,
+                  start_card, kVersion, git_commit());
   m.provenance["cutter_target"] = fmt::format("{}: {}", t.name, t.source);
   std::string achieved;
   for (std::size_t i = 0; i < t.points.size(); ++i)
-    achieved += fmt::format("{}{:g} MPa / {:g} mm: E {:.1f} +- {:.1f} MPa (ref {:g}), M {:.3f} +- {:.3f} (ref {:g})",
-                            i ? "; " : "", t.points[i].confinement * 1e-6, t.points[i].doc * 1e3,
-                            r.best.e[i] * 1e-6, r.best.e_sd[i] * 1e-6, t.points[i].e * 1e-6, r.best.m[i],
-                            r.best.m_sd[i], t.points[i].m);
+    achieved += fmt::format(
+        "{}{:g} MPa / {:g} mm: E {:.1f} +- {:.1f} MPa (ref {:g}), M {:.3f} +- {:.3f} (ref {:g})",
+        i ? "; " : "", t.points[i].confinement * 1e-6, t.points[i].doc * 1e3, r.best.e[i] * 1e-6,
+        r.best.e_sd[i] * 1e-6, t.points[i].e * 1e-6, r.best.m[i], r.best.m_sd[i], t.points[i].m);
   m.provenance["cutter_achieved"] = achieved + fmt::format(" (mean +- sd over seeds {})", seeds);
   m.provenance["cutter_protocol"] = fmt::format(
-      "fidelity {}, seeds {}, {} {} cutter, back rake {:g}, side rake {:g}; {} evaluations; {}", t.fidelity,
-      seeds, t.cutter.edge, t.cutter.shape, t.cutter.back_rake_deg, t.cutter.side_rake_deg,
-      r.history.size(), r.optimiser);
-  const std::string out =
-      a.out.empty() ? std::string(ROCKCUT_SOURCE_DIR) + "/results/" + m.name + ".yaml" : a.out;
+      "fidelity {}, seeds {}, {} {} cutter, back rake {:g}, side rake {:g}; {} evaluations; {}",
+      t.fidelity, seeds, t.cutter.edge, t.cutter.shape, t.cutter.back_rake_deg,
+      t.cutter.side_rake_deg, r.history.size(), r.optimiser);
+  const std::string out = a.out.empty() ? results_dir() + "/" + m.name + ".yaml" : a.out;
   write_card(m, out);
   nlohmann::ordered_json j;
   j["card"] = out;
@@ -128,8 +130,8 @@ void run(const CalibrateArgs& a) {
   const std::string start_card = a.start.empty() ? "pfc-vosges-" + a.dim : a.start;
   Material start = load_material(start_card);
   if ((a.dim == "3d") != (start.dim == 3))
-    throw UsageError(fmt::format("--dim {} but the starting card '{}' is {}D", a.dim, start_card,
-                                 start.dim));
+    throw UsageError(
+        fmt::format("--dim {} but the starting card '{}' is {}D", a.dim, start_card, start.dim));
   CalibrationOptions o;
   o.max_evaluations = a.max_evaluations;
   o.goal = a.goal;
@@ -150,15 +152,16 @@ void run(const CalibrateArgs& a) {
       fmt::format("rockcut calibrate --target {} --dim {} (rockcut {}, commit {})", a.target, a.dim,
                   kVersion, git_commit());
   m.provenance["start_card"] = start_card;
-  m.provenance["target"] = fmt::format("{}: UCS {:g} MPa, E {:g} GPa, sigma1 {:g} MPa at sigma3 {:g} MPa",
-                                       target.name, target.ucs * 1e-6, target.young_modulus * 1e-9,
-                                       target.confined_peak * 1e-6, target.sigma3 * 1e-6);
-  m.provenance["achieved"] = fmt::format(
-      "UCS {:.2f} MPa, E {:.3f} GPa, sigma1 {:.2f} MPa; {} unconfined, {} confined",
-      r.best.ucs * 1e-6, r.best.young_modulus * 1e-9, r.best.confined_peak * 1e-6,
-      r.best.behaviour_unconfined, r.best.behaviour_confined);
-  m.provenance["multipliers"] = fmt::format("moduli x{:.5f}, strengths x{:.5f}, shear x{:.5f}",
-                                            r.best.a, r.best.b, r.best.c);
+  m.provenance["target"] =
+      fmt::format("{}: UCS {:g} MPa, E {:g} GPa, sigma1 {:g} MPa at sigma3 {:g} MPa", target.name,
+                  target.ucs * 1e-6, target.young_modulus * 1e-9, target.confined_peak * 1e-6,
+                  target.sigma3 * 1e-6);
+  m.provenance["achieved"] =
+      fmt::format("UCS {:.2f} MPa, E {:.3f} GPa, sigma1 {:.2f} MPa; {} unconfined, {} confined",
+                  r.best.ucs * 1e-6, r.best.young_modulus * 1e-9, r.best.confined_peak * 1e-6,
+                  r.best.behaviour_unconfined, r.best.behaviour_confined);
+  m.provenance["multipliers"] =
+      fmt::format("moduli x{:.5f}, strengths x{:.5f}, shear x{:.5f}", r.best.a, r.best.b, r.best.c);
   m.provenance["iterations"] = std::to_string(r.history.size());
   m.provenance["optimiser"] = r.optimiser;
   const double size = o.lab.size > 0 ? o.lab.size : default_lab_size(start.dim);
@@ -166,7 +169,7 @@ void run(const CalibrateArgs& a) {
       fmt::format("specimen {:g} mm, seed {}, strain rate {:g} /s", size * 1e3, a.seed,
                   o.lab.strain_rate > 0 ? o.lab.strain_rate : default_strain_rate(start.dim, size));
   m.provenance["within_tolerance"] = r.within_tolerance ? "yes" : "no";
-  const std::string out = a.out.empty() ? std::string(ROCKCUT_SOURCE_DIR) + "/results/" + m.name + ".yaml" : a.out;
+  const std::string out = a.out.empty() ? results_dir() + "/" + m.name + ".yaml" : a.out;
   write_card(m, out);
   nlohmann::ordered_json j;
   j["card"] = out;

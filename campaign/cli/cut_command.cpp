@@ -12,6 +12,7 @@
 #include "campaign/records.h"
 #include "campaign/yaml_json.h"
 #include "core/cutting.h"
+#include "core/data_paths.h"
 
 namespace rockcut::cli {
 
@@ -70,10 +71,9 @@ void run(const CutArgs& a) {
   const bool snapshots = a.snapshots || (file && doc.json.value("snapshots", false));
   std::string dir = !a.out.empty() ? a.out : (file ? doc.json.value("out", "") : "");
   if (dir.empty())
-    dir = std::string(ROCKCUT_SOURCE_DIR) +
-          fmt::format("/results/cut/{}-{}-{}-doc{:g}-p{:g}-{}-seed{}", job.material.name,
-                      job.cutter.shape, job.cutter.edge, job.passes[0].doc * 1e3,
-                      job.confinement * 1e-6, job.fidelity, job.seed);
+    dir = results_dir() + fmt::format("/cut/{}-{}-{}-doc{:g}-p{:g}-{}-seed{}", job.material.name,
+                                      job.cutter.shape, job.cutter.edge, job.passes[0].doc * 1e3,
+                                      job.confinement * 1e-6, job.fidelity, job.seed);
   job.threads = a.threads;
   job.confinement_interval = a.confinement_interval;
   job.confinement_loads = a.confinement_loads;

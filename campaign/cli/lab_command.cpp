@@ -1,16 +1,17 @@
+#include <fmt/format.h>
+#include <oneapi/tbb/task_arena.h>
+#include <oneapi/tbb/task_group.h>
+
 #include <filesystem>
 #include <memory>
 #include <mutex>
 #include <sstream>
 
-#include <fmt/format.h>
-#include <oneapi/tbb/task_arena.h>
-#include <oneapi/tbb/task_group.h>
-
 #include "campaign/cli/commands.h"
 #include "campaign/output.h"
 #include "campaign/progress.h"
 #include "campaign/records.h"
+#include "core/data_paths.h"
 #include "core/lab.h"
 #include "core/material.h"
 #include "core/mohr_coulomb.h"
@@ -74,7 +75,7 @@ std::string run_folder(const LabArgs& a, const Material& m, const LabResult& r) 
   std::string name = fmt::format("{}-{}", m.name, r.test);
   if (r.sigma3 > 0.0) name += fmt::format("-s3-{:g}", r.sigma3 * 1e-6);
   name += fmt::format("-{:g}mm-seed{}", r.size * 1e3, a.seed);
-  return std::string(ROCKCUT_SOURCE_DIR) + "/results/lab/" + name;
+  return results_dir() + "/lab/" + name;
 }
 
 LabResult run_one(const LabArgs& a, const Material& m, double sigma3_mpa) {
@@ -96,7 +97,8 @@ LabResult run_one(const LabArgs& a, const Material& m, double sigma3_mpa) {
 
 void run_single(const LabArgs& a, bool triaxial) {
   const Material m = load_material(a.material);
-  if (triaxial && !(a.sigma3_mpa > 0.0)) throw UsageError("--sigma3 must be > 0 MPa for a triaxial test");
+  if (triaxial && !(a.sigma3_mpa > 0.0))
+    throw UsageError("--sigma3 must be > 0 MPa for a triaxial test");
   const OutputFormat f = parse_format(a.format);
   const LabResult r = run_one(a, m, triaxial ? a.sigma3_mpa : 0.0);
   nlohmann::ordered_json j = lab_record(r, m);
@@ -179,9 +181,11 @@ void run_envelope(const LabArgs& a) {
   } else {
     nlohmann::ordered_json brief = nlohmann::ordered_json::array();
     for (const auto& t : tests)
-      brief.push_back({{"sigma3_mpa", t["sigma3_mpa"]}, {"peak_stress_mpa", t["peak_stress_mpa"]},
+      brief.push_back({{"sigma3_mpa", t["sigma3_mpa"]},
+                       {"peak_stress_mpa", t["peak_stress_mpa"]},
                        {"young_modulus_gpa", t["young_modulus_gpa"]},
-                       {"behaviour", t["behaviour"]}, {"cracks", t["cracks_tension"].get<int>() + t["cracks_shear"].get<int>()}});
+                       {"behaviour", t["behaviour"]},
+                       {"cracks", t["cracks_tension"].get<int>() + t["cracks_shear"].get<int>()}});
     print_records(brief, f);
     fmt::print("\n");
     print_records(env, f);

@@ -13,6 +13,7 @@
 #include "campaign/regress.h"
 #include "campaign/runner.h"
 #include "campaign/study.h"
+#include "core/data_paths.h"
 
 namespace rockcut::cli {
 
@@ -47,8 +48,7 @@ void regress(const RegressArgs& a) {
   }
   // A fresh database and specimen cache: a regression run recomputes everything (unless
   // it is told to judge a database already run, e.g. the same suite on another card).
-  const std::string work =
-      a.work.empty() ? std::string(ROCKCUT_SOURCE_DIR) + "/results/regress/" + s.name : a.work;
+  const std::string work = a.work.empty() ? results_dir() + "/regress/" + s.name : a.work;
   std::string db = a.from_db;
   if (db.empty()) {
     fs::remove_all(work);

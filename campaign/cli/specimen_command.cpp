@@ -1,9 +1,10 @@
-#include <memory>
-
 #include <fmt/format.h>
+
+#include <memory>
 
 #include "campaign/cli/commands.h"
 #include "campaign/output.h"
+#include "core/data_paths.h"
 #include "core/material.h"
 #include "core/specimen_generation.h"
 #include "core/specimen_io.h"
@@ -34,14 +35,15 @@ void run(const SpecimenArgs& a) {
   spec.seed = a.seed;
   GenerationReport rep;
   const Specimen s = generate_specimen(m, spec, a.threads, &rep);
-  const std::string out = a.out.empty() ? std::string(ROCKCUT_SOURCE_DIR) + "/results/specimens/" + s.key + ".h5" : a.out;
+  const std::string out = a.out.empty() ? results_dir() + "/specimens/" + s.key + ".h5" : a.out;
   save_specimen(s, out);
   nlohmann::ordered_json j;
   j["file"] = out;
   j["key"] = s.key;
   j["balls"] = rep.balls;
   j["bonds"] = rep.bonds;
-  j["bonds_per_ball"] = 2.0 * static_cast<double>(rep.bonds) / static_cast<double>(std::max<std::size_t>(1, rep.balls));
+  j["bonds_per_ball"] = 2.0 * static_cast<double>(rep.bonds) /
+                        static_cast<double>(std::max<std::size_t>(1, rep.balls));
   j["floaters_removed"] = rep.floaters_removed;
   j["porosity_target"] = rep.porosity_target;
   j["porosity_after_growth"] = rep.porosity_after_growth;

@@ -1,17 +1,22 @@
 // `rockcut summary DB --es|--optimal-doc|--eopt-model|--envelope|--x F|--surface X,Y`
 // and `rockcut report DB --out DIR`: what a campaign's results mean, as tables and plots.
+#include <fmt/format.h>
+
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <set>
 #include <sstream>
-
-#include <fmt/format.h>
+#include <thread>
 
 #include "campaign/cli/commands.h"
 #include "campaign/output.h"
 #include "campaign/query.h"
+#include "campaign/report_html.h"
 #include "campaign/summary.h"
+#include "core/data_paths.h"
+#include "core/version.h"
 
 namespace rockcut::cli {
 
@@ -26,11 +31,14 @@ std::vector<std::string> split(const std::string& s) {
 }
 
 // The laboratory triaxial series of Vosges sandstone shipped with the calibration target.
-std::string default_lab_data() { return ROCKCUT_SOURCE_DIR "/materials/targets/lab-vosges-polyaxial.csv"; }
+std::string default_lab_data() {
+  return data_dir() + "/materials/targets/lab-vosges-polyaxial.csv";
+}
 
 std::string lab_data_of(const std::string& arg) {
   if (arg == "none") return "";
-  if (!std::filesystem::exists(arg)) throw UsageError(fmt::format("--lab-data {}: no such file", arg));
+  if (!std::filesystem::exists(arg))
+    throw UsageError(fmt::format("--lab-data {}: no such file", arg));
   return arg;
 }
 
@@ -57,7 +65,8 @@ SummaryOptions options_of(const SummaryArgs& a) {
       throw UsageError("--phi takes three angles in degrees, e.g. 46.2,31.6,24.1");
     }
   }
-  if (!o.phi_deg.empty() && o.phi_deg.size() != 3) throw UsageError("--phi takes three angles (0-5, 5-30, 30-70 MPa)");
+  if (!o.phi_deg.empty() && o.phi_deg.size() != 3)
+    throw UsageError("--phi takes three angles (0-5, 5-30, 30-70 MPa)");
   o.plots_dir = a.plots.empty() ? default_plots_dir(a.db) : a.plots;
   o.x = a.x;
   o.by = split(a.by);
@@ -81,9 +90,11 @@ const Records& main_table(const Records& s) {
 void print_summary(const Records& s, OutputFormat f) {
   if (f == OutputFormat::Json) return print_records(s, f);
   const Records& t = main_table(s);
-  if (t.empty()) fmt::print("{}: nothing to summarise{}\n", s.value("summary", ""),
-                            s.contains("note") ? ": " + s["note"].get<std::string>() : "");
-  else print_records(t, f);
+  if (t.empty())
+    fmt::print("{}: nothing to summarise{}\n", s.value("summary", ""),
+               s.contains("note") ? ": " + s["note"].get<std::string>() : "");
+  else
+    print_records(t, f);
   if (s.contains("comparison") && !s["comparison"].empty()) {
     if (f == OutputFormat::Table) fmt::print("\nagainst the laboratory:\n");
     print_records(s["comparison"], f);
@@ -91,7 +102,8 @@ void print_summary(const Records& s, OutputFormat f) {
   if (f == OutputFormat::Table) {
     for (const char* k : {"e0_mpa", "theta_f_deg", "m_mean"})
       if (s.contains(k)) fmt::print("{} = {}\n", k, s[k].dump());
-    for (const auto& p : s.value("plots", Records::array())) fmt::print("plot: {}\n", p.get<std::string>());
+    for (const auto& p : s.value("plots", Records::array()))
+      fmt::print("plot: {}\n", p.get<std::string>());
   }
 }
 
@@ -116,7 +128,9 @@ void summary(const SummaryArgs& a) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-  if (out.empty()) throw UsageError("say which summary: --es, --optimal-doc, --eopt-model, --envelope, --x F or --surface X,Y");
+  if (out.empty())
+    throw UsageError(
+        "say which summary: --es, --optimal-doc, --eopt-model, --envelope, --x F or --surface X,Y");
   if (out.size() == 1) return print_summary(out.begin().value(), f);
   if (f == OutputFormat::Json) return print_records(out, f);
   for (const auto& [k, s] : out.items()) {
@@ -137,7 +151,69 @@ void write_text(const std::string& path, const std::string& text) {
   if (!o) throw std::runtime_error(path + ": cannot write");
 }
 
-// A self-contained folder: report.md with the plots, every table as CSV, and the commands.
+std::string cell(const Records& r, const char* key) {
+  const auto it = r.find(key);
+  if (it == r.end() || it->is_null()) return "?";
+  return it->is_string() ? it->get<std::string>() : it->dump();
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return in ? ss.str() : std::string();
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  for (std::string line; std::getline(in, line);)
+    if (line.starts_with("model name")) return line.substr(line.find(':') + 2);
+  return "unknown CPU";
+}
+
+std::string utc_now_text() {
+  const auto t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}Z", tm.tm_year + 1900, tm.tm_mon + 1,
+                     tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec);
+}
+
+// The page's head and tail: the study files as run (the file itself when it is still
+// there, else the study as the database stored it) and where the numbers come from.
+void describe_campaign(const std::string& db, HtmlReport& h) {
+  QueryOptions q;
+  q.sql = "SELECT name, study_file, study_json FROM campaigns ORDER BY id";
+  for (const auto& c : query_database(db, q)) {
+    const std::string file =
+        c.value("study_file", Records()).is_string() ? c["study_file"].get<std::string>() : "";
+    std::string text = file.empty() ? "" : read_text(file);
+    if (text.empty()) text = Records::parse(c["study_json"].get<std::string>()).dump(2) + "\n";
+    h.study_name += (h.study_name.empty() ? "" : ", ") + c["name"].get<std::string>() +
+                    (file.empty() ? "" : " (" + file + ")");
+    h.study_text += text;
+  }
+  h.provenance.emplace_back("report written by", fmt::format("rockcut {} (commit {}; {})", kVersion,
+                                                             git_commit(), kNumerics));
+  h.provenance.emplace_back("report machine",
+                            fmt::format("{} ({} cores), {}", cpu_model(),
+                                        std::thread::hardware_concurrency(), utc_now_text()));
+  h.provenance.emplace_back("physics of this binary", kPhysicsVersion);
+  q.sql =
+      "SELECT code_version, git_commit, physics_version, build_type, host, COUNT(*) AS jobs, "
+      "MIN(started_at) AS first, MAX(finished_at) AS last FROM job_runs "
+      "GROUP BY code_version, git_commit, physics_version, build_type, host ORDER BY first";
+  for (const auto& r : query_database(db, q))
+    h.provenance.emplace_back(
+        fmt::format("{} jobs ran", r["jobs"].dump()),
+        fmt::format("rockcut {} (commit {}, {}), physics {}, on host {}, {} to {}",
+                    cell(r, "code_version"), cell(r, "git_commit"), cell(r, "build_type"),
+                    cell(r, "physics_version"), cell(r, "host"), cell(r, "first"),
+                    cell(r, "last")));
+}
+
+// A self-contained folder: index.html (plots inline) and report.md with the plots, every
+// table as CSV, and the commands.
 void report(const ReportArgs& a) {
   const OutputFormat f = parse_format(a.format);
   namespace fs = std::filesystem;
@@ -161,26 +237,35 @@ void report(const ReportArgs& a) {
     commands.emplace_back("es", fmt::format("rockcut summary {} --es", a.db));
     parts.emplace_back("Optimal depth of cut", summarize_optimal_doc(cut, o));
     commands.emplace_back("optimal_doc", fmt::format("rockcut summary {} --optimal-doc", a.db));
-    for (const char* x : {"doc_mm", "confinement_mpa", "back_rake_deg", "side_rake_deg", "wearflat_mm"}) {
+    for (const char* x :
+         {"doc_mm", "confinement_mpa", "back_rake_deg", "side_rake_deg", "wearflat_mm"}) {
       std::set<std::string> seen;
       for (const auto& r : cut) seen.insert(r.value(x, Records()).dump());
       if (seen.size() < 2) continue;
       SummaryOptions fx = o;
       fx.x = x;
       parts.emplace_back(fmt::format("E and M against {}", x), summarize_factor(cut, fx));
-      commands.emplace_back(fmt::format("factor_{}", x), fmt::format("rockcut summary {} --x {}", a.db, x));
+      commands.emplace_back(fmt::format("factor_{}", x),
+                            fmt::format("rockcut summary {} --x {}", a.db, x));
     }
     parts.emplace_back("Optimal-specific-energy model", summarize_eopt_model(cut, lab, o));
     commands.emplace_back("eopt_model", fmt::format("rockcut summary {} --eopt-model", a.db));
   }
   if (!lab.empty()) {
-    parts.emplace_back("Mohr-Coulomb envelope of the synthetic rock beside the laboratory's", summarize_envelope(lab, o));
+    parts.emplace_back("Mohr-Coulomb envelope of the synthetic rock beside the laboratory's",
+                       summarize_envelope(lab, o));
     commands.emplace_back("envelope", fmt::format("rockcut summary {} --envelope", a.db));
   }
   std::string md = fmt::format("# Campaign report: {}\n\n", a.db);
   md += "## Jobs\n\n```\n" + format_records(status, OutputFormat::Table) + "```\n\n";
-  write_text(dir + "/tables/results.csv", format_records(cut.empty() ? lab : cut, OutputFormat::Csv));
-  md += "All result rows: [tables/results.csv](tables/results.csv) (`rockcut query " + a.db + " --format csv`).\n\n";
+  write_text(dir + "/tables/results.csv",
+             format_records(cut.empty() ? lab : cut, OutputFormat::Csv));
+  md += "All result rows: [tables/results.csv](tables/results.csv) (`rockcut query " + a.db +
+        " --format csv`).\n\n";
+  HtmlReport html;
+  html.title = fmt::format("Campaign report: {}", a.db);
+  html.jobs = status;
+  describe_campaign(a.db, html);
   Records index = Records::array();
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const auto& [title, s] = parts[i];
@@ -190,51 +275,78 @@ void report(const ReportArgs& a) {
     write_text(dir + "/" + csv, t.empty() ? "" : format_records(t, OutputFormat::Csv));
     md += fmt::format("## {}\n\n`{}`\n\n", title, commands[i].second);
     if (s.contains("note")) md += "Note: " + s["note"].get<std::string>() + "\n\n";
-    md += t.empty() ? "Nothing to summarise.\n\n" : "```\n" + format_records(t, OutputFormat::Table) + "```\n\n";
+    md += t.empty() ? "Nothing to summarise.\n\n"
+                    : "```\n" + format_records(t, OutputFormat::Table) + "```\n\n";
     md += fmt::format("Table: [{}]({})\n\n", csv, csv);
     if (s.contains("comparison") && !s["comparison"].empty()) {
       const std::string cmp = "tables/" + name + "_vs_lab.csv";
       write_text(dir + "/" + cmp, format_records(s["comparison"], OutputFormat::Csv));
-      md += "Against the laboratory:\n\n```\n" + format_records(s["comparison"], OutputFormat::Table) + "```\n\n";
+      md += "Against the laboratory:\n\n```\n" +
+            format_records(s["comparison"], OutputFormat::Table) + "```\n\n";
       md += fmt::format("Table: [{}]({})\n\n", cmp, cmp);
     }
+    HtmlSection hs{title,
+                   commands[i].second,
+                   s.value("note", ""),
+                   t,
+                   s.value("comparison", Records::array()),
+                   csv,
+                   {}};
     for (const auto& p : s.value("plots", Records::array())) {
       const std::string rel = fs::relative(p.get<std::string>(), dir).string();
       if (rel.ends_with(".png")) md += fmt::format("![{}]({})\n\n", title, rel);
+      if (rel.ends_with(".svg")) hs.svg_files.push_back(p.get<std::string>());
     }
-    index.push_back({{"section", title}, {"table", dir + "/" + csv}, {"plots", s.value("plots", Records::array())}});
+    html.sections.push_back(std::move(hs));
+    index.push_back({{"section", title},
+                     {"table", dir + "/" + csv},
+                     {"plots", s.value("plots", Records::array())}});
   }
   write_text(dir + "/report.md", md);
+  write_text(dir + "/index.html", render_html(html));
   Records out;
   out["report"] = dir + "/report.md";
+  out["html"] = dir + "/index.html";
   out["sections"] = index;
-  if (f == OutputFormat::Json) print_records(out, f);
-  else fmt::print("report: {}/report.md ({} sections)\n", dir, parts.size());
+  if (f == OutputFormat::Json)
+    print_records(out, f);
+  else
+    fmt::print("report: {}/index.html and report.md ({} sections)\n", dir, parts.size());
 }
 
 }  // namespace
 
 void add_summary_commands(CLI::App& app) {
   auto a = std::make_shared<SummaryArgs>();
-  CLI::App* c = app.add_subcommand("summary", "what a campaign's results mean: E-S, optimal DOC, E_opt model, envelope");
+  CLI::App* c = app.add_subcommand(
+      "summary", "what a campaign's results mean: E-S, optimal DOC, E_opt model, envelope");
   c->add_option("db", a->db, "campaign database")->required();
-  c->add_flag("--es", a->es, "E-S diagram: E = E0 + mu S per group differing only in wear (or --vary)");
+  c->add_flag("--es", a->es,
+              "E-S diagram: E = E0 + mu S per group differing only in wear (or --vary)");
   c->add_flag("--optimal-doc", a->optimal_doc, "fit E(DOC) per group: DOC_opt and E_opt");
-  c->add_flag("--eopt-model", a->eopt, "the piecewise optimal-specific-energy model beside the fitted E_opt");
+  c->add_flag("--eopt-model", a->eopt,
+              "the piecewise optimal-specific-energy model beside the fitted E_opt");
   c->add_flag("--envelope", a->envelope, "Mohr-Coulomb envelope of the lab series in the database");
   c->add_option("--x", a->x, "E, S, M against this factor, one line per group of the others");
-  c->add_option("--by", a->by, "F[,G]: with --x, one facet (table block and plot) per value of these factors");
-  c->add_option("--lab-data", a->lab_data, "envelope: laboratory CSV (conf_mpa, peak_stress_mpa) drawn beside; 'none' for none")
+  c->add_option("--by", a->by,
+                "F[,G]: with --x, one facet (table block and plot) per value of these factors");
+  c->add_option(
+       "--lab-data", a->lab_data,
+       "envelope: laboratory CSV (conf_mpa, peak_stress_mpa) drawn beside; 'none' for none")
       ->capture_default_str();
   c->add_option("--surface", a->surface, "X,Y: quadratic response surface of E and its minimum");
-  c->add_option("--vary", a->vary, "factors that change inside an E-S group (default: the cutter's wear)");
-  c->add_option("--phi", a->phi, "E_opt model angles phi(0-5),phi(5-30),phi(30-70) when the db has no lab series");
-  c->add_option("--plots", a->plots, "folder for plots (default <db>-summary/ beside the database)");
+  c->add_option("--vary", a->vary,
+                "factors that change inside an E-S group (default: the cutter's wear)");
+  c->add_option("--phi", a->phi,
+                "E_opt model angles phi(0-5),phi(5-30),phi(30-70) when the db has no lab series");
+  c->add_option("--plots", a->plots,
+                "folder for plots (default <db>-summary/ beside the database)");
   c->add_option("--format", a->format, "table | json | csv")->capture_default_str();
   c->callback([a] { summary(*a); });
 
   auto r = std::make_shared<ReportArgs>();
-  CLI::App* rc = app.add_subcommand("report", "a report folder: Markdown with plots, tables as CSV, commands");
+  CLI::App* rc =
+      app.add_subcommand("report", "a report folder: Markdown with plots, tables as CSV, commands");
   rc->add_option("db", r->db, "campaign database")->required();
   rc->add_option("--out", r->out, "report folder")->required();
   rc->add_option("--format", r->format, "table | json")->capture_default_str();
