@@ -97,10 +97,34 @@ std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::str
   return groups;
 }
 
+std::string axis_words(const std::string& key) {
+  static const std::map<std::string, std::string> kAxes = {
+      {"doc_mm", "depth of cut d (mm)"},
+      {"confinement_mpa", "mud pressure p_m (MPa)"},
+      {"back_rake_deg", "back rake (deg)"},
+      {"side_rake_deg", "side rake (deg)"},
+      {"wearflat_mm", "wear flat length (mm)"},
+      {"chamfer_angle_deg", "chamfer angle (deg)"},
+      {"chamfer_length_mm", "chamfer length (mm)"},
+      {"velocity_m_s", "cutting velocity V (m/s)"},
+      {"cut_length_mm", "cut length (mm)"},
+      {"block_length_mm", "block length (mm)"},
+  };
+  const auto it = kAxes.find(key);
+  return it == kAxes.end() ? key : it->second;
+}
+
+std::string facet_words(const Records& row, const std::vector<std::string>& by) {
+  std::string out;
+  for (const auto& k : by)
+    out += (out.empty() ? "" : ", ") + factor_words(k, row.contains(k) ? row.at(k) : Records());
+  return out;
+}
+
 std::string factor_words(const std::string& key, const Records& value) {
   static const std::map<std::string, std::pair<std::string, std::string>> kWords = {
       {"doc_mm", {"DOC", "mm"}},
-      {"confinement_mpa", {"p", "MPa"}},
+      {"confinement_mpa", {"p_m", "MPa"}},
       {"back_rake_deg", {"back rake", "deg"}},
       {"side_rake_deg", {"side rake", "deg"}},
       {"wearflat_mm", {"wear flat", "mm"}},
@@ -141,6 +165,19 @@ Records plot_files(const Table& t, const PlotSpec& p, const SummaryOptions& o, c
   for (const char* ext : {".png", ".svg"}) {
     const std::string path = o.plots_dir + "/" + name + ext;
     if (write_plot(t, p, path)) files.push_back(path);
+  }
+  write_csv(t, o.plots_dir + "/" + name + ".csv");
+  return files;
+}
+
+Records panel_files(const Table& t, const std::vector<PlotSpec>& panels, const SummaryOptions& o,
+                    const std::string& name, const std::string& title) {
+  Records files = Records::array();
+  if (o.plots_dir.empty() || t.rows() == 0 || panels.empty()) return files;
+  std::filesystem::create_directories(o.plots_dir);
+  for (const char* ext : {".png", ".svg"}) {
+    const std::string path = o.plots_dir + "/" + name + ext;
+    if (write_panels(t, panels, path, title)) files.push_back(path);
   }
   write_csv(t, o.plots_dir + "/" + name + ".csv");
   return files;
@@ -222,10 +259,7 @@ Records summarize_es(const Records& rows, const SummaryOptions& o) {
   Records out = Records::object();
   Records groups = Records::array();
   std::vector<Column> cols;
-  PlotSpec plot;
-  plot.title = "E-S diagram: E = E0 + mu S per group";
-  plot.x_label = "drilling strength S (MPa)";
-  plot.y_label = "specific energy E (MPa)";
+  std::vector<PlotSpec> panels;  // one per group: its points and, where it means something, its line
   int n = 0;
   for (const RowGroup& g : group_rows(rows, vary)) {
     std::vector<double> s, e;
@@ -260,19 +294,28 @@ Records summarize_es(const Records& rows, const SummaryOptions& o) {
     const std::string sx = fmt::format("s{}", n), ex = fmt::format("e{}", n);
     cols.push_back({sx, "MPa", s});
     cols.push_back({ex, "MPa", e});
-    plot.series.push_back({sx, ex, short_label(g.title), true, n});
+    PlotSpec p;
+    p.title = short_label(g.title);
+    p.x_label = "drilling strength S (MPa)";
+    p.y_label = "specific energy E (MPa)";
+    p.series.push_back({sx, ex, "cuts", true, 1});
     if (f.ok && why_not.empty()) {
       const auto [lo, hi] = std::minmax_element(s.begin(), s.end());
       const std::string lx = fmt::format("ls{}", n), ly = fmt::format("le{}", n);
       cols.push_back({lx, "MPa", {*lo, *hi}});
       cols.push_back({ly, "MPa", {f.e0_mpa + f.mu * *lo, f.e0_mpa + f.mu * *hi}});
-      plot.series.push_back({lx, ly, fmt::format("mu = {:.2f}", f.mu), false, n});
+      const double t = boost::math::quantile(
+          boost::math::complement(boost::math::students_t(static_cast<double>(f.points - 2)), 0.025));
+      p.series.push_back({lx, ly, fmt::format("mu = {:.2f} +- {:.2f} (95 %)", f.mu, t * f.mu_se), false, 2});
+    } else {
+      p.title += " (no line: " + why_not + ")";
     }
+    panels.push_back(std::move(p));
   }
   out["summary"] = "es";
   out["vary"] = vary;
   out["groups"] = groups;
-  out["plots"] = plot_files(padded(cols), plot, o, "es_diagram");
+  out["plots"] = panel_files(padded(cols), panels, o, "es_diagram", "E-S diagram: E = E0 + mu S, one panel per group");
   return out;
 }
 
@@ -281,12 +324,29 @@ Records summarize_optimal_doc(const Records& rows, const SummaryOptions& o) {
   std::vector<Column> cols, opt_cols(4);
   opt_cols[0] = {"p", "MPa", {}}, opt_cols[1] = {"doc_opt", "mm", {}};
   opt_cols[2] = {"p_e", "MPa", {}}, opt_cols[3] = {"e_opt", "MPa", {}};
-  PlotSpec plot;
-  plot.title = "E against DOC, fitted E = a/d + b + c d";
-  plot.x_label = "depth of cut (mm)";
-  plot.y_label = "specific energy E (MPa)";
+  // One panel per mud pressure: each group's cuts, its fitted curve and its optimum where
+  // the fit means something.
+  std::map<std::string, PlotSpec> panels;
+  std::vector<std::string> panel_order;
   int n = 0;
   for (const RowGroup& g : group_rows(rows, {"doc_mm"})) {
+    const Records p_m = g.key.value("confinement_mpa", Records());
+    const std::string panel_key = p_m.dump();
+    if (!panels.contains(panel_key)) {
+      panel_order.push_back(panel_key);
+      PlotSpec& p = panels[panel_key];
+      p.title = factor_words("confinement_mpa", p_m);
+      p.x_label = axis_words("doc_mm");
+      p.y_label = "specific energy E (MPa)";
+    }
+    PlotSpec& plot = panels[panel_key];
+    int colour = 1;
+    for (const auto& series : plot.series) colour += series.points && series.title.rfind("optimum", 0) != 0;
+    // The panel names the pressure; the legend names the rest.
+    std::string title = g.title;
+    const std::string pressure = factor_words("confinement_mpa", p_m);
+    if (const auto at = title.find(", " + pressure); at != std::string::npos) title.erase(at, pressure.size() + 2);
+    if (title == pressure) title = "cuts";
     std::vector<double> d, e;
     for (const Records* r : g.rows)
       if (std::isfinite(number_field(*r, "e_mpa")) && std::isfinite(number_field(*r, "doc_mm")))
@@ -313,8 +373,7 @@ Records summarize_optimal_doc(const Records& rows, const SummaryOptions& o) {
     ++n;
     cols.push_back({fmt::format("d{}", n), "mm", d});
     cols.push_back({fmt::format("e{}", n), "MPa", e});
-    plot.series.push_back(
-        {fmt::format("d{}", n), fmt::format("e{}", n), short_label(g.title), true, n});
+    plot.series.push_back({fmt::format("d{}", n), fmt::format("e{}", n), short_label(title), true, colour});
     if (why_not.empty()) {  // a curve only where the optimum means something
       std::vector<double> cd, ce;
       const auto [lo, hi] = std::minmax_element(d.begin(), d.end());
@@ -324,10 +383,14 @@ Records summarize_optimal_doc(const Records& rows, const SummaryOptions& o) {
       }
       cols.push_back({fmt::format("cd{}", n), "mm", cd});
       cols.push_back({fmt::format("ce{}", n), "MPa", ce});
-      plot.series.push_back({fmt::format("cd{}", n), fmt::format("ce{}", n),
-                             fmt::format("fit: DOC_opt {:.2f} mm", f.doc_opt_mm), false, n});
+      plot.series.push_back({fmt::format("cd{}", n), fmt::format("ce{}", n), "", false, colour, false});
+      cols.push_back({fmt::format("od{}", n), "mm", {f.doc_opt_mm}});
+      cols.push_back({fmt::format("oe{}", n), "MPa", {f.e_opt_mpa}});
+      plot.series.push_back({fmt::format("od{}", n), fmt::format("oe{}", n),
+                             fmt::format("optimum {:.2f} mm, {:.0f} MPa", f.doc_opt_mm, f.e_opt_mpa), true, colour,
+                             true, 3});
     }
-    if (min && j["confinement_mpa"].is_number()) {
+    if (why_not.empty() && j["confinement_mpa"].is_number()) {
       opt_cols[0].values.push_back(j["confinement_mpa"].get<double>());
       opt_cols[1].values.push_back(f.doc_opt_mm);
       opt_cols[2].values.push_back(j["confinement_mpa"].get<double>());
@@ -337,10 +400,13 @@ Records summarize_optimal_doc(const Records& rows, const SummaryOptions& o) {
   Records out;
   out["summary"] = "optimal-doc";
   out["groups"] = groups;
-  Records plots = plot_files(padded(cols), plot, o, "e_vs_doc");
+  std::vector<PlotSpec> by_pressure;
+  for (const auto& k : panel_order) by_pressure.push_back(std::move(panels[k]));
+  Records plots = panel_files(padded(cols), by_pressure, o, "e_vs_doc",
+                              "E against depth of cut, fitted E = a/d + b + c d, one panel per mud pressure");
   PlotSpec vs_p;
   vs_p.title = "optimal depth of cut and E_opt against mud pressure";
-  vs_p.x_label = "mud pressure (MPa)";
+  vs_p.x_label = axis_words("confinement_mpa");
   vs_p.y_label = "DOC_opt (mm)";
   vs_p.series = {{"p", "doc_opt", "DOC_opt", true}};
   vs_p.y2_label = "E_opt (MPa)";
@@ -608,12 +674,6 @@ std::vector<std::pair<std::string, Records>> facets(const Records& rows, const s
   return out;
 }
 
-std::string file_safe(const std::string& s) {
-  std::string out;
-  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '=' ? c : '_';
-  return out;
-}
-
 }  // namespace
 
 Records summarize_factor(const Records& rows, const SummaryOptions& o) {
@@ -623,15 +683,18 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
     if (std::find(params.begin(), params.end(), f) == params.end())
       throw std::invalid_argument(fmt::format("--{} {}: not a job parameter", f == o.x ? "x" : "by", f));
   Records table = Records::array();
-  Records plots = Records::array();
+  // One figure for E and one for M, a panel per facet (small multiples), every facet's
+  // columns in one table (named by facet and group).
+  std::vector<Column> cols;
+  std::vector<PlotSpec> e_panels, m_panels;
+  int facet_no = 0;
   for (const auto& [facet, facet_rows] : facets(rows, o.by)) {
-    std::vector<Column> cols;
+    ++facet_no;
     PlotSpec pe;
-    pe.title = fmt::format("E against {}{}", o.x, facet.empty() ? "" : " at " + facet);
-    pe.x_label = o.x;
+    pe.title = facet.empty() ? "" : facet_words(facet_rows.front(), o.by);
+    pe.x_label = axis_words(o.x);
     pe.y_label = "specific energy E (MPa)";
     PlotSpec pm = pe;
-    pm.title = fmt::format("M against {}{}", o.x, facet.empty() ? "" : " at " + facet);
     pm.y_label = "aggressiveness M (-)";
     std::vector<std::string> free = o.by;
     free.push_back(o.x);
@@ -640,9 +703,9 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
       std::map<double, std::vector<const Records*>> by_x;
       for (const Records* r : g.rows) by_x[number_field(*r, o.x)].push_back(r);
       ++n;
-      Column cx{fmt::format("x{}", n), "", {}}, ce{fmt::format("e{}", n), "MPa", {}}, cm{fmt::format("m{}", n), "", {}};
-      Column elo{fmt::format("elo{}", n), "MPa", {}}, ehi{fmt::format("ehi{}", n), "MPa", {}},
-          mlo{fmt::format("mlo{}", n), "", {}}, mhi{fmt::format("mhi{}", n), "", {}};
+      const std::string id = fmt::format("{}_{}", facet_no, n);
+      Column cx{"x" + id, "", {}}, ce{"e" + id, "MPa", {}}, cm{"m" + id, "", {}};
+      Column elo{"elo" + id, "MPa", {}}, ehi{"ehi" + id, "MPa", {}}, mlo{"mlo" + id, "", {}}, mhi{"mhi" + id, "", {}};
       for (const auto& [x, rs] : by_x) {
         Records j;
         if (!o.by.empty()) j["facet"] = facet;
@@ -655,23 +718,32 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
         j["e_mpa_ci95"] = e.json(), j["s_mpa_ci95"] = s.json(), j["m_ci95"] = m.json();
         table.push_back(j);
         cx.values.push_back(x), ce.values.push_back(e.mean), cm.values.push_back(m.mean);
-        elo.values.push_back(e.lo), ehi.values.push_back(e.hi), mlo.values.push_back(m.lo), mhi.values.push_back(m.hi);
+        // A single specimen has no interval: its bar is the point itself.
+        elo.values.push_back(std::isfinite(e.lo) ? e.lo : e.mean), ehi.values.push_back(std::isfinite(e.hi) ? e.hi : e.mean);
+        mlo.values.push_back(std::isfinite(m.lo) ? m.lo : m.mean), mhi.values.push_back(std::isfinite(m.hi) ? m.hi : m.mean);
       }
-      pe.series.push_back({cx.name, ce.name, short_label(g.title), false, n});
-      pm.series.push_back({cx.name, cm.name, short_label(g.title), false, n});
-      const std::string bars = fmt::format("{} (95 % interval)", short_label(g.title));
-      pe.series.push_back({cx.name, ce.name + "b", bars, true, n});
-      pm.series.push_back({cx.name, cm.name + "b", bars, true, n});
+      // The mean with its 95 % interval bar (the legend entry), joined by a thin line.
+      pe.series.push_back({cx.name, ce.name + "b", short_label(g.title), true, n});
+      pm.series.push_back({cx.name, cm.name + "b", short_label(g.title), true, n});
+      pe.series.push_back({cx.name, ce.name, "", false, n, false});
+      pm.series.push_back({cx.name, cm.name, "", false, n, false});
       pe.intervals[ce.name + "b"] = {elo.name, ehi.name};
       pm.intervals[cm.name + "b"] = {mlo.name, mhi.name};
       Column ceb = ce, cmb = cm;
       ceb.name += "b", cmb.name += "b";
       cols.insert(cols.end(), {cx, ce, cm, ceb, cmb, elo, ehi, mlo, mhi});
     }
-    const std::string suffix = facet.empty() ? "" : "_" + file_safe(facet);
-    for (const auto& f : plot_files(padded(cols), pe, o, "e_vs_" + o.x + suffix)) plots.push_back(f);
-    for (const auto& f : plot_files(padded(cols), pm, o, "m_vs_" + o.x + suffix)) plots.push_back(f);
+    e_panels.push_back(std::move(pe));
+    m_panels.push_back(std::move(pm));
   }
+  Records plots = Records::array();
+  const std::string over = o.by.empty() ? "" : " per " + axis_words(o.by.front());
+  for (const auto& f : panel_files(padded(cols), e_panels, o, "e_vs_" + o.x,
+                                   "mean E with its 95 % interval over replicates" + over))
+    plots.push_back(f);
+  for (const auto& f : panel_files(padded(cols), m_panels, o, "m_vs_" + o.x,
+                                   "mean M with its 95 % interval over replicates" + over))
+    plots.push_back(f);
   Records out;
   out["summary"] = "factor";
   out["x"] = o.x;

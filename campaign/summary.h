@@ -60,5 +60,9 @@ std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::str
 // A factor's value in words for a legend: "DOC 1 mm", "p 20 MPa", "wear flat 0.5 mm", a
 // cutter by its name.
 std::string factor_words(const std::string& key, const Records& value);
+// An axis label in words and units: "depth of cut d (mm)", "mud pressure p_m (MPa)".
+std::string axis_words(const std::string& key);
+// A facet's title: its factors in words ("p 20 MPa, DOC 1 mm") from one of its rows.
+std::string facet_words(const Records& row, const std::vector<std::string>& by);
 
 }  // namespace rockcut

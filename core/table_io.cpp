@@ -471,20 +471,30 @@ Table read_hdf5(const std::string& path, const std::string& group) {
 }
 
 bool write_plot(const Table& t, const PlotSpec& spec, const std::string& png_or_svg_path) {
+  return write_panels(t, {spec}, png_or_svg_path);
+}
+
+bool write_panels(const Table& t, const std::vector<PlotSpec>& panels, const std::string& png_or_svg_path,
+                  const std::string& title) {
   std::string ext = fs::path(png_or_svg_path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (panels.empty()) throw std::invalid_argument("write_plot: no panel to plot");
+  // Small multiples: up to three panels a row, each as large as a lone plot would be wide.
+  const std::size_t columns = std::min<std::size_t>(panels.size(), 3);
+  const std::size_t rows = (panels.size() + columns - 1) / columns;
+  const int width = panels.size() == 1 ? 1000 : static_cast<int>(520 * columns);
+  const int height = panels.size() == 1 ? 700 : static_cast<int>(420 * rows + (title.empty() ? 0 : 40));
   std::string terminal;
   if (ext == ".png") {
-    terminal = "pngcairo size 1000,700 noenhanced";
+    terminal = fmt::format("pngcairo size {},{} noenhanced", width, height);
   } else if (ext == ".svg") {
-    terminal = "svg size 1000,700 noenhanced background rgb 'white'";
+    terminal = fmt::format("svg size {},{} noenhanced background rgb 'white'", width, height);
   } else {
     throw std::invalid_argument("write_plot: '" + png_or_svg_path + "' is neither .png nor .svg");
   }
-  if (spec.series.empty() && spec.series_y2.empty()) {
-    throw std::invalid_argument("write_plot: no series to plot");
-  }
+  for (const PlotSpec& spec : panels)
+    if (spec.series.empty() && spec.series_y2.empty()) throw std::invalid_argument("write_plot: no series to plot");
   check_lengths(t, "write_plot");
 
   // Only the columns in use go to the data file; map each to its 1-based gnuplot column.
@@ -501,42 +511,46 @@ bool write_plot(const Table& t, const PlotSpec& spec, const std::string& png_or_
     used.push_back(&*it);
     return used.size();
   };
-  std::vector<std::string> plots;
   // Each measured series its own marker as well as its colour (a grey print, colour-blind
   // readers): filled circle, square, triangles up and down, diamond, pentagon.
   constexpr int kMarkers[] = {7, 5, 9, 11, 13, 15};
-  std::size_t measured = 0;
-  auto marker = [&](const PlotSeries& s) {
-    const std::size_t k = s.colour > 0 ? static_cast<std::size_t>(s.colour - 1) : measured;
-    ++measured;
-    return fmt::format("pt {} ps 1.2", kMarkers[k % std::size(kMarkers)]);
-  };
-  auto add = [&](const std::vector<PlotSeries>& series, const char* axes) {
-    for (const PlotSeries& s : series) {
-      const std::size_t x = index_of(s.x_column);
-      const std::size_t y = index_of(s.y_column);
-      if (const auto bars = spec.intervals.find(s.y_column); bars != spec.intervals.end()) {
-        const std::size_t lo = index_of(bars->second.low_column), hi = index_of(bars->second.high_column);
-        plots.push_back(fmt::format("using {}:{}:{}:{} with yerrorbars {}{} title {} axes {}", x, y,
-                                    lo, hi, marker(s),
-                                    s.colour > 0 ? fmt::format(" lc {}", s.colour) : "",
-                                    gp_quote(s.title.empty() ? s.y_column : s.title), axes));
-        continue;
+  // The plot commands of each panel, built before any file is written (unknown columns throw).
+  std::vector<std::vector<std::string>> panel_plots;
+  for (const PlotSpec& spec : panels) {
+    std::vector<std::string> plots;
+    std::size_t measured = 0;
+    auto marker = [&](const PlotSeries& s) {
+      if (s.point_type > 0) return fmt::format("pt {} ps 2.5", s.point_type);
+      const std::size_t k = s.colour > 0 ? static_cast<std::size_t>(s.colour - 1) : measured;
+      ++measured;
+      return fmt::format("pt {} ps 1.2", kMarkers[k % std::size(kMarkers)]);
+    };
+    auto add = [&](const std::vector<PlotSeries>& series, const char* axes) {
+      for (const PlotSeries& s : series) {
+        const std::size_t x = index_of(s.x_column);
+        const std::size_t y = index_of(s.y_column);
+        const std::string colour = s.colour > 0 ? fmt::format(" lc {}", s.colour) : "";
+        const std::string name = s.keyed ? "title " + gp_quote(s.title.empty() ? s.y_column : s.title) : "notitle";
+        if (const auto bars = spec.intervals.find(s.y_column); bars != spec.intervals.end()) {
+          const std::size_t lo = index_of(bars->second.low_column), hi = index_of(bars->second.high_column);
+          plots.push_back(fmt::format("using {}:{}:{}:{} with yerrorbars {}{} {} axes {}", x, y, lo, hi,
+                                      marker(s), colour, name, axes));
+          continue;
+        }
+        plots.push_back(fmt::format("using {}:{} with {}{} {} axes {}", x, y,
+                                    s.points ? "points " + marker(s) : std::string("lines lw 1.5"), colour,
+                                    name, axes));
       }
-      plots.push_back(fmt::format("using {}:{} with {}{} title {} axes {}", x, y,
-                                  s.points ? "points " + marker(s) : std::string("lines lw 1.5"),
-                                  s.colour > 0 ? fmt::format(" lc {}", s.colour) : "",
-                                  gp_quote(s.title.empty() ? s.y_column : s.title), axes));
-    }
-  };
-  add(spec.series, "x1y1");
-  add(spec.series_y2, "x1y2");
+    };
+    add(spec.series, "x1y1");
+    add(spec.series_y2, "x1y2");
+    panel_plots.push_back(std::move(plots));
+  }
 
   const std::string gnuplot = find_on_path("gnuplot");
   if (gnuplot.empty()) {
     static std::atomic<bool> said{false};
-    if (!said.exchange(true))
-      spdlog::warn("no plots: gnuplot is not on PATH (apt-get install gnuplot-nox)");
+    if (!said.exchange(true)) spdlog::warn("no plots: gnuplot is not on PATH (apt-get install gnuplot-nox)");
     return false;
   }
 
@@ -563,21 +577,33 @@ bool write_plot(const Table& t, const PlotSpec& spec, const std::string& png_or_
       };
       line("set terminal " + terminal);
       line("set output " + gp_quote(out_tmp));
-      if (!spec.title.empty()) line("set title " + gp_quote(spec.title));
-      line("set xlabel " + gp_quote(spec.x_label));
-      line("set ylabel " + gp_quote(spec.y_label));
-      line("set grid");
-      line("set key outside right top");  // the legend beside the data, never over it
-      if (!spec.series_y2.empty()) {
-        line("set y2label " + gp_quote(spec.y2_label));
-        line("set ytics nomirror");
-        line("set y2tics");
+      if (panels.size() > 1)
+        line(fmt::format("set multiplot layout {},{}{}", rows, columns,
+                         title.empty() ? "" : " title " + gp_quote(title)));
+      for (std::size_t p = 0; p < panels.size(); ++p) {
+        const PlotSpec& spec = panels[p];
+        line(spec.title.empty() ? "unset title" : "set title " + gp_quote(spec.title));
+        line("set xlabel " + gp_quote(spec.x_label));
+        line("set ylabel " + gp_quote(spec.y_label));
+        line("set grid");
+        // The legend beside the data, never over it; under it in a grid of small panels.
+        line(panels.size() > 1 ? "set key outside bottom center horizontal" : "set key outside right top");
+        if (!spec.series_y2.empty()) {
+          line("set y2label " + gp_quote(spec.y2_label));
+          line("set ytics nomirror");
+          line("set y2tics");
+        } else {
+          line("unset y2label");
+          line("set ytics mirror");
+          line("unset y2tics");
+        }
+        std::string plot = "plot ";
+        for (std::size_t k = 0; k < panel_plots[p].size(); ++k) {
+          plot += (k == 0 ? "" : ", ") + gp_quote(data) + " " + panel_plots[p][k];
+        }
+        line(plot);
       }
-      std::string plot = "plot ";
-      for (std::size_t k = 0; k < plots.size(); ++k) {
-        plot += (k == 0 ? "" : ", ") + gp_quote(data) + " " + plots[k];
-      }
-      line(plot);
+      if (panels.size() > 1) line("unset multiplot");
       line("set output");  // closes the file so it is complete before gnuplot exits
       out.write(buf);
       out.close();

@@ -69,6 +69,8 @@ struct PlotSeries {
   std::string title;    // legend entry; empty = the y column's name
   bool points = false;  // markers (measurements) instead of a line (curves, fits)
   int colour = 0;       // gnuplot line type whose colour to use; 0 = the next in turn
+  bool keyed = true;    // has a legend entry (a curve drawn through error bars needs none)
+  int point_type = 0;   // gnuplot's pt for a points series; 0 = a marker chosen by the colour
 };
 
 // Error bars of a points series: the columns of each point's low and high end (e.g. the
@@ -92,5 +94,10 @@ struct PlotSpec {
 // std::invalid_argument for an unknown extension, no series, or an unknown column.
 // Text is drawn literally (gnuplot's "enhanced" markup is off, so "F_c" stays "F_c").
 bool write_plot(const Table& t, const PlotSpec& spec, const std::string& png_or_svg_path);
+
+// Small multiples: one panel per spec, up to three a row, in one figure (gnuplot's
+// multiplot), with an overall title; one panel is write_plot. Same errors and return.
+bool write_panels(const Table& t, const std::vector<PlotSpec>& panels, const std::string& png_or_svg_path,
+                  const std::string& title = "");
 
 }  // namespace rockcut

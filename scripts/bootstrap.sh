@@ -65,6 +65,10 @@ case "$mode" in
     # The main job on its defaults: the quickstart study into results/quickstart.db.
     "$here/build/rockcut" run "$here/studies/quickstart.yaml"
     "$here/build/rockcut" status "$here/results/quickstart.db"
+    # What the results say: E, S and M by depth of cut, one block per pressure, and the report.
+    "$here/build/rockcut" summary "$here/results/quickstart.db" --x doc_mm --by confinement_mpa
+    "$here/build/rockcut" report "$here/results/quickstart.db" --out "$here/results/quickstart-report" >/dev/null
+    echo "report: $here/results/quickstart-report/index.html"
     ;;
   test)
     # Tests on whatever configured build/ before (the run mode switches them off).
