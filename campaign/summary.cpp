@@ -31,7 +31,8 @@ const std::vector<std::string> kWear = {"cutter_name", "edge", "wearflat_mm", "c
 // Row indices bucketed by a label (rows without one are left out), buckets in order of
 // first appearance.
 template <class LabelOf>
-std::vector<std::pair<std::string, std::vector<std::size_t>>> buckets(const Records& rows, LabelOf label_of) {
+std::vector<std::pair<std::string, std::vector<std::size_t>>> buckets(const Records& rows,
+                                                                      LabelOf label_of) {
   std::vector<std::pair<std::string, std::vector<std::size_t>>> out;
   std::map<std::string, std::size_t> index;
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -61,7 +62,8 @@ std::string label_text(const Records& v) {
 std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::string>& free) {
   std::vector<std::string> keys;
   for (const auto& c : cut_parameter_keys())
-    if (std::find(free.begin(), free.end(), c) == free.end() && c != "seed" && c != "block_width_mm")
+    if (std::find(free.begin(), free.end(), c) == free.end() && c != "seed" &&
+        c != "block_width_mm")
       keys.push_back(c);
   auto key_of = [&](const Records& r) {
     Records key = Records::object();
@@ -69,7 +71,8 @@ std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::str
     return key;
   };
   std::vector<RowGroup> groups;
-  for (const auto& [id, idx] : buckets(rows, [&](const Records& r) { return std::optional(key_of(r).dump()); })) {
+  for (const auto& [id, idx] :
+       buckets(rows, [&](const Records& r) { return std::optional(key_of(r).dump()); })) {
     RowGroup g{key_of(rows[idx.front()]), {}, "", ""};
     for (std::size_t i : idx) g.rows.push_back(&rows[i]);
     groups.push_back(std::move(g));
@@ -158,7 +161,8 @@ Table padded(std::vector<Column> cols) {
   return t;
 }
 
-Records plot_files(const Table& t, const PlotSpec& p, const SummaryOptions& o, const std::string& name) {
+Records plot_files(const Table& t, const PlotSpec& p, const SummaryOptions& o,
+                   const std::string& name) {
   Records files = Records::array();
   if (o.plots_dir.empty() || t.rows() == 0) return files;
   std::filesystem::create_directories(o.plots_dir);
@@ -183,7 +187,9 @@ Records panel_files(const Table& t, const std::vector<PlotSpec>& panels, const S
   return files;
 }
 
-std::string short_label(const std::string& s) { return s.size() > 60 ? s.substr(0, 57) + "..." : s; }
+std::string short_label(const std::string& s) {
+  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+}
 
 // A mean over replicates and its 95 % Student t interval (NaN ends with fewer than two).
 struct MeanInterval {
@@ -230,7 +236,8 @@ std::string es_fit_meaningless(const EsFit& f) {
   const double t = boost::math::quantile(
       boost::math::complement(boost::math::students_t(static_cast<double>(f.points - 2)), 0.025));
   if (std::abs(f.mu) <= t * f.mu_se)
-    return fmt::format("slope interval [{:.3f}, {:.3f}] holds 0", f.mu - t * f.mu_se, f.mu + t * f.mu_se);
+    return fmt::format("slope interval [{:.3f}, {:.3f}] holds 0", f.mu - t * f.mu_se,
+                       f.mu + t * f.mu_se);
   if (!(f.mu > 0.0 && f.mu < 1.0)) return fmt::format("mu {:.3f} outside (0, 1)", f.mu);
   if (!(f.e0_mpa > 0.0)) return fmt::format("E0 {:.1f} MPa not positive", f.e0_mpa);
   return "";
@@ -259,7 +266,8 @@ Records summarize_es(const Records& rows, const SummaryOptions& o) {
   Records out = Records::object();
   Records groups = Records::array();
   std::vector<Column> cols;
-  std::vector<PlotSpec> panels;  // one per group: its points and, where it means something, its line
+  std::vector<PlotSpec>
+      panels;  // one per group: its points and, where it means something, its line
   int n = 0;
   for (const RowGroup& g : group_rows(rows, vary)) {
     std::vector<double> s, e;
@@ -304,9 +312,10 @@ Records summarize_es(const Records& rows, const SummaryOptions& o) {
       const std::string lx = fmt::format("ls{}", n), ly = fmt::format("le{}", n);
       cols.push_back({lx, "MPa", {*lo, *hi}});
       cols.push_back({ly, "MPa", {f.e0_mpa + f.mu * *lo, f.e0_mpa + f.mu * *hi}});
-      const double t = boost::math::quantile(
-          boost::math::complement(boost::math::students_t(static_cast<double>(f.points - 2)), 0.025));
-      p.series.push_back({lx, ly, fmt::format("mu = {:.2f} +- {:.2f} (95 %)", f.mu, t * f.mu_se), false, 2});
+      const double t = boost::math::quantile(boost::math::complement(
+          boost::math::students_t(static_cast<double>(f.points - 2)), 0.025));
+      p.series.push_back(
+          {lx, ly, fmt::format("mu = {:.2f} +- {:.2f} (95 %)", f.mu, t * f.mu_se), false, 2});
     } else {
       p.title += " (no line: " + why_not + ")";
     }
@@ -315,7 +324,8 @@ Records summarize_es(const Records& rows, const SummaryOptions& o) {
   out["summary"] = "es";
   out["vary"] = vary;
   out["groups"] = groups;
-  out["plots"] = panel_files(padded(cols), panels, o, "es_diagram", "E-S diagram: E = E0 + mu S, one panel per group");
+  out["plots"] = panel_files(padded(cols), panels, o, "es_diagram",
+                             "E-S diagram: E = E0 + mu S, one panel per group");
   return out;
 }
 
@@ -341,11 +351,13 @@ Records summarize_optimal_doc(const Records& rows, const SummaryOptions& o) {
     }
     PlotSpec& plot = panels[panel_key];
     int colour = 1;
-    for (const auto& series : plot.series) colour += series.points && series.title.rfind("optimum", 0) != 0;
+    for (const auto& series : plot.series)
+      colour += series.points && series.title.rfind("optimum", 0) != 0;
     // The panel names the pressure; the legend names the rest.
     std::string title = g.title;
     const std::string pressure = factor_words("confinement_mpa", p_m);
-    if (const auto at = title.find(", " + pressure); at != std::string::npos) title.erase(at, pressure.size() + 2);
+    if (const auto at = title.find(", " + pressure); at != std::string::npos)
+      title.erase(at, pressure.size() + 2);
     if (title == pressure) title = "cuts";
     std::vector<double> d, e;
     for (const Records* r : g.rows)
@@ -373,7 +385,8 @@ Records summarize_optimal_doc(const Records& rows, const SummaryOptions& o) {
     ++n;
     cols.push_back({fmt::format("d{}", n), "mm", d});
     cols.push_back({fmt::format("e{}", n), "MPa", e});
-    plot.series.push_back({fmt::format("d{}", n), fmt::format("e{}", n), short_label(title), true, colour});
+    plot.series.push_back(
+        {fmt::format("d{}", n), fmt::format("e{}", n), short_label(title), true, colour});
     if (why_not.empty()) {  // a curve only where the optimum means something
       std::vector<double> cd, ce;
       const auto [lo, hi] = std::minmax_element(d.begin(), d.end());
@@ -383,12 +396,14 @@ Records summarize_optimal_doc(const Records& rows, const SummaryOptions& o) {
       }
       cols.push_back({fmt::format("cd{}", n), "mm", cd});
       cols.push_back({fmt::format("ce{}", n), "MPa", ce});
-      plot.series.push_back({fmt::format("cd{}", n), fmt::format("ce{}", n), "", false, colour, false});
+      plot.series.push_back(
+          {fmt::format("cd{}", n), fmt::format("ce{}", n), "", false, colour, false});
       cols.push_back({fmt::format("od{}", n), "mm", {f.doc_opt_mm}});
       cols.push_back({fmt::format("oe{}", n), "MPa", {f.e_opt_mpa}});
-      plot.series.push_back({fmt::format("od{}", n), fmt::format("oe{}", n),
-                             fmt::format("optimum {:.2f} mm, {:.0f} MPa", f.doc_opt_mm, f.e_opt_mpa), true, colour,
-                             true, 3});
+      plot.series.push_back(
+          {fmt::format("od{}", n), fmt::format("oe{}", n),
+           fmt::format("optimum {:.2f} mm, {:.0f} MPa", f.doc_opt_mm, f.e_opt_mpa), true, colour,
+           true, 3});
     }
     if (why_not.empty() && j["confinement_mpa"].is_number()) {
       opt_cols[0].values.push_back(j["confinement_mpa"].get<double>());
@@ -402,8 +417,9 @@ Records summarize_optimal_doc(const Records& rows, const SummaryOptions& o) {
   out["groups"] = groups;
   std::vector<PlotSpec> by_pressure;
   for (const auto& k : panel_order) by_pressure.push_back(std::move(panels[k]));
-  Records plots = panel_files(padded(cols), by_pressure, o, "e_vs_doc",
-                              "E against depth of cut, fitted E = a/d + b + c d, one panel per mud pressure");
+  Records plots =
+      panel_files(padded(cols), by_pressure, o, "e_vs_doc",
+                  "E against depth of cut, fitted E = a/d + b + c d, one panel per mud pressure");
   PlotSpec vs_p;
   vs_p.title = "optimal depth of cut and E_opt against mud pressure";
   vs_p.x_label = axis_words("confinement_mpa");
@@ -411,7 +427,8 @@ Records summarize_optimal_doc(const Records& rows, const SummaryOptions& o) {
   vs_p.series = {{"p", "doc_opt", "DOC_opt", true}};
   vs_p.y2_label = "E_opt (MPa)";
   vs_p.series_y2 = {{"p_e", "e_opt", "E_opt", true}};
-  for (const auto& f : plot_files(padded(opt_cols), vs_p, o, "optimum_vs_pressure")) plots.push_back(f);
+  for (const auto& f : plot_files(padded(opt_cols), vs_p, o, "optimum_vs_pressure"))
+    plots.push_back(f);
   out["plots"] = plots;
   return out;
 }
@@ -455,7 +472,8 @@ EnvelopeSeries lab_series(const std::string& path) {
     s.s3 = t.col("conf_mpa").values;
     s.s1 = t.col("peak_stress_mpa").values;
   } catch (const std::out_of_range&) {
-    throw std::invalid_argument(fmt::format("--lab-data {}: needs columns conf_mpa and peak_stress_mpa", path));
+    throw std::invalid_argument(
+        fmt::format("--lab-data {}: needs columns conf_mpa and peak_stress_mpa", path));
   }
   return s;
 }
@@ -516,15 +534,18 @@ Records summarize_envelope(const Records& lab, const SummaryOptions& o) {
     cols.push_back({py, "MPa", s.s1});
     const int colour = static_cast<int>(k) + 1;
     p.series.push_back(
-        {px, py, is_lab ? "laboratory (Vosges sandstone)" : s.name + ": virtual triaxial tests", true, colour});
+        {px, py, is_lab ? "laboratory (Vosges sandstone)" : s.name + ": virtual triaxial tests",
+         true, colour});
     if (!fit_x.values.empty()) {
       cols.push_back(fit_x), cols.push_back(fit_y);
       p.series.push_back(
-          {fx, fy, (is_lab ? std::string("laboratory") : s.name) + ": piecewise Mohr-Coulomb", false, colour});
+          {fx, fy, (is_lab ? std::string("laboratory") : s.name) + ": piecewise Mohr-Coulomb",
+           false, colour});
     }
   }
   out["segments"] = segs;
-  if (synthetic == 0) out["note"] = "no lab results in the database: run a lab study (studies/lab-envelope-3d.yaml)";
+  if (synthetic == 0)
+    out["note"] = "no lab results in the database: run a lab study (studies/lab-envelope-3d.yaml)";
   if (!o.lab_data.empty() && synthetic > 0) {
     const std::map<double, double> lab_peak = mean_peaks(series.back());
     Records cmp = Records::array();
@@ -536,7 +557,8 @@ Records summarize_envelope(const Records& lab, const SummaryOptions& o) {
         j["peak_stress_mpa"] = peak;
         const auto it = lab_peak.find(s3);
         j["lab_peak_stress_mpa"] = it != lab_peak.end() ? Records(it->second) : Records();
-        j["difference_pct"] = it != lab_peak.end() ? Records(100.0 * (peak / it->second - 1.0)) : Records();
+        j["difference_pct"] =
+            it != lab_peak.end() ? Records(100.0 * (peak / it->second - 1.0)) : Records();
         cmp.push_back(j);
       }
     out["comparison"] = cmp;
@@ -568,7 +590,8 @@ Records summarize_eopt_model(const Records& rows, const Records& lab, const Summ
   const std::vector<EnvelopeSeries> series = synthetic_series(lab);
   if (!series.empty()) {
     const std::string card = sharp.empty() ? "" : sharp[0].value("material", std::string());
-    const auto own = std::find_if(series.begin(), series.end(), [&](const EnvelopeSeries& s) { return s.material == card; });
+    const auto own = std::find_if(series.begin(), series.end(),
+                                  [&](const EnvelopeSeries& s) { return s.material == card; });
     std::vector<double> s3, s1;
     for (const EnvelopeSeries& s : series)
       if (own == series.end() || &s == &*own) {
@@ -581,10 +604,12 @@ Records summarize_eopt_model(const Records& rows, const Records& lab, const Summ
   std::vector<double> phi = o.phi_deg;
   if (phi.empty())
     for (const auto& s : env) phi.push_back(s.ok ? s.phi_deg : kNaN);
-  const bool phi_ok = phi.size() == 3 && std::all_of(phi.begin(), phi.end(), [](double v) { return std::isfinite(v); });
+  const bool phi_ok = phi.size() == 3 && std::all_of(phi.begin(), phi.end(),
+                                                     [](double v) { return std::isfinite(v); });
   if (eopt.empty() || eopt.begin()->first > 0.1 || !phi_ok) {
     out["note"] = fmt::format(
-        "the model needs E_opt at 0 MPa (fitted: {}) and three Mohr-Coulomb angles (lab series in the "
+        "the model needs E_opt at 0 MPa (fitted: {}) and three Mohr-Coulomb angles (lab series in "
+        "the "
         "database or --phi; have {})",
         eopt.empty() || eopt.begin()->first > 0.1 ? "none" : "yes", phi_ok ? "yes" : "no");
     out["table"] = Records::array();
@@ -604,15 +629,16 @@ Records summarize_eopt_model(const Records& rows, const Records& lab, const Summ
       if (std::isfinite(number_field(r, "m"))) m_sum += number_field(r, "m"), ++m_n;
   const double m_mean = m_sum / m_n;
   const double back_rake = number_field(sharp[0], "back_rake_deg");
-  EoptModel model{eopt.begin()->second, {{0, 5, phi[0]}, {5, 30, phi[1]}, {30, 70, phi[2]}},
+  EoptModel model{eopt.begin()->second,
+                  {{0, 5, phi[0]}, {5, 30, phi[1]}, {30, 70, phi[2]}},
                   theta_f_deg(m_mean, back_rake)};
   out["e0_mpa"] = model.e0_mpa;
   out["phi_deg"] = phi;
   out["m_mean"] = m_mean;
   out["theta_f_deg"] = model.theta_f_deg;
   Records table = Records::array();
-  std::vector<Column> cols = {{"p", "MPa", {}}, {"model", "MPa", {}}, {"pf", "MPa", {}}, {"fitted", "MPa", {}},
-                              {"da", "MPa", {}}, {"cd", "MPa", {}}};
+  std::vector<Column> cols = {{"p", "MPa", {}},      {"model", "MPa", {}}, {"pf", "MPa", {}},
+                              {"fitted", "MPa", {}}, {"da", "MPa", {}},    {"cd", "MPa", {}}};
   for (double p = 0.0; p <= 40.0 + 1e-9; p += 1.0) {
     cols[0].values.push_back(p);
     cols[1].values.push_back(eopt_model(model, p));
@@ -641,11 +667,12 @@ Records summarize_eopt_model(const Records& rows, const Records& lab, const Summ
   }
   out["table"] = table;
   PlotSpec plot;
-  plot.title = fmt::format("E_opt model (E0 {:.0f} MPa, theta_f {:.1f} deg) and fitted optima", model.e0_mpa,
-                           model.theta_f_deg);
+  plot.title = fmt::format("E_opt model (E0 {:.0f} MPa, theta_f {:.1f} deg) and fitted optima",
+                           model.e0_mpa, model.theta_f_deg);
   plot.x_label = "mud pressure (MPa)";
   plot.y_label = "optimal specific energy (MPa)";
-  plot.series = {{"p", "model", "E_opt model", false}, {"pf", "fitted", "fitted E_opt (DEM)", true}};
+  plot.series = {{"p", "model", "E_opt model", false},
+                 {"pf", "fitted", "fitted E_opt (DEM)", true}};
   if (!env.empty()) {
     plot.series.push_back({"p", "da", "Detournay-Atkinson", false});
     plot.series.push_back({"p", "cd", "Cheatham-Daniels", false});
@@ -657,7 +684,8 @@ Records summarize_eopt_model(const Records& rows, const Records& lab, const Summ
 namespace {
 
 // Rows split by the values of the `by` factors, in order of first appearance.
-std::vector<std::pair<std::string, Records>> facets(const Records& rows, const std::vector<std::string>& by) {
+std::vector<std::pair<std::string, Records>> facets(const Records& rows,
+                                                    const std::vector<std::string>& by) {
   auto label_of = [&](const Records& r) {
     std::string label;
     for (const auto& k : by)
@@ -679,9 +707,14 @@ std::vector<std::pair<std::string, Records>> facets(const Records& rows, const s
 Records summarize_factor(const Records& rows, const SummaryOptions& o) {
   const auto& params = cut_parameter_keys();
   if (o.x.empty()) throw std::invalid_argument("--x: name the factor for the x axis (e.g. doc_mm)");
-  for (const auto& f : [&] { auto v = o.by; v.push_back(o.x); return v; }())
+  for (const auto& f : [&] {
+         auto v = o.by;
+         v.push_back(o.x);
+         return v;
+       }())
     if (std::find(params.begin(), params.end(), f) == params.end())
-      throw std::invalid_argument(fmt::format("--{} {}: not a job parameter", f == o.x ? "x" : "by", f));
+      throw std::invalid_argument(
+          fmt::format("--{} {}: not a job parameter", f == o.x ? "x" : "by", f));
   Records table = Records::array();
   // One figure for E and one for M, a panel per facet (small multiples), every facet's
   // columns in one table (named by facet and group).
@@ -705,7 +738,8 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
       ++n;
       const std::string id = fmt::format("{}_{}", facet_no, n);
       Column cx{"x" + id, "", {}}, ce{"e" + id, "MPa", {}}, cm{"m" + id, "", {}};
-      Column elo{"elo" + id, "MPa", {}}, ehi{"ehi" + id, "MPa", {}}, mlo{"mlo" + id, "", {}}, mhi{"mhi" + id, "", {}};
+      Column elo{"elo" + id, "MPa", {}}, ehi{"ehi" + id, "MPa", {}}, mlo{"mlo" + id, "", {}},
+          mhi{"mhi" + id, "", {}};
       for (const auto& [x, rs] : by_x) {
         Records j;
         if (!o.by.empty()) j["facet"] = facet;
@@ -713,14 +747,17 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
         j[o.x] = x;
         j["replicates"] = rs.size();
         // The mean over replicates (seeds) with its 95 % Student t interval.
-        const MeanInterval e = mean_interval(rs, "e_mpa"), s = mean_interval(rs, "s_mpa"), m = mean_interval(rs, "m");
+        const MeanInterval e = mean_interval(rs, "e_mpa"), s = mean_interval(rs, "s_mpa"),
+                           m = mean_interval(rs, "m");
         j["e_mpa"] = e.mean, j["s_mpa"] = s.mean, j["m"] = m.mean;
         j["e_mpa_ci95"] = e.json(), j["s_mpa_ci95"] = s.json(), j["m_ci95"] = m.json();
         table.push_back(j);
         cx.values.push_back(x), ce.values.push_back(e.mean), cm.values.push_back(m.mean);
         // A single specimen has no interval: its bar is the point itself.
-        elo.values.push_back(std::isfinite(e.lo) ? e.lo : e.mean), ehi.values.push_back(std::isfinite(e.hi) ? e.hi : e.mean);
-        mlo.values.push_back(std::isfinite(m.lo) ? m.lo : m.mean), mhi.values.push_back(std::isfinite(m.hi) ? m.hi : m.mean);
+        elo.values.push_back(std::isfinite(e.lo) ? e.lo : e.mean),
+            ehi.values.push_back(std::isfinite(e.hi) ? e.hi : e.mean);
+        mlo.values.push_back(std::isfinite(m.lo) ? m.lo : m.mean),
+            mhi.values.push_back(std::isfinite(m.hi) ? m.hi : m.mean);
       }
       // The mean with its 95 % interval bar (the legend entry), joined by a thin line.
       pe.series.push_back({cx.name, ce.name + "b", short_label(g.title), true, n});
@@ -757,13 +794,15 @@ namespace {
 
 // A surface read as gnuplot draws it best in 2D: E against x, one colour per y level
 // (measured points and the fitted surface's section), and the fitted minimum marked.
-Records plot_surface(const QuadraticSurfaceFit& f, const std::vector<double>& x, const std::vector<double>& y,
-                     const std::vector<double>& e, const SummaryOptions& o, const std::string& name) {
+Records plot_surface(const QuadraticSurfaceFit& f, const std::vector<double>& x,
+                     const std::vector<double>& y, const std::vector<double>& e,
+                     const SummaryOptions& o, const std::string& name) {
   std::map<double, std::vector<std::size_t>> levels;
   for (std::size_t i = 0; i < y.size(); ++i) levels[y[i]].push_back(i);
   std::vector<Column> cols;
   PlotSpec p;
-  p.title = fmt::format("E over {} x {}: measured and fitted quadratic surface", o.surface_x, o.surface_y);
+  p.title = fmt::format("E over {} x {}: measured and fitted quadratic surface", o.surface_x,
+                        o.surface_y);
   p.x_label = o.surface_x;
   p.y_label = "specific energy E (MPa)";
   int n = 0;
@@ -780,13 +819,15 @@ Records plot_surface(const QuadraticSurfaceFit& f, const std::vector<double>& x,
       cx.values.push_back(xv), ce.values.push_back(quadratic_surface(f, xv, level));
     }
     cols.push_back(cx), cols.push_back(ce);
-    p.series.push_back({cx.name, ce.name, fmt::format("fit at {} = {:g}", o.surface_y, level), false, n});
+    p.series.push_back(
+        {cx.name, ce.name, fmt::format("fit at {} = {:g}", o.surface_y, level), false, n});
   }
   if (f.ok) {
     cols.push_back({"xmin", "", {f.x_opt}});
     cols.push_back({"emin", "MPa", {f.e_opt}});
     p.series.push_back({"xmin", "emin",
-                        fmt::format("fitted minimum ({} = {:.3g}, {} = {:.3g})", o.surface_x, f.x_opt, o.surface_y, f.y_opt),
+                        fmt::format("fitted minimum ({} = {:.3g}, {} = {:.3g})", o.surface_x,
+                                    f.x_opt, o.surface_y, f.y_opt),
                         true});
   }
   return plot_files(padded(cols), p, o, name);
@@ -821,7 +862,8 @@ Records summarize_surface(const Records& rows, const SummaryOptions& o) {
     j["note"] = f.note;
     groups.push_back(j);
     if (x.empty()) continue;
-    const std::string name = fmt::format("surface_{}_{}{}", o.surface_x, o.surface_y, ++n == 1 ? "" : fmt::format("_{}", n));
+    const std::string name = fmt::format("surface_{}_{}{}", o.surface_x, o.surface_y,
+                                         ++n == 1 ? "" : fmt::format("_{}", n));
     for (const auto& file : plot_surface(f, x, y, e, o, name)) plots.push_back(file);
   }
   Records out;

@@ -5,10 +5,9 @@
 // returns JSON records and, given a folder, writes its plots there (PNG and SVG).
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace rockcut {
 
@@ -22,7 +21,7 @@ struct SummaryOptions {
   std::string x;                  // factor summary: the x axis
   std::vector<std::string> by;    // factor summary: one facet (table block, plot) per value
   std::string surface_x, surface_y;
-  std::string lab_data;           // envelope: laboratory CSV (conf_mpa, peak_stress_mpa) drawn beside
+  std::string lab_data;  // envelope: laboratory CSV (conf_mpa, peak_stress_mpa) drawn beside
 };
 
 // Result rows of the first pass of every finished cut (v_cut_results), lab rows.
@@ -32,7 +31,8 @@ Records load_lab_rows(const std::string& db_path);
 Records summarize_es(const Records& cut_rows, const SummaryOptions& o);
 Records summarize_optimal_doc(const Records& cut_rows, const SummaryOptions& o);
 Records summarize_envelope(const Records& lab_rows, const SummaryOptions& o);
-Records summarize_eopt_model(const Records& cut_rows, const Records& lab_rows, const SummaryOptions& o);
+Records summarize_eopt_model(const Records& cut_rows, const Records& lab_rows,
+                             const SummaryOptions& o);
 Records summarize_factor(const Records& cut_rows, const SummaryOptions& o);
 Records summarize_surface(const Records& cut_rows, const SummaryOptions& o);
 

@@ -363,7 +363,8 @@ TextTable read_csv_text(const std::string& path) {
   if (!in) throw std::runtime_error(fmt::format("cannot open '{}'", path));
   TextTable t;
   std::string line;
-  if (!std::getline(in, line)) throw std::runtime_error(fmt::format("{}: empty file, no header", path));
+  if (!std::getline(in, line))
+    throw std::runtime_error(fmt::format("{}: empty file, no header", path));
   t.header = csv_fields(line);
   for (int n = 2; std::getline(in, line); ++n) {
     if (line.empty() || line == "\r") continue;
@@ -474,8 +475,8 @@ bool write_plot(const Table& t, const PlotSpec& spec, const std::string& png_or_
   return write_panels(t, {spec}, png_or_svg_path);
 }
 
-bool write_panels(const Table& t, const std::vector<PlotSpec>& panels, const std::string& png_or_svg_path,
-                  const std::string& title) {
+bool write_panels(const Table& t, const std::vector<PlotSpec>& panels,
+                  const std::string& png_or_svg_path, const std::string& title) {
   std::string ext = fs::path(png_or_svg_path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -484,7 +485,8 @@ bool write_panels(const Table& t, const std::vector<PlotSpec>& panels, const std
   const std::size_t columns = std::min<std::size_t>(panels.size(), 3);
   const std::size_t rows = (panels.size() + columns - 1) / columns;
   const int width = panels.size() == 1 ? 1000 : static_cast<int>(520 * columns);
-  const int height = panels.size() == 1 ? 700 : static_cast<int>(420 * rows + (title.empty() ? 0 : 40));
+  const int height =
+      panels.size() == 1 ? 700 : static_cast<int>(420 * rows + (title.empty() ? 0 : 40));
   std::string terminal;
   if (ext == ".png") {
     terminal = fmt::format("pngcairo size {},{} noenhanced", width, height);
@@ -494,7 +496,8 @@ bool write_panels(const Table& t, const std::vector<PlotSpec>& panels, const std
     throw std::invalid_argument("write_plot: '" + png_or_svg_path + "' is neither .png nor .svg");
   }
   for (const PlotSpec& spec : panels)
-    if (spec.series.empty() && spec.series_y2.empty()) throw std::invalid_argument("write_plot: no series to plot");
+    if (spec.series.empty() && spec.series_y2.empty())
+      throw std::invalid_argument("write_plot: no series to plot");
   check_lengths(t, "write_plot");
 
   // Only the columns in use go to the data file; map each to its 1-based gnuplot column.
@@ -530,16 +533,18 @@ bool write_panels(const Table& t, const std::vector<PlotSpec>& panels, const std
         const std::size_t x = index_of(s.x_column);
         const std::size_t y = index_of(s.y_column);
         const std::string colour = s.colour > 0 ? fmt::format(" lc {}", s.colour) : "";
-        const std::string name = s.keyed ? "title " + gp_quote(s.title.empty() ? s.y_column : s.title) : "notitle";
+        const std::string name =
+            s.keyed ? "title " + gp_quote(s.title.empty() ? s.y_column : s.title) : "notitle";
         if (const auto bars = spec.intervals.find(s.y_column); bars != spec.intervals.end()) {
-          const std::size_t lo = index_of(bars->second.low_column), hi = index_of(bars->second.high_column);
-          plots.push_back(fmt::format("using {}:{}:{}:{} with yerrorbars {}{} {} axes {}", x, y, lo, hi,
-                                      marker(s), colour, name, axes));
+          const std::size_t lo = index_of(bars->second.low_column),
+                            hi = index_of(bars->second.high_column);
+          plots.push_back(fmt::format("using {}:{}:{}:{} with yerrorbars {}{} {} axes {}", x, y, lo,
+                                      hi, marker(s), colour, name, axes));
           continue;
         }
         plots.push_back(fmt::format("using {}:{} with {}{} {} axes {}", x, y,
-                                    s.points ? "points " + marker(s) : std::string("lines lw 1.5"), colour,
-                                    name, axes));
+                                    s.points ? "points " + marker(s) : std::string("lines lw 1.5"),
+                                    colour, name, axes));
       }
     };
     add(spec.series, "x1y1");
@@ -550,7 +555,8 @@ bool write_panels(const Table& t, const std::vector<PlotSpec>& panels, const std
   const std::string gnuplot = find_on_path("gnuplot");
   if (gnuplot.empty()) {
     static std::atomic<bool> said{false};
-    if (!said.exchange(true)) spdlog::warn("no plots: gnuplot is not on PATH (apt-get install gnuplot-nox)");
+    if (!said.exchange(true))
+      spdlog::warn("no plots: gnuplot is not on PATH (apt-get install gnuplot-nox)");
     return false;
   }
 
@@ -587,7 +593,8 @@ bool write_panels(const Table& t, const std::vector<PlotSpec>& panels, const std
         line("set ylabel " + gp_quote(spec.y_label));
         line("set grid");
         // The legend beside the data, never over it; under it in a grid of small panels.
-        line(panels.size() > 1 ? "set key outside bottom center horizontal" : "set key outside right top");
+        line(panels.size() > 1 ? "set key outside bottom center horizontal"
+                               : "set key outside right top");
         if (!spec.series_y2.empty()) {
           line("set y2label " + gp_quote(spec.y2_label));
           line("set ytics nomirror");

@@ -97,7 +97,7 @@ bool write_plot(const Table& t, const PlotSpec& spec, const std::string& png_or_
 
 // Small multiples: one panel per spec, up to three a row, in one figure (gnuplot's
 // multiplot), with an overall title; one panel is write_plot. Same errors and return.
-bool write_panels(const Table& t, const std::vector<PlotSpec>& panels, const std::string& png_or_svg_path,
-                  const std::string& title = "");
+bool write_panels(const Table& t, const std::vector<PlotSpec>& panels,
+                  const std::string& png_or_svg_path, const std::string& title = "");
 
 }  // namespace rockcut
