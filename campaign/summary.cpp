@@ -231,7 +231,7 @@ Records load_lab_rows(const std::string& db) {
 // (0, 1) and a positive intercept (E0 = (1 - mu zeta) eps > 0 for any sharp cutter).
 std::string es_fit_meaningless(const EsFit& f) {
   if (!f.ok) return f.note;
-  if (f.points < 3) return fmt::format("{} points: a line through two is no test", f.points);
+  if (f.points < 3) return fmt::format("{} cutters: a line through two is no test", f.points);
   if (f.r2 < kEsMinR2) return fmt::format("R^2 {:.2f} below {:.2f}", f.r2, kEsMinR2);
   const double t = boost::math::quantile(
       boost::math::complement(boost::math::students_t(static_cast<double>(f.points - 2)), 0.025));
@@ -270,20 +270,37 @@ Records summarize_es(const Records& rows, const SummaryOptions& o) {
       panels;  // one per group: its points and, where it means something, its line
   int n = 0;
   for (const RowGroup& g : group_rows(rows, vary)) {
-    std::vector<double> s, e;
-    std::optional<std::size_t> sharp;
+    // One point per cutter (wear state): the mean S and E over its replicates, with E's 95 %
+    // interval; the line is fitted through those means, so its uncertainty carries the
+    // specimens' scatter through the means' residuals.
+    std::map<std::string, std::vector<const Records*>> by_cutter;
+    std::vector<std::string> cutter_order;
+    std::size_t specimens = 0;
     for (const Records* r : g.rows) {
       if (!std::isfinite(number_field(*r, "s_mpa")) || !std::isfinite(number_field(*r, "e_mpa")))
         continue;
-      if (r->value("edge", "") == "sharp" && !sharp) sharp = s.size();
-      s.push_back(number_field(*r, "s_mpa"));
-      e.push_back(number_field(*r, "e_mpa"));
+      std::string id;
+      for (const auto& k : vary) id += (r->contains(k) ? r->at(k).dump() : "null") + "|";
+      if (!by_cutter.contains(id)) cutter_order.push_back(id);
+      by_cutter[id].push_back(r);
+      ++specimens;
+    }
+    std::vector<double> s, e, e_lo, e_hi;
+    std::optional<std::size_t> sharp;
+    for (const auto& id : cutter_order) {
+      const auto& rs = by_cutter[id];
+      if (rs.front()->value("edge", "") == "sharp" && !sharp) sharp = s.size();
+      const MeanInterval ms = mean_interval(rs, "s_mpa"), me = mean_interval(rs, "e_mpa");
+      s.push_back(ms.mean), e.push_back(me.mean);
+      e_lo.push_back(std::isfinite(me.lo) ? me.lo : me.mean),
+          e_hi.push_back(std::isfinite(me.hi) ? me.hi : me.mean);
     }
     const EsFit f = fit_es(s, e, sharp);
     const std::string why_not = es_fit_meaningless(f);
     Records j;
     j["group"] = g.label;
     j["points"] = s.size();
+    j["specimens"] = specimens;
     // "ok": a line that means something (es_fit_meaningless); "fitted": a line was drawn.
     j["ok"] = f.ok && why_not.empty();
     j["fitted"] = f.ok;
@@ -297,16 +314,19 @@ Records summarize_es(const Records& rows, const SummaryOptions& o) {
     j["eps_line_mpa"] = f.eps_line_mpa ? Records(*f.eps_line_mpa) : Records();
     j["note"] = f.note;
     groups.push_back(j);
-    if (s.empty()) continue;
+    if (s.size() < 2) continue;  // one cutter: no E-S diagram to draw
     ++n;
     const std::string sx = fmt::format("s{}", n), ex = fmt::format("e{}", n);
     cols.push_back({sx, "MPa", s});
     cols.push_back({ex, "MPa", e});
+    cols.push_back({ex + "lo", "MPa", e_lo});
+    cols.push_back({ex + "hi", "MPa", e_hi});
     PlotSpec p;
+    p.intervals[ex] = {ex + "lo", ex + "hi"};
     p.title = short_label(g.title);
     p.x_label = "drilling strength S (MPa)";
     p.y_label = "specific energy E (MPa)";
-    p.series.push_back({sx, ex, "cuts", true, 1});
+    p.series.push_back({sx, ex, "cutters: mean, 95 % interval of E", true, 1});
     if (f.ok && why_not.empty()) {
       const auto [lo, hi] = std::minmax_element(s.begin(), s.end());
       const std::string lx = fmt::format("ls{}", n), ly = fmt::format("le{}", n);
@@ -324,6 +344,8 @@ Records summarize_es(const Records& rows, const SummaryOptions& o) {
   out["summary"] = "es";
   out["vary"] = vary;
   out["groups"] = groups;
+  if (panels.empty() && !groups.empty())
+    out["note"] = "no group has two cutters differing only in wear: no E-S diagram to draw";
   out["plots"] = panel_files(padded(cols), panels, o, "es_diagram",
                              "E-S diagram: E = E0 + mu S, one panel per group");
   return out;

@@ -3,7 +3,7 @@
 # ../shared/tools/slurm-local.sh (Slurm 22.05, installed by it if missing; needs root),
 # runs the Slurm tests of the suite (tests/test_slurm.cpp: submit --wait equals a local
 # run; a dead array task shows as failed and --retry-failed reruns only it), then the
-# issue's check: the quickstart study (24 jobs, ~5 min on 2 cores) submitted as a job
+# issue's check: the quickstart study (72 jobs, ~7 min on 2 cores) submitted as a job
 # array and merged, and its results queried. The cluster goes down again at the end
 # (unless it was up before this script started).
 #
@@ -52,5 +52,6 @@ echo "slurm-integration: quickstart submitted, run and merged in $((SECONDS - t0
 "$rockcut" query "$work/q.db" --format json >"$work/q.json"
 rows=$(grep -c '"job_id"' "$work/q.json" || true)
 echo "slurm-integration: rockcut query $work/q.db --format json: $rows result rows (in $work/q.json)" >&2
-((rows == 24)) || { echo "slurm-integration: expected 24 result rows" >&2; exit 1; }
+expected=$("$rockcut" plan "$here/studies/quickstart.yaml" --format json | python3 -c 'import json,sys; print(json.load(sys.stdin)["count"])')
+((rows == expected)) || { echo "slurm-integration: expected $expected result rows" >&2; exit 1; }
 "$rockcut" status "$work/q.db"

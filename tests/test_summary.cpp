@@ -7,14 +7,14 @@
 #include <fstream>
 #include <set>
 
-#include "support.h"
-
 #include "campaign/summary.h"
+#include "support.h"
 
 namespace rockcut {
 namespace {
 
-Records row(double p, double doc, const std::string& cutter, double wear, double e, double s, double m) {
+Records row(double p, double doc, const std::string& cutter, double wear, double e, double s,
+            double m) {
   Records r;
   r["dim"] = "3d";
   r["material"] = "vosges-3d";
@@ -41,7 +41,8 @@ TEST(Summary, EsLinePerWearGroupGivesBackFrictionAndIntrinsicEnergy) {
     for (double wear : {0.0, 0.5, 1.0, 2.0}) {
       const double eps = 100.0 * doc, zeta = 0.8, mu = 0.6;
       const double s = zeta * eps + 150.0 * wear;  // the wear flat adds drag
-      rows.push_back(row(0, doc, wear > 0 ? "worn" : "sharp", wear, (1 - mu * zeta) * eps + mu * s, s, 1.0));
+      rows.push_back(
+          row(0, doc, wear > 0 ? "worn" : "sharp", wear, (1 - mu * zeta) * eps + mu * s, s, 1.0));
     }
   const Records out = summarize_es(rows, {});
   ASSERT_EQ(out["groups"].size(), 2u);
@@ -77,10 +78,38 @@ TEST(Summary, EsFitIsOkOnlyWhenItMeansSomething) {
   EXPECT_NE(flat["reason"].get<std::string>().find("R^2"), std::string::npos) << flat.dump();
   const Records two = group({{100, 120}, {150, 150}});
   EXPECT_FALSE(two["ok"].get<bool>());
-  EXPECT_NE(two["reason"].get<std::string>().find("2 points"), std::string::npos);
+  EXPECT_NE(two["reason"].get<std::string>().find("2 cutters"), std::string::npos);
   const Records negative = group({{100, 20}, {150, 60}, {200, 100}});  // mu 0.8, E0 -60
   EXPECT_FALSE(negative["ok"].get<bool>());
   EXPECT_NE(negative["reason"].get<std::string>().find("E0"), std::string::npos);
+}
+
+// Replicates are averaged before the line is fitted: three specimens of each of three
+// cutters give the line through the three means (points 3, specimens 9), and two cutters
+// stay two points however many specimens each has.
+TEST(Summary, EsFitGoesThroughTheMeansOfTheReplicates) {
+  auto rows_of = [](const std::vector<std::pair<double, double>>& se, int cutters) {
+    Records rows = Records::array();
+    for (int c = 0; c < cutters; ++c)
+      for (int k = 0; k < 3; ++k) {
+        const auto [s, e] = se[static_cast<std::size_t>(3 * c + k)];
+        rows.push_back(row(0, 1.0, c > 0 ? "worn" : "sharp", 0.5 * c, e, s, 1.0));
+      }
+    return rows;
+  };
+  // Means (100, 120), (150, 150), (200, 185): the line E = 54.17 + 0.65 S by hand.
+  const std::vector<std::pair<double, double>> se = {{99, 118},  {100, 120}, {101, 122},
+                                                     {148, 149}, {150, 150}, {152, 151},
+                                                     {195, 180}, {200, 185}, {205, 190}};
+  const Records g = summarize_es(rows_of(se, 3), {})["groups"][0];
+  EXPECT_EQ(g["points"].get<int>(), 3);
+  EXPECT_EQ(g["specimens"].get<int>(), 9);
+  EXPECT_NEAR(g["mu"].get<double>(), 0.65, 1e-12);
+  EXPECT_NEAR(g["e0_mpa"].get<double>(), 455.0 / 3.0 - 0.65 * 150.0, 1e-9);
+  EXPECT_NEAR(g["eps_mpa"].get<double>(), 120.0, 1e-12) << "eps is the sharp cutter's mean E";
+  const Records two = summarize_es(rows_of(se, 2), {})["groups"][0];
+  EXPECT_EQ(two["points"].get<int>(), 2);
+  EXPECT_FALSE(two["ok"].get<bool>());
 }
 
 TEST(Summary, OptimalDocPerPressureFindsTheKnownMinimum) {
@@ -107,7 +136,8 @@ TEST(Summary, SmallAndEmptyGroupsSaySoInsteadOfFailing) {
   ASSERT_EQ(es["groups"].size(), 1u);
   EXPECT_FALSE(es["groups"][0]["ok"].get<bool>());
   EXPECT_FALSE(es["groups"][0]["note"].get<std::string>().empty());
-  EXPECT_DOUBLE_EQ(es["groups"][0]["eps_mpa"].get<double>(), 80.0);  // the sharp point still tells eps
+  EXPECT_DOUBLE_EQ(es["groups"][0]["eps_mpa"].get<double>(),
+                   80.0);  // the sharp point still tells eps
   const Records doc = summarize_optimal_doc(one, {});
   EXPECT_EQ(doc["groups"][0]["status"], "no fit");
   EXPECT_TRUE(doc["groups"][0]["doc_opt_mm"].is_null());
@@ -122,14 +152,16 @@ TEST(Summary, SmallAndEmptyGroupsSaySoInsteadOfFailing) {
 TEST(Summary, EoptModelReproducesTheBriefFromFittedOptima) {
   Records rows = Records::array();
   const double a = 17, c = 17 / (1.39 * 1.39), b = 68 - 2 * std::sqrt(a * c);  // E* = 68 at 1.39 mm
-  for (double d : {0.5, 1.0, 1.5, 2.0, 2.5}) rows.push_back(row(0, d, "sharp", 0, a / d + b + c * d, 60, 1.8));
+  for (double d : {0.5, 1.0, 1.5, 2.0, 2.5})
+    rows.push_back(row(0, d, "sharp", 0, a / d + b + c * d, 60, 1.8));
   SummaryOptions o;
   o.phi_deg = {46.2, 31.6, 24.1};
   const Records out = summarize_eopt_model(rows, Records::array(), o);
   ASSERT_FALSE(out.contains("note")) << out.dump();
   EXPECT_NEAR(out["e0_mpa"].get<double>(), 68.0, 1e-6);
   EXPECT_NEAR(out["theta_f_deg"].get<double>(), 14.05, 0.01);
-  const std::map<double, double> brief = {{0, 68}, {5, 139}, {10, 169}, {20, 229}, {30, 289}, {40, 331}};
+  const std::map<double, double> brief = {{0, 68},   {5, 139},  {10, 169},
+                                          {20, 229}, {30, 289}, {40, 331}};
   int checked = 0;
   for (const auto& r : out["table"]) {
     const double p = r["confinement_mpa"].get<double>();
@@ -144,7 +176,8 @@ TEST(Summary, EnvelopeRecoversCohesionAndFriction) {
   // Exact sigma1 = q + k sigma3 on one segment: c = 20 MPa, phi = 40 deg.
   const double k = std::pow(std::tan(M_PI / 4 + 20.0 * M_PI / 180), 2), q = 2 * 20 * std::sqrt(k);
   Records lab = Records::array();
-  for (double s3 : {5.0, 10.0, 20.0, 30.0}) lab.push_back({{"sigma3_mpa", s3}, {"peak_stress_mpa", q + k * s3}});
+  for (double s3 : {5.0, 10.0, 20.0, 30.0})
+    lab.push_back({{"sigma3_mpa", s3}, {"peak_stress_mpa", q + k * s3}});
   const Records out = summarize_envelope(lab, {});
   ASSERT_EQ(out["segments"].size(), 3u);
   EXPECT_NEAR(out["segments"][1]["cohesion_mpa"].get<double>(), 20.0, 1e-6);
@@ -213,12 +246,16 @@ class SummaryFiles : public testing_support::ScratchDirTest {};
 // The laboratory CSV beside two cards' series: one fit per series, and the comparison
 // per confining stress against the laboratory's peak.
 TEST_F(SummaryFiles, EnvelopeIsDrawnBesideTheLaboratoryData) {
-  std::ofstream(file("lab.csv")) << "conf_mpa,yield_stress_mpa,peak_stress_mpa\n0,57,71\n20,105,148\n";
+  std::ofstream(file("lab.csv"))
+      << "conf_mpa,yield_stress_mpa,peak_stress_mpa\n0,57,71\n20,105,148\n";
   Records lab = Records::array();
   for (const char* card : {"a", "b"})
     for (double s3 : {0.0, 20.0, 20.0})
-      lab.push_back({{"material", card}, {"dim", "3d"}, {"sigma3_mpa", s3},
-                     {"peak_stress_mpa", (card[0] == 'a' ? 1.0 : 2.0) * (s3 == 0 ? 71.0 : 148.0 + (lab.size() % 2))}});
+      lab.push_back({{"material", card},
+                     {"dim", "3d"},
+                     {"sigma3_mpa", s3},
+                     {"peak_stress_mpa",
+                      (card[0] == 'a' ? 1.0 : 2.0) * (s3 == 0 ? 71.0 : 148.0 + (lab.size() % 2))}});
   SummaryOptions o;
   o.lab_data = file("lab.csv");
   const Records out = summarize_envelope(lab, o);
@@ -229,7 +266,8 @@ TEST_F(SummaryFiles, EnvelopeIsDrawnBesideTheLaboratoryData) {
   ASSERT_EQ(out["comparison"].size(), 4u);
   EXPECT_EQ(out["comparison"][0]["series"], "a (3d)");
   EXPECT_NEAR(out["comparison"][0]["difference_pct"].get<double>(), 0.0, 1e-12);
-  EXPECT_DOUBLE_EQ(out["comparison"][1]["peak_stress_mpa"].get<double>(), 148.5);  // replicates pooled
+  EXPECT_DOUBLE_EQ(out["comparison"][1]["peak_stress_mpa"].get<double>(),
+                   148.5);  // replicates pooled
   EXPECT_NEAR(out["comparison"][2]["difference_pct"].get<double>(), 100.0, 1e-9);
   std::ofstream(file("bad.csv")) << "sigma,peak\n0,71\n";
   o.lab_data = file("bad.csv");
@@ -240,7 +278,8 @@ TEST_F(SummaryFiles, SurfaceFindsTheMinimumAndPlotsIt) {
   Records rows = Records::array();
   for (double d : {0.5, 1.0, 1.5, 2.0})
     for (double sr : {0.0, 10.0, 20.0}) {
-      Records r = row(20, d, "sharp", 0, 100 + 40 * (d - 1.2) * (d - 1.2) + 0.05 * (sr - 8) * (sr - 8), 50, 1.0);
+      Records r = row(20, d, "sharp", 0,
+                      100 + 40 * (d - 1.2) * (d - 1.2) + 0.05 * (sr - 8) * (sr - 8), 50, 1.0);
       r["side_rake_deg"] = sr;
       rows.push_back(r);
     }

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "campaign/cli/commands.h"
+#include "campaign/compare.h"
 #include "campaign/output.h"
 #include "campaign/query.h"
 #include "campaign/report_html.h"
@@ -141,7 +142,7 @@ void summary(const SummaryArgs& a) {
 }
 
 struct ReportArgs {
-  std::string db, out;
+  std::string db, out, reference;
   std::string format = "table";
 };
 
@@ -250,6 +251,25 @@ void report(const ReportArgs& a) {
     }
     parts.emplace_back("Optimal-specific-energy model", summarize_eopt_model(cut, lab, o));
     commands.emplace_back("eopt_model", fmt::format("rockcut summary {} --eopt-model", a.db));
+    if (!a.reference.empty()) {
+      CompareOptions co;
+      co.reference = a.reference;
+      co.plots_dir = dir + "/plots";
+      Comparison c;
+      try {
+        c = compare_with_reference(cut, co);
+      } catch (const std::exception& e) {
+        throw UsageError(e.what());
+      }
+      Records s;
+      s["table"] = c.rows;
+      s["plots"] = c.plots;
+      if (c.rows.empty())
+        s["note"] = fmt::format("no point of the campaign matches {}", a.reference);
+      parts.emplace_back(fmt::format("Model against the reference ({})", a.reference), s);
+      commands.emplace_back("compare",
+                            fmt::format("rockcut compare {} --reference {}", a.db, a.reference));
+    }
   }
   if (!lab.empty()) {
     parts.emplace_back("Mohr-Coulomb envelope of the synthetic rock beside the laboratory's",
@@ -349,6 +369,9 @@ void add_summary_commands(CLI::App& app) {
       app.add_subcommand("report", "a report folder: Markdown with plots, tables as CSV, commands");
   rc->add_option("db", r->db, "campaign database")->required();
   rc->add_option("--out", r->out, "report folder")->required();
+  rc->add_option(
+      "--reference", r->reference,
+      "a reference table (Appendix-C columns): adds the model against it, as rockcut compare");
   rc->add_option("--format", r->format, "table | json")->capture_default_str();
   rc->callback([r] { report(*r); });
 }
