@@ -754,9 +754,25 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
     std::vector<std::string> free = o.by;
     free.push_back(o.x);
     int n = 0;
-    for (const RowGroup& g : group_rows(facet_rows, free)) {
+    const std::vector<RowGroup> groups = group_rows(facet_rows, free);
+    // At most kSeriesPerPanel groups a panel: more go to the facet's next panel.
+    const std::size_t parts = (groups.size() + kSeriesPerPanel - 1) / kSeriesPerPanel;
+    const std::string facet_title = pe.title;
+    for (const RowGroup& g : groups) {
       std::map<double, std::vector<const Records*>> by_x;
       for (const Records* r : g.rows) by_x[number_field(*r, o.x)].push_back(r);
+      if (n > 0 && n % static_cast<int>(kSeriesPerPanel) == 0) {
+        e_panels.push_back(std::move(pe));
+        m_panels.push_back(std::move(pm));
+        pe = e_panels.back(), pm = m_panels.back();
+        pe.series.clear(), pm.series.clear(), pe.intervals.clear(), pm.intervals.clear();
+      }
+      if (parts > 1) {
+        const std::string part =
+            fmt::format("{}{}({} of {})", facet_title, facet_title.empty() ? "" : " ",
+                        n / static_cast<int>(kSeriesPerPanel) + 1, parts);
+        pe.title = pm.title = part;
+      }
       ++n;
       const std::string id = fmt::format("{}_{}", facet_no, n);
       Column cx{"x" + id, "", {}}, ce{"e" + id, "MPa", {}}, cm{"m" + id, "", {}};
@@ -782,10 +798,11 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
             mhi.values.push_back(std::isfinite(m.hi) ? m.hi : m.mean);
       }
       // The mean with its 95 % interval bar (the legend entry), joined by a thin line.
-      pe.series.push_back({cx.name, ce.name + "b", short_label(g.title), true, n});
-      pm.series.push_back({cx.name, cm.name + "b", short_label(g.title), true, n});
-      pe.series.push_back({cx.name, ce.name, "", false, n, false});
-      pm.series.push_back({cx.name, cm.name, "", false, n, false});
+      const int colour = (n - 1) % static_cast<int>(kSeriesPerPanel) + 1;
+      pe.series.push_back({cx.name, ce.name + "b", short_label(g.title), true, colour});
+      pm.series.push_back({cx.name, cm.name + "b", short_label(g.title), true, colour});
+      pe.series.push_back({cx.name, ce.name, "", false, colour, false});
+      pm.series.push_back({cx.name, cm.name, "", false, colour, false});
       pe.intervals[ce.name + "b"] = {elo.name, ehi.name};
       pm.intervals[cm.name + "b"] = {mlo.name, mhi.name};
       Column ceb = ce, cmb = cm;
@@ -807,6 +824,7 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
   out["summary"] = "factor";
   out["x"] = o.x;
   out["by"] = o.by;
+  out["panels"] = e_panels.size();
   out["table"] = table;
   out["plots"] = plots;
   return out;

@@ -5,6 +5,7 @@
 // returns JSON records and, given a folder, writes its plots there (PNG and SVG).
 #pragma once
 
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -48,6 +49,8 @@ std::string label_text(const Records& v);
 // and an E(d) curve for the optimal depth of cut.
 inline constexpr double kEsMinR2 = 0.5;
 inline constexpr double kOptimalDocMinR2 = 0.5;
+// Series a panel of a factor summary holds before the facet goes on in a next panel.
+inline constexpr std::size_t kSeriesPerPanel = 6;
 
 struct RowGroup {
   Records key = Records::object();  // the fixed parameters

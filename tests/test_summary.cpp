@@ -241,6 +241,28 @@ TEST(Summary, FactorSummaryFacetsByAnotherFactor) {
   EXPECT_THROW(summarize_factor(rows, o), std::invalid_argument);
 }
 
+// A facet holds at most kSeriesPerPanel groups a panel: eight side rakes at each of two
+// pressures make four panels (6 + 2 each), six make two.
+TEST(Summary, AFacetWithManyGroupsGoesOnInANextPanel) {
+  auto panels = [](int rakes) {
+    Records rows = Records::array();
+    for (double p : {0.0, 20.0})
+      for (int k = 0; k < rakes; ++k)
+        for (double d : {0.5, 1.0}) {
+          Records r = row(p, d, "sharp", 0, 100 + p + d + k, 50, 1.0);
+          r["side_rake_deg"] = 5.0 * k;
+          rows.push_back(r);
+        }
+    SummaryOptions o;
+    o.x = "doc_mm";
+    o.by = {"confinement_mpa"};
+    return summarize_factor(rows, o)["panels"].get<int>();
+  };
+  EXPECT_EQ(panels(8), 4);
+  EXPECT_EQ(panels(6), 2);
+  EXPECT_EQ(panels(1), 2);
+}
+
 class SummaryFiles : public testing_support::ScratchDirTest {};
 
 // The laboratory CSV beside two cards' series: one fit per series, and the comparison
