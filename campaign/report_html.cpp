@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/xml_escape.h"
+
 namespace rockcut {
 
 namespace {
@@ -35,33 +37,6 @@ nav li { margin: 0.15em 0; } .note { color: #844; }
 
 }  // namespace
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 std::string inline_svg(const std::string& svg_path) {
   std::ifstream in(svg_path);
   if (!in) throw std::runtime_error(svg_path + ": cannot read the plot");
@@ -81,7 +56,7 @@ std::string html_table(const nlohmann::ordered_json& rows) {
       if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
   }
   std::string h = "<table>\n<thead><tr>";
-  for (const auto& k : keys) h += "<th>" + html_escape(k) + "</th>";
+  for (const auto& k : keys) h += "<th>" + xml_escape(k) + "</th>";
   h += "</tr></thead>\n<tbody>\n";
   for (const auto& r : rows) {
     if (!r.is_object()) continue;
@@ -90,7 +65,7 @@ std::string html_table(const nlohmann::ordered_json& rows) {
       const auto it = r.find(k);
       const bool text = it != r.end() && !it->is_number();
       h += text ? "<td class=\"text\">" : "<td>";
-      h += it == r.end() ? "" : html_escape(cell_text(*it));
+      h += it == r.end() ? "" : xml_escape(cell_text(*it));
       h += "</td>";
     }
     h += "</tr>\n";
@@ -100,37 +75,36 @@ std::string html_table(const nlohmann::ordered_json& rows) {
 
 std::string render_html(const HtmlReport& r) {
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
-  h += "<title>" + html_escape(r.title) + "</title>\n<style>" + kStyle +
+  h += "<title>" + xml_escape(r.title) + "</title>\n<style>" + kStyle +
        "</style>\n</head>\n<body>\n";
-  h += "<h1>" + html_escape(r.title) + "</h1>\n";
+  h += "<h1>" + xml_escape(r.title) + "</h1>\n";
   h += "<nav><ul>\n<li><a href=\"#jobs\">Jobs</a></li>\n";
   for (std::size_t i = 0; i < r.sections.size(); ++i)
-    h += fmt::format("<li><a href=\"#s{}\">{}</a></li>\n", i + 1, html_escape(r.sections[i].title));
+    h += fmt::format("<li><a href=\"#s{}\">{}</a></li>\n", i + 1, xml_escape(r.sections[i].title));
   h += "<li><a href=\"#study\">Study file</a></li>\n<li><a "
        "href=\"#provenance\">Provenance</a></li>\n</ul></nav>\n";
   h += "<h2 id=\"jobs\">Jobs</h2>\n" + html_table(r.jobs);
   h += "<p>All result rows: <a href=\"tables/results.csv\">tables/results.csv</a>.</p>\n";
   for (std::size_t i = 0; i < r.sections.size(); ++i) {
     const HtmlSection& s = r.sections[i];
-    h += fmt::format("<h2 id=\"s{}\">{}</h2>\n", i + 1, html_escape(s.title));
-    h += "<p>Reproduce: <code>" + html_escape(s.command) + "</code></p>\n";
-    if (!s.note.empty()) h += "<p class=\"note\">Note: " + html_escape(s.note) + "</p>\n";
+    h += fmt::format("<h2 id=\"s{}\">{}</h2>\n", i + 1, xml_escape(s.title));
+    h += "<p>Reproduce: <code>" + xml_escape(s.command) + "</code></p>\n";
+    if (!s.note.empty()) h += "<p class=\"note\">Note: " + xml_escape(s.note) + "</p>\n";
     for (const auto& svg : s.svg_files) h += "<figure>\n" + inline_svg(svg) + "\n</figure>\n";
     if (s.table.empty()) {
       h += "<p>Nothing to summarise.</p>\n";
     } else {
       h += html_table(s.table);
       if (!s.csv.empty())
-        h +=
-            "<p>Table: <a href=\"" + html_escape(s.csv) + "\">" + html_escape(s.csv) + "</a></p>\n";
+        h += "<p>Table: <a href=\"" + xml_escape(s.csv) + "\">" + xml_escape(s.csv) + "</a></p>\n";
     }
     if (!s.comparison.empty()) h += "<p>Against the laboratory:</p>\n" + html_table(s.comparison);
   }
   h += "<h2 id=\"study\">Study file</h2>\n";
-  h += "<p>" + html_escape(r.study_name) + "</p>\n<pre>" + html_escape(r.study_text) + "</pre>\n";
+  h += "<p>" + xml_escape(r.study_name) + "</p>\n<pre>" + xml_escape(r.study_text) + "</pre>\n";
   h += "<h2 id=\"provenance\">Provenance</h2>\n<table>\n";
   for (const auto& [k, v] : r.provenance)
-    h += "<tr><th>" + html_escape(k) + "</th><td class=\"text\">" + html_escape(v) + "</td></tr>\n";
+    h += "<tr><th>" + xml_escape(k) + "</th><td class=\"text\">" + xml_escape(v) + "</td></tr>\n";
   h += "</table>\n</body>\n</html>\n";
   return h;
 }

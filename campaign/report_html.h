@@ -28,9 +28,6 @@ struct HtmlReport {
   std::vector<HtmlSection> sections;
 };
 
-// Escapes &, <, >, " and ' for HTML text and attribute values.
-std::string html_escape(const std::string& s);
-
 // The SVG element of a gnuplot .svg file, ready to inline: its XML prolog and DOCTYPE
 // dropped. Throws std::runtime_error naming the file when it has no <svg> element.
 std::string inline_svg(const std::string& svg_path);

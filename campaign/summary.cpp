@@ -100,21 +100,30 @@ std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::str
   return groups;
 }
 
+// A factor in a legend ("DOC 1 mm"), on an axis ("depth of cut d (mm)"; empty: the key),
+// and its unit: one table for both.
+struct FactorWords {
+  std::string legend, axis, unit;
+};
+const std::map<std::string, FactorWords> kFactorWords = {
+    {"doc_mm", {"DOC", "depth of cut d", "mm"}},
+    {"confinement_mpa", {"p_m", "mud pressure p_m", "MPa"}},
+    {"back_rake_deg", {"back rake", "back rake", "deg"}},
+    {"side_rake_deg", {"side rake", "side rake", "deg"}},
+    {"wearflat_mm", {"wear flat", "wear flat length", "mm"}},
+    {"chamfer_angle_deg", {"chamfer", "chamfer angle", "deg"}},
+    {"chamfer_length_mm", {"chamfer", "chamfer length", "mm"}},
+    {"velocity_m_s", {"V", "cutting velocity V", "m/s"}},
+    {"diameter_mm", {"diameter", "", "mm"}},
+    {"cut_length_mm", {"cut", "cut length", "mm"}},
+    {"block_length_mm", {"block", "block length", "mm"}},
+    {"pass_count", {"passes", "", ""}},
+};
+
 std::string axis_words(const std::string& key) {
-  static const std::map<std::string, std::string> kAxes = {
-      {"doc_mm", "depth of cut d (mm)"},
-      {"confinement_mpa", "mud pressure p_m (MPa)"},
-      {"back_rake_deg", "back rake (deg)"},
-      {"side_rake_deg", "side rake (deg)"},
-      {"wearflat_mm", "wear flat length (mm)"},
-      {"chamfer_angle_deg", "chamfer angle (deg)"},
-      {"chamfer_length_mm", "chamfer length (mm)"},
-      {"velocity_m_s", "cutting velocity V (m/s)"},
-      {"cut_length_mm", "cut length (mm)"},
-      {"block_length_mm", "block length (mm)"},
-  };
-  const auto it = kAxes.find(key);
-  return it == kAxes.end() ? key : it->second;
+  const auto it = kFactorWords.find(key);
+  if (it == kFactorWords.end() || it->second.axis.empty()) return key;
+  return it->second.axis + " (" + it->second.unit + ")";
 }
 
 std::string facet_words(const Records& row, const std::vector<std::string>& by) {
@@ -125,28 +134,15 @@ std::string facet_words(const Records& row, const std::vector<std::string>& by) 
 }
 
 std::string factor_words(const std::string& key, const Records& value) {
-  static const std::map<std::string, std::pair<std::string, std::string>> kWords = {
-      {"doc_mm", {"DOC", "mm"}},
-      {"confinement_mpa", {"p_m", "MPa"}},
-      {"back_rake_deg", {"back rake", "deg"}},
-      {"side_rake_deg", {"side rake", "deg"}},
-      {"wearflat_mm", {"wear flat", "mm"}},
-      {"chamfer_angle_deg", {"chamfer", "deg"}},
-      {"chamfer_length_mm", {"chamfer", "mm"}},
-      {"velocity_m_s", {"V", "m/s"}},
-      {"diameter_mm", {"diameter", "mm"}},
-      {"cut_length_mm", {"cut", "mm"}},
-      {"block_length_mm", {"block", "mm"}},
-      {"pass_count", {"passes", ""}},
-  };
   const std::string v = label_text(value);
   if (key == "cutter_name" || key == "material" || key == "fidelity" || key == "cutter" ||
       key == "edge" || key == "setup")
     return v;
-  const auto it = kWords.find(key);
-  if (it == kWords.end()) return key + " " + v;
-  if (value.is_null()) return "no " + it->second.first;
-  return it->second.first + " " + v + (it->second.second.empty() ? "" : " " + it->second.second);
+  const auto it = kFactorWords.find(key);
+  if (it == kFactorWords.end()) return key + " " + v;
+  const FactorWords& w = it->second;
+  if (value.is_null()) return "no " + w.legend;
+  return w.legend + " " + v + (w.unit.empty() ? "" : " " + w.unit);
 }
 
 namespace {

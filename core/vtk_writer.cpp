@@ -13,6 +13,7 @@
 
 #include "core/file_publish.h"
 #include "core/walls.h"
+#include "core/xml_escape.h"
 
 namespace rockcut {
 
@@ -33,33 +34,6 @@ void put(Buffer& buf, double x) { fmt::format_to(std::back_inserter(buf), "{}", 
 void put(Buffer& buf, std::int64_t x) { fmt::format_to(std::back_inserter(buf), "{}", x); }
 
 void append(Buffer& buf, std::string_view s) { buf.append(s.data(), s.data() + s.size()); }
-
-std::string xml_escape(std::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 // Writes `n` values, `per_line` a line, value(k) giving the k-th.
 template <class F>

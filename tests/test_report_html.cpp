@@ -5,12 +5,13 @@
 #include <fstream>
 
 #include "campaign/report_html.h"
+#include "core/xml_escape.h"
 
 namespace rockcut {
 namespace {
 
 TEST(ReportHtml, EscapesMarkupInTextAndAttributes) {
-  EXPECT_EQ(html_escape("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;");
+  EXPECT_EQ(xml_escape("a<b & \"c\" 'd'>"), "a&lt;b &amp; &quot;c&quot; &apos;d&apos;&gt;");
 }
 
 TEST(ReportHtml, ATableHasEveryKeyOfEveryRowOnce) {

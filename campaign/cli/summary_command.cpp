@@ -2,7 +2,6 @@
 // and `rockcut report DB --out DIR`: what a campaign's results mean, as tables and plots.
 #include <fmt/format.h>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -15,6 +14,7 @@
 #include "campaign/output.h"
 #include "campaign/query.h"
 #include "campaign/report_html.h"
+#include "campaign/store.h"
 #include "campaign/summary.h"
 #include "core/data_paths.h"
 #include "core/version.h"
@@ -172,14 +172,6 @@ std::string cpu_model() {
   return "unknown CPU";
 }
 
-std::string utc_now_text() {
-  const auto t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}Z", tm.tm_year + 1900, tm.tm_mon + 1,
-                     tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec);
-}
-
 // The page's head and tail: the study files as run (the file itself when it is still
 // there, else the study as the database stored it) and where the numbers come from.
 void describe_campaign(const std::string& db, HtmlReport& h) {
@@ -198,7 +190,7 @@ void describe_campaign(const std::string& db, HtmlReport& h) {
                                                              git_commit(), kNumerics));
   h.provenance.emplace_back("report machine",
                             fmt::format("{} ({} cores), {}", cpu_model(),
-                                        std::thread::hardware_concurrency(), utc_now_text()));
+                                        std::thread::hardware_concurrency(), utc_now()));
   h.provenance.emplace_back("physics of this binary", kPhysicsVersion);
   q.sql =
       "SELECT code_version, git_commit, physics_version, build_type, host, COUNT(*) AS jobs, "
