@@ -1,5 +1,7 @@
 #include "campaign/job.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -8,8 +10,6 @@
 #include <numbers>
 #include <set>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "campaign/interrupt.h"
 #include "campaign/records.h"
@@ -42,7 +42,8 @@ const std::vector<std::string>& cut_parameter_keys() {
                                                 "cut_length_mm",
                                                 "block_width_mm",
                                                 "block_length_mm",
-                                                "setup"};
+                                                "setup",
+                                                "cutter_mud"};
   return keys;
 }
 
@@ -59,7 +60,8 @@ namespace {
 }
 
 void refuse_unknown(const Params& given, const std::set<std::string>& known, const char* kind) {
-  if (!given.is_object()) throw std::invalid_argument(fmt::format("a {} job is a map of parameters", kind));
+  if (!given.is_object())
+    throw std::invalid_argument(fmt::format("a {} job is a map of parameters", kind));
   for (const auto& [k, v] : given.items()) {
     if (!known.count(k)) {
       std::string list;
@@ -110,8 +112,10 @@ CutterParams cutter_of(const Params& p) {
   c.edge = p.at("edge").get<std::string>();
   c.diameter = p.at("diameter_mm").get<double>() * 1e-3;
   if (c.shape == "rectangular") c.thickness = 10e-3;  // the study's 10 x 10 mm cutter
-  if (!p.at("chamfer_angle_deg").is_null()) c.chamfer_angle_deg = p.at("chamfer_angle_deg").get<double>();
-  if (!p.at("chamfer_length_mm").is_null()) c.chamfer_length = p.at("chamfer_length_mm").get<double>() * 1e-3;
+  if (!p.at("chamfer_angle_deg").is_null())
+    c.chamfer_angle_deg = p.at("chamfer_angle_deg").get<double>();
+  if (!p.at("chamfer_length_mm").is_null())
+    c.chamfer_length = p.at("chamfer_length_mm").get<double>() * 1e-3;
   if (!p.at("wearflat_mm").is_null()) c.wearflat_length = p.at("wearflat_mm").get<double>() * 1e-3;
   c.back_rake_deg = p.at("back_rake_deg").get<double>();
   c.side_rake_deg = p.at("side_rake_deg").get<double>();
@@ -135,7 +139,8 @@ Params resolve_passes(const Params& given, const CutterParams& cutter, bool thre
         bad(where, "give offset_mm or overlap_pct, not both");
       plan.emplace_back(number(e, "doc_mm", 0.0), e);
     }
-    if (given.contains("doc_mm") && std::abs(number(given, "doc_mm", 0.0) - plan.front().first) > 1e-12)
+    if (given.contains("doc_mm") &&
+        std::abs(number(given, "doc_mm", 0.0) - plan.front().first) > 1e-12)
       bad("doc_mm", "differs from the first pass's doc_mm; give one or the other");
   } else {
     plan.emplace_back(number(given, "doc_mm", 1.0), Params::object());
@@ -150,8 +155,10 @@ Params resolve_passes(const Params& given, const CutterParams& cutter, bool thre
     double offset = number(e, "offset_mm", 0.0);
     if (e.contains("overlap_pct")) {
       const double pct = number(e, "overlap_pct", 100.0);
-      if (pct < 0.0 || pct > 100.0) bad(fmt::format("passes[{}].overlap_pct", i), "must be in 0..100");
-      if (!three_d && pct != 100.0) bad(fmt::format("passes[{}].overlap_pct", i), "a 2D cut has no lateral offset");
+      if (pct < 0.0 || pct > 100.0)
+        bad(fmt::format("passes[{}].overlap_pct", i), "must be in 0..100");
+      if (!three_d && pct != 100.0)
+        bad(fmt::format("passes[{}].overlap_pct", i), "a 2D cut has no lateral offset");
       if (i == 0) first_width = 0.0;
       // Overlap is a fraction of the first pass's groove width: 0 % = side by side.
       if (first_width == 0.0) {
@@ -161,7 +168,8 @@ Params resolve_passes(const Params& given, const CutterParams& cutter, bool thre
       offset = (1.0 - pct / 100.0) * first_width * 1e3;
       r["overlap_pct"] = pct;
     }
-    if (!three_d && offset != 0.0) bad(fmt::format("passes[{}].offset_mm", i), "a 2D cut has no lateral offset");
+    if (!three_d && offset != 0.0)
+      bad(fmt::format("passes[{}].offset_mm", i), "a 2D cut has no lateral offset");
     r["offset_mm"] = offset;
     out.push_back(r);
   }
@@ -169,7 +177,8 @@ Params resolve_passes(const Params& given, const CutterParams& cutter, bool thre
 }
 
 // dim, material and the card's fingerprint, checked against each other.
-Material resolve_dim_and_material(const Params& given, const std::string& materials_dir, Params& p) {
+Material resolve_dim_and_material(const Params& given, const std::string& materials_dir,
+                                  Params& p) {
   const std::string dim = text(given, "dim", "3d");
   if (dim != "2d" && dim != "3d") bad("dim", "must be 2d or 3d");
   p["dim"] = dim;
@@ -189,7 +198,8 @@ CutJob cut_job_on(const Params& p, const Material& m) {
   job.cutter = cutter_of(p);
   job.passes.clear();
   for (const auto& e : p.at("passes"))
-    job.passes.push_back({e.at("doc_mm").get<double>() * 1e-3, e.at("offset_mm").get<double>() * 1e-3});
+    job.passes.push_back(
+        {e.at("doc_mm").get<double>() * 1e-3, e.at("offset_mm").get<double>() * 1e-3});
   job.velocity = p.at("velocity_m_s").get<double>();
   job.confinement = p.at("confinement_mpa").get<double>() * 1e6;
   job.fidelity = p.at("fidelity").get<std::string>();
@@ -198,6 +208,7 @@ CutJob cut_job_on(const Params& p, const Material& m) {
   if (p.contains("block_length_mm"))
     job.block_length = p.at("block_length_mm").get<double>() * 1e-3;
   if (p.contains("setup")) job.setup = cut_setup(p.at("setup").get<std::string>());
+  if (p.contains("cutter_mud")) job.cutter_mud = p.at("cutter_mud").get<std::string>();
   job.seed = p.at("seed").get<std::uint64_t>();
   return job;
 }
@@ -249,6 +260,11 @@ Params resolve_cut_params(const Params& given, const std::string& materials_dir)
   } catch (const std::invalid_argument& e) {
     bad("setup", e.what());
   }
+  // Stored only when it is not the study's convention (contact forces only), likewise.
+  const std::string cutter_mud = text(given, "cutter_mud", "none");
+  if (cutter_mud != "none" && cutter_mud != "uncovered" && cutter_mud != "pile")
+    bad("cutter_mud", "must be none, uncovered or pile");
+  if (cutter_mud != "none") p["cutter_mud"] = cutter_mud;
   const std::string fidelity = text(given, "fidelity", "quick");
   fidelity_profile(fidelity);  // throws for an unknown profile, naming the known ones
   p["fidelity"] = fidelity;
@@ -284,7 +300,8 @@ Params resolve_lab_params(const Params& given, const std::string& materials_dir)
   return p;
 }
 
-Params resolve_params(const std::string& kind, const Params& given, const std::string& materials_dir) {
+Params resolve_params(const std::string& kind, const Params& given,
+                      const std::string& materials_dir) {
   if (kind == "cut") return resolve_cut_params(given, materials_dir);
   if (kind == "lab") return resolve_lab_params(given, materials_dir);
   throw std::invalid_argument("kind: must be cut or lab");
@@ -333,7 +350,8 @@ void prepare_job_specimen(const Params& p, int threads, const std::string& cache
 }
 
 double estimate_job_cost(const Params& p, const std::string& materials_dir) {
-  if (p.at("kind") == "cut") return estimate_cut_cost(cut_job_from(p, materials_dir)).particle_steps;
+  if (p.at("kind") == "cut")
+    return estimate_cut_cost(cut_job_from(p, materials_dir)).particle_steps;
   const Material m = card(p.at("material").get<std::string>(), materials_dir);
   return estimate_lab_particle_steps(m, lab_options_from(p));
 }
@@ -380,10 +398,10 @@ void run_cut_job(const Params& p, const JobContext& ctx, JobOutcome& o) {
   const CutResult r = run_cut(job);
   const Params rec = cut_record(job, r);
   for (const auto& pass : rec.at("passes")) o.pass_rows.push_back(pass);
-  for (const char* k : {"particles", "bonds", "block_mm", "cut_length_mm", "dt_s", "steps",
-                        "confinement_steps", "cracks_confinement", "balls_escaped", "threads",
-                        "wall_s", "specimen_key", "fidelity", "cutter_normal_stiffness_n_per_m",
-                        "cutter_friction"})
+  for (const char* k :
+       {"particles", "bonds", "block_mm", "cut_length_mm", "dt_s", "steps", "confinement_steps",
+        "cracks_confinement", "balls_escaped", "threads", "wall_s", "specimen_key", "fidelity",
+        "cutter_normal_stiffness_n_per_m", "cutter_friction"})
     o.run[k] = rec.at(k);
   if (!ctx.out_dir.empty()) {
     const Params files = write_cut_files(job, r, ctx.out_dir);
@@ -395,7 +413,8 @@ void run_cut_job(const Params& p, const JobContext& ctx, JobOutcome& o) {
     }
   }
   for (const PassResult& pass : r.passes)
-    for (const auto& [what, path] : pass.snapshots) add_file(o, "snapshot_" + what, pass.pass, path);
+    for (const auto& [what, path] : pass.snapshots)
+      add_file(o, "snapshot_" + what, pass.pass, path);
 }
 
 void run_lab_job(const Params& p, const JobContext& ctx, JobOutcome& o) {
@@ -424,8 +443,10 @@ void run_lab_job(const Params& p, const JobContext& ctx, JobOutcome& o) {
 JobOutcome execute_job(const Params& p, const JobContext& ctx) {
   JobOutcome o;
   try {
-    if (p.at("kind") == "cut") run_cut_job(p, ctx, o);
-    else run_lab_job(p, ctx, o);
+    if (p.at("kind") == "cut")
+      run_cut_job(p, ctx, o);
+    else
+      run_lab_job(p, ctx, o);
     o.ok = true;
   } catch (const Interrupted&) {
     throw;  // not the job's failure: the runner puts it back to pending

@@ -92,7 +92,7 @@ nlohmann::ordered_json cut_record(const CutJob& job, const CutResult& r) {
   j["confinement_interval_steps"] = effective_confinement_interval(job);
   j["confinement_loads"] = job.confinement_loads;
   if (job.confinement_loads == "compacted") j["debris_contact_gap"] = job.debris_contact_gap;
-  j["mud_on_cutter"] = job.mud_on_cutter;
+  j["cutter_mud"] = job.cutter_mud;
   j["cutting_damping"] = job.material.cutting_damping >= 0.0 ? job.material.cutting_damping
                                                              : job.material.local_damping;
   // The first pass's results at the top level; every pass under "passes".

@@ -118,6 +118,7 @@ const std::map<std::string, FactorWords> kFactorWords = {
     {"cut_length_mm", {"cut", "cut length", "mm"}},
     {"block_length_mm", {"block", "block length", "mm"}},
     {"pass_count", {"passes", "", ""}},
+    {"cutter_mud", {"mud on the cutter:", "mud on the cutter", ""}},
 };
 
 std::string axis_words(const std::string& key) {

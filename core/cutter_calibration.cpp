@@ -57,8 +57,8 @@ CuttingTarget load_cutting_target(const std::string& name_or_path) {
   const YAML::Node root = load_target_yaml(name_or_path, "cutting target", path);
   if (!root.IsMap()) throw std::runtime_error(path + ": a cutting target is a map");
   only_keys(path, root, "",
-            {"name", "kind", "source", "held_out", "cutter", "fidelity", "seeds", "friction_range",
-             "points"});
+            {"name", "kind", "source", "held_out", "cutter", "fidelity", "cutter_mud", "seeds",
+             "friction_range", "points"});
   if (!root["kind"] || root["kind"].as<std::string>() != "cutting")
     refuse(path, root, "kind", "must be 'cutting' (lab targets go to --target lab-...)");
   CuttingTarget t;
@@ -79,6 +79,11 @@ CuttingTarget load_cutting_target(const std::string& name_or_path) {
     } catch (const std::invalid_argument& e) {
       refuse(path, root["fidelity"], "fidelity", e.what());
     }
+  }
+  if (root["cutter_mud"]) {
+    t.cutter_mud = root["cutter_mud"].as<std::string>();
+    if (t.cutter_mud != "none" && t.cutter_mud != "uncovered" && t.cutter_mud != "pile")
+      refuse(path, root["cutter_mud"], "cutter_mud", "must be none, uncovered or pile");
   }
   if (const YAML::Node s = root["seeds"]) {
     if (!s.IsSequence() || s.size() < 2) refuse(path, s, "seeds", "a list of two seeds or more");
@@ -148,6 +153,7 @@ CutterCalibrationResult calibrate_cutter_friction(const Material& card, const Cu
       job.passes = {{p.doc, 0.0}};
       job.confinement = p.confinement;
       job.fidelity = t.fidelity;
+      job.cutter_mud = t.cutter_mud;
       job.seed = t.seeds[k % ns];
       job.threads = 1;
       job.cache_dir = o.cache_dir;

@@ -105,6 +105,8 @@ void validate_job(const CutJob& job) {
   if (job.confinement_loads != "touching" && job.confinement_loads != "bonded" &&
       job.confinement_loads != "below-surface" && job.confinement_loads != "compacted")
     throw std::invalid_argument("confinement_loads: touching | bonded | below-surface | compacted");
+  if (job.cutter_mud != "none" && job.cutter_mud != "uncovered" && job.cutter_mud != "pile")
+    throw std::invalid_argument("cutter_mud: none | uncovered | pile");
   if (job.setup == CutSetup::Slab) {
     if (job.material.dim != 3)
       throw std::invalid_argument(
@@ -383,7 +385,8 @@ class CutTest {
       for (std::size_t i = 0; i < pressure_.size(); ++i)
         if (p.x[i].z() - p.radius[i] > height_) pressure_[i].setZero();
     p.external = pressure_;
-    mud_ = job_.mud_on_cutter && cutter_wall >= 0 ? confinement_->occluder_force() : Vec3::Zero();
+    mud_ = job_.cutter_mud == "uncovered" && cutter_wall >= 0 ? confinement_->occluder_force()
+                                                              : Vec3::Zero();
   }
 
   int confinement_interval() const { return effective_confinement_interval(job_); }
@@ -462,7 +465,8 @@ class CutTest {
     std::vector<std::string> names;
     for (const CutterFace& f : g.faces)
       if (std::find(names.begin(), names.end(), f.name) == names.end()) names.push_back(f.name);
-    if (confinement_ && job_.mud_on_cutter) names.push_back("mud");  // a sensor of its own
+    const bool mud_sensor = confinement_ && job_.cutter_mud != "none";
+    if (mud_sensor) names.push_back("mud");  // a sensor of its own
     std::vector<double> xs, ft, fn, fl, ct, cs, steps, rebuilds, dts;
     // The confinement's load on the debris above the original surface (the pile in front
     // of the cutter face): how much of Ft is mud pressure passed on by the pile.
@@ -487,7 +491,17 @@ class CutTest {
           per.try_emplace(face.name, Vec3::Zero()).first->second += face.force;
           sum += face.force;
         }
-        if (confinement_ && job_.mud_on_cutter) {
+        double fx = 0.0, fz = 0.0, pile_n = 0.0;
+        {
+          const ParticleArrays& pa = sim.particles();
+          for (std::size_t i = 0; i < pa.size(); ++i)
+            if (pa.x[i].z() - pa.radius[i] > height_) {
+              pile_n += 1.0;
+              if (i < pressure_.size()) fx += pressure_[i].x(), fz += pressure_[i].z();
+            }
+        }
+        if (mud_sensor) {
+          if (job_.cutter_mud == "pile") mud_ = Vec3(-fx, 0.0, 0.0);
           per["mud"] = mud_;
           sum += mud_;
         }
@@ -500,18 +514,9 @@ class CutTest {
         steps.push_back(static_cast<double>(sim.steps() - steps0));
         rebuilds.push_back(static_cast<double>(sim.rebuilds() - rebuilds0));
         dts.push_back(sim.dt());
-        {
-          double fx = 0.0, fz = 0.0, n = 0.0;
-          const ParticleArrays& pa = sim.particles();
-          for (std::size_t i = 0; i < pa.size(); ++i)
-            if (pa.x[i].z() - pa.radius[i] > height_) {
-              n += 1.0;
-              if (i < pressure_.size()) fx += pressure_[i].x(), fz += pressure_[i].z();
-            }
-          pile_fx.push_back(fx);
-          pile_fz.push_back(fz);
-          pile_balls.push_back(n);
-        }
+        pile_fx.push_back(fx);
+        pile_fz.push_back(fz);
+        pile_balls.push_back(pile_n);
         for (const std::string& n : names) {
           const Vec3 v = per.count(n) ? per[n] : Vec3::Zero();
           for (int a = 0; a < 3; ++a) face_f[a][n].push_back(v[a]);

@@ -50,8 +50,8 @@ struct CutJob {
   double velocity = 1.0;     // m/s
   double confinement = 0.0;  // mud pressure, Pa
   std::string fidelity = "quick";
-  double cut_length = 0.0;   // m; 0 = the profile's
-  double block_width = 0.0;  // 3D, m; 0 = 2.5 x the widest groove (slab: the groove)
+  double cut_length = 0.0;    // m; 0 = the profile's
+  double block_width = 0.0;   // 3D, m; 0 = 2.5 x the widest groove (slab: the groove)
   double block_length = 0.0;  // m; 0 = the profile's (a longer block for a longer cut)
   CutSetup setup = CutSetup::Block;
   std::uint64_t seed = 1;
@@ -72,11 +72,18 @@ struct CutJob {
   // "compacted": neighbours within this fraction of the smallest grain radius count as
   // touching (0: real contacts only; at most the Verlet skin, a quarter of it).
   double debris_contact_gap = 0.0;
-  // The mud's pressure on the cutter's uncovered faces counts in its forces (along x and
-  // y; Confinement::occluder_force). Off by default: the cutter's forces are its contact
-  // forces, as in the study, and the lamp cannot tell rock touching the face from rock
-  // farther ahead, so it counts too much of the face as covered (docs/cutting-experiments.md).
-  bool mud_on_cutter = false;
+  // What of the mud's pressure on the cutter itself counts in its forces
+  // (docs/cutting-experiments.md, E3 and E12). A closed body in a uniform pressure feels
+  // no net force, so the mud on the cutter's exposed faces pushes it by as much as the mud
+  // would push on the faces the rock covers, the other way:
+  // - "none": the cutter's forces are its contact forces, as in the study;
+  // - "uncovered": the mud on every face the lamp sees as uncovered (x and y;
+  //   Confinement::occluder_force); the lamp cannot tell rock touching the face from rock
+  //   farther ahead, so it counts too much of the face as covered;
+  // - "pile": the mud on the cutter's back behind the debris piled on its face, which
+  //   gives back along x the lamp's load on the grains wholly above the initial surface
+  //   (the pile's push into the face); nothing shines from below, so z has no share.
+  std::string cutter_mud = "none";
   std::string snapshot_dir;  // VTK snapshots at the end of each pass when set
   std::function<void(int pass, double done, double total)> on_progress;
 };

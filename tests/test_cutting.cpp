@@ -178,6 +178,33 @@ TEST(Cutting, CostEstimateMatchesTheStep) {
   }
 }
 
+// The mud on the cutter's back behind the pile (cutter_mud "pile") is a sensor, not a
+// load: the cut is the same, and Ft is the contact Ft plus the lamp's x-load on the grains
+// wholly above the initial surface, sample by sample (docs/cutting-experiments.md, E12).
+TEST(Cutting, PileMudOnTheCutterGivesBackThePilesPushAndChangesNothingElse) {
+  CutJob job = tiny_2d_job();
+  job.confinement = 20e6;
+  const CutResult contact = run_cut(job);
+  job.cutter_mud = "pile";
+  const CutResult balanced = run_cut(job);
+  const Table& a = contact.passes.at(0).signals;
+  const Table& b = balanced.passes.at(0).signals;
+  const auto& pile = a.col("pile_confinement_fx").values;
+  ASSERT_EQ(a.col("ft").values.size(), b.col("ft").values.size());
+  double pushed = 0.0;
+  for (std::size_t i = 0; i < pile.size(); ++i) {
+    const double ft = a.col("ft").values[i];
+    EXPECT_EQ(a.col("fn").values[i], b.col("fn").values[i]);
+    EXPECT_EQ(pile[i], b.col("pile_confinement_fx").values[i]);
+    EXPECT_NEAR(b.col("ft").values[i], ft + pile[i], 1e-9 * (1.0 + std::abs(ft)));
+    EXPECT_NEAR(b.col("fx_mud").values[i], -pile[i], 1e-9 * (1.0 + std::abs(pile[i])));
+    pushed += pile[i];
+  }
+  // Under 20 MPa the lamp does push a pile into the face (toward -x).
+  EXPECT_LT(pushed, 0.0);
+  EXPECT_LT(balanced.passes.at(0).metrics.ft_mean, contact.passes.at(0).metrics.ft_mean);
+}
+
 TEST(Cutting, RefusesJobsThatMakeNoSense) {
   CutJob job = tiny_2d_job();
   job.passes = {CutPass{5e-3, 0.0}};  // test block is 8 mm high
@@ -196,6 +223,9 @@ TEST(Cutting, RefusesJobsThatMakeNoSense) {
   job3.cutter.side_rake_deg = 0.0;
   job3.cutter.shape = "polyline2d";  // a 2D cutter on a 3D job
   EXPECT_THROW(validate_job(job3), std::invalid_argument);
+  job = tiny_2d_job();
+  job.cutter_mud = "everywhere";
+  EXPECT_THROW(validate_job(job), std::invalid_argument);
   try {
     job = tiny_2d_job();
     job.passes = {CutPass{9e-3, 0.0}};

@@ -87,13 +87,16 @@ TEST(StudyExpansion, ExcludeRulesDropMatchingPoints) {
   const Study one = parse(std::string(kStudy) + "exclude:\n  - {cutter: worn, doc_mm: 0.5}\n");
   EXPECT_EQ(one.jobs.size(), 12u - 3u);
   for (const auto& j : one.jobs)
-    EXPECT_FALSE(j.levels["cutter"] == "worn" && j.levels["doc_mm"].get<double>() == 0.5) << j.label();
-  const Study lists = parse(std::string(kStudy) + "exclude:\n  - {confinement_mpa: [10, 20], cutter: worn}\n");
+    EXPECT_FALSE(j.levels["cutter"] == "worn" && j.levels["doc_mm"].get<double>() == 0.5)
+        << j.label();
+  const Study lists =
+      parse(std::string(kStudy) + "exclude:\n  - {confinement_mpa: [10, 20], cutter: worn}\n");
   EXPECT_EQ(lists.jobs.size(), 12u - 4u);
 }
 
 TEST(StudyExpansion, ExtraPointsAndReplicates) {
-  const Study s = parse(std::string(kStudy) + "points:\n  - {doc_mm: 2.0, confinement_mpa: 40}\nreplicates: 2\n");
+  const Study s = parse(std::string(kStudy) +
+                        "points:\n  - {doc_mm: 2.0, confinement_mpa: 40}\nreplicates: 2\n");
   ASSERT_EQ(s.jobs.size(), (12u + 1u) * 2u);
   EXPECT_EQ(s.jobs[0].params["seed"], 1);
   EXPECT_EQ(s.jobs[1].params["seed"], 2);
@@ -105,7 +108,8 @@ TEST(StudyExpansion, ExtraPointsAndReplicates) {
 }
 
 TEST(StudyExpansion, RepeatedPointsAreOneJob) {
-  const Study s = parse(std::string(kStudy) + "points:\n  - {doc_mm: 0.5, confinement_mpa: 0, cutter: sharp}\n");
+  const Study s = parse(std::string(kStudy) +
+                        "points:\n  - {doc_mm: 0.5, confinement_mpa: 0, cutter: sharp}\n");
   EXPECT_EQ(s.jobs.size(), 12u);
 }
 
@@ -149,9 +153,12 @@ TEST(StudySchema, UnknownFactorNamedWithLineAndColumn) {
 
 TEST(StudySchema, WrongTypeAndBoundsPointAtTheValue) {
   const std::string t = error_of(replaced(kStudy, "doc_mm: [0.5, 1.0]", "doc_mm: [0.5, deep]"));
-  EXPECT_NE(t.find("s.yaml:12:17: factors.doc_mm[1]: Value type not permitted"), std::string::npos) << t;
+  EXPECT_NE(t.find("s.yaml:12:17: factors.doc_mm[1]: Value type not permitted"), std::string::npos)
+      << t;
   const std::string b = error_of(replaced(kStudy, "doc_mm: [0.5, 1.0]", "doc_mm: [-1, 1.0]"));
-  EXPECT_NE(b.find("s.yaml:12:12: factors.doc_mm[0]: Expected number greater than"), std::string::npos) << b;
+  EXPECT_NE(b.find("s.yaml:12:12: factors.doc_mm[0]: Expected number greater than"),
+            std::string::npos)
+      << b;
   // Quoted numbers are strings: the schema refuses them rather than guessing.
   const std::string q = error_of(replaced(kStudy, "cut_length_mm: 4", "cut_length_mm: \"4\""));
   EXPECT_NE(q.find("s.yaml:6:18: defaults.cut_length_mm"), std::string::npos) << q;
@@ -165,15 +172,21 @@ TEST(StudySchema, MissingRequiredKeyAndBadEnum) {
 }
 
 TEST(StudySchema, DuplicateKeysAndSyntaxErrorsAreRefused) {
-  const std::string d = error_of(replaced(kStudy, "  fidelity: test\n", "  fidelity: test\n  fidelity: quick\n"));
-  EXPECT_NE(d.find("s.yaml:6:3: key 'fidelity' is given twice (first at s.yaml:5:3)"), std::string::npos) << d;
+  const std::string d =
+      error_of(replaced(kStudy, "  fidelity: test\n", "  fidelity: test\n  fidelity: quick\n"));
+  EXPECT_NE(d.find("s.yaml:6:3: key 'fidelity' is given twice (first at s.yaml:5:3)"),
+            std::string::npos)
+      << d;
   const std::string y = error_of("study: [unclosed\n");
   EXPECT_NE(y.find("YAML syntax error"), std::string::npos) << y;
 }
 
 TEST(StudySchema, UnknownCutterAndImpossibleJobNamed) {
-  const std::string c = error_of(replaced(kStudy, "cutter: [sharp, worn]", "cutter: [sharp, hexagonal]"));
-  EXPECT_NE(c.find("s.yaml:13:19: factors.cutter[1]: unknown cutter 'hexagonal'"), std::string::npos) << c;
+  const std::string c =
+      error_of(replaced(kStudy, "cutter: [sharp, worn]", "cutter: [sharp, hexagonal]"));
+  EXPECT_NE(c.find("s.yaml:13:19: factors.cutter[1]: unknown cutter 'hexagonal'"),
+            std::string::npos)
+      << c;
   // DOC at or above half the 8 mm test block is refused before anything runs.
   const std::string d = error_of(replaced(kStudy, "doc_mm: [0.5, 1.0]", "doc_mm: [0.5, 5.0]"));
   EXPECT_NE(d.find("doc_mm"), std::string::npos) << d;
@@ -185,13 +198,15 @@ TEST(JobIdentity, StableAcrossKeyOrderAndNumberSpelling) {
   const Params b = resolve_cut_params({{"fidelity", "test"}, {"doc_mm", 1.0}, {"dim", "2d"}});
   EXPECT_EQ(job_id(a), job_id(b));
   // Parameters that do not apply to the edge do not split identities.
-  const Params c = resolve_cut_params({{"dim", "2d"}, {"doc_mm", 1}, {"fidelity", "test"}, {"chamfer_angle_deg", 30}});
+  const Params c = resolve_cut_params(
+      {{"dim", "2d"}, {"doc_mm", 1}, {"fidelity", "test"}, {"chamfer_angle_deg", 30}});
   EXPECT_EQ(job_id(a), job_id(c));
 }
 
 TEST(JobIdentity, TheDefaultSetupIsNotStoredSoBlockJobsKeepTheirIdentities) {
   const Params block = resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}});
-  const Params named = resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}, {"setup", "block"}});
+  const Params named =
+      resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}, {"setup", "block"}});
   EXPECT_FALSE(block.contains("setup"));
   EXPECT_EQ(job_id(block), job_id(named));
   const Params slab = resolve_cut_params(
@@ -203,6 +218,28 @@ TEST(JobIdentity, TheDefaultSetupIsNotStoredSoBlockJobsKeepTheirIdentities) {
     FAIL() << "an unknown setup was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("setup"), std::string::npos) << e.what();
+  }
+}
+
+// The mud on the cutter is stored only off the study's convention (contact forces), so
+// the jobs that do not name it keep their identities, and reaches the job that runs.
+TEST(JobIdentity, TheMudOnTheCutterIsStoredOnlyOffTheStudysConvention) {
+  const Params plain = resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}});
+  const Params named =
+      resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}, {"cutter_mud", "none"}});
+  EXPECT_FALSE(plain.contains("cutter_mud"));
+  EXPECT_EQ(job_id(plain), job_id(named));
+  const Params pile =
+      resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}, {"cutter_mud", "pile"}});
+  EXPECT_EQ(pile.at("cutter_mud"), "pile");
+  EXPECT_NE(job_id(plain), job_id(pile));
+  EXPECT_EQ(cut_job_from(pile).cutter_mud, "pile");
+  EXPECT_EQ(cut_job_from(plain).cutter_mud, "none");
+  try {
+    resolve_cut_params({{"dim", "3d"}, {"cutter_mud", "everywhere"}});
+    FAIL() << "an unknown cutter_mud was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cutter_mud"), std::string::npos) << e.what();
   }
 }
 
@@ -238,9 +275,10 @@ TEST(JobIdentity, EveryParameterMovesIt) {
   const Params base = resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}});
   const std::string id = job_id(base);
   const std::vector<std::pair<std::string, Params>> changes = {
-      {"doc_mm", 1.5}, {"back_rake_deg", 20}, {"side_rake_deg", 10}, {"velocity_m_s", 2},
-      {"confinement_mpa", 5}, {"seed", 2}, {"fidelity", "quick"}, {"cutter", "rectangular"},
-      {"edge", "chamfered"}, {"diameter_mm", 16}, {"cut_length_mm", 3}, {"setup", "slab"}};
+      {"doc_mm", 1.5},       {"back_rake_deg", 20},     {"side_rake_deg", 10},
+      {"velocity_m_s", 2},   {"confinement_mpa", 5},    {"seed", 2},
+      {"fidelity", "quick"}, {"cutter", "rectangular"}, {"edge", "chamfered"},
+      {"diameter_mm", 16},   {"cut_length_mm", 3},      {"setup", "slab"}};
   for (const auto& [k, v] : changes) {
     Params given = {{"dim", "3d"}, {"fidelity", "test"}};
     given[k] = v;

@@ -25,7 +25,6 @@ struct CutArgs {
   int confinement_interval = 0;
   std::string confinement_loads = "touching";
   double debris_contact_gap = 0.0;
-  bool mud_on_cutter = false;
   std::string out;
   bool snapshots = false, no_files = false, quiet = false;
   std::string format = "table";
@@ -78,7 +77,6 @@ void run(const CutArgs& a) {
   job.confinement_interval = a.confinement_interval;
   job.confinement_loads = a.confinement_loads;
   job.debris_contact_gap = a.debris_contact_gap;
-  job.mud_on_cutter = a.mud_on_cutter;
   if (snapshots) job.snapshot_dir = dir + "/snapshots";
   // One bar a pass, in mm of cutter travel.
   struct PassProgress {
@@ -147,6 +145,10 @@ void add_cut_command(CLI::App& app) {
       "block | slab (3D slab test: sample as wide as the groove, half-height side walls)");
   param_flag<std::string>(c, a, "fidelity", "thesis | standard | quick | test (default quick)");
   param_flag<std::uint64_t>(c, a, "seed", "specimen seed (default 1)");
+  param_flag<std::string>(c, a, "cutter_mud",
+                          "what of the mud's pressure on the cutter counts in its forces: none "
+                          "(contact forces, default) | uncovered (every face the lamp sees "
+                          "uncovered) | pile (the cutter's back behind the debris pile)");
   c->add_option("--threads", a->threads, "threads (default: all cores)");
   c->add_option("--confinement-interval", a->confinement_interval,
                 "steps between two evaluations of the confinement (default 200 in 3D, 20 in 2D; "
@@ -162,9 +164,6 @@ void add_cut_command(CLI::App& app) {
                 "smallest grain radius count as touching (0..0.25; a numerical experiment)")
       ->check(CLI::Range(0.0, 0.25))
       ->capture_default_str();
-  c->add_flag("--mud-on-cutter", a->mud_on_cutter,
-              "add the mud's pressure on the cutter's uncovered faces to its forces (a "
-              "numerical experiment; default: contact forces only)");
   c->add_option("--out", a->out, "folder for signals, plots, snapshots");
   c->add_flag("--snapshots", a->snapshots,
               "write VTK snapshots (ParaView) at the end of each pass");
