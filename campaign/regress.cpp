@@ -11,6 +11,7 @@
 #include "campaign/query.h"
 #include "campaign/store.h"
 #include "campaign/study.h"
+#include "core/file_publish.h"
 #include "core/version.h"
 
 namespace rockcut {
@@ -420,12 +421,13 @@ void write_junit(const RegressReport& r, const std::string& suite, const std::st
              : "";
     testcase(name, c.regression ? describe(c) : "", describe(c), props);
   }
-  std::ofstream out(path);
-  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  out << fmt::format("<testsuites><testsuite name=\"{}\" tests=\"{}\" failures=\"{}\">\n",
-                     xml(suite), tests, failures);
-  out << body.str() << "</testsuite></testsuites>\n";
-  if (!out) throw std::runtime_error(path + ": cannot write the JUnit report");
+  write_text_file(
+      path,
+      "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" +
+          fmt::format("<testsuites><testsuite name=\"{}\" tests=\"{}\" failures=\"{}\">\n",
+                      xml(suite), tests, failures) +
+          body.str() + "</testsuite></testsuites>\n",
+      "rockcut regress (JUnit report)");
 }
 
 }  // namespace rockcut

@@ -1,8 +1,13 @@
 #include "campaign/slurm.h"
 
+#include <SQLiteCpp/Database.h>
+#include <SQLiteCpp/Statement.h>
+#include <SQLiteCpp/Transaction.h>
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <poll.h>
 #include <spawn.h>
+#include <spdlog/spdlog.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,11 +24,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include <SQLiteCpp/Database.h>
-#include <SQLiteCpp/Statement.h>
-#include <SQLiteCpp/Transaction.h>
-#include <fmt/format.h>
-#include <spdlog/spdlog.h>
+#include "core/file_publish.h"
 
 extern char** environ;
 
@@ -36,7 +37,8 @@ namespace fs = std::filesystem;
 CommandResult run_command(const std::vector<std::string>& argv) {
   if (argv.empty()) throw std::invalid_argument("run_command: no program");
   int out[2], err[2];
-  if (::pipe2(out, O_CLOEXEC) != 0) throw std::runtime_error(fmt::format("pipe: {}", std::strerror(errno)));
+  if (::pipe2(out, O_CLOEXEC) != 0)
+    throw std::runtime_error(fmt::format("pipe: {}", std::strerror(errno)));
   if (::pipe2(err, O_CLOEXEC) != 0) {
     ::close(out[0]), ::close(out[1]);
     throw std::runtime_error(fmt::format("pipe: {}", std::strerror(errno)));
@@ -88,13 +90,17 @@ CommandResult run_command(const std::vector<std::string>& argv) {
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? 128 + WTERMSIG(status) : 1;
+  r.status = WIFEXITED(status)     ? WEXITSTATUS(status)
+             : WIFSIGNALED(status) ? 128 + WTERMSIG(status)
+                                   : 1;
   return r;
 }
 
 std::string shell_quote(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./=:,+%@-") ==
-                        std::string::npos)
+  if (!s.empty() &&
+      s.find_first_not_of(
+          "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./=:,+%@-") ==
+          std::string::npos)
     return s;
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -118,25 +124,13 @@ std::string command_line(const std::vector<std::string>& argv) {
   return s;
 }
 
+// What a Slurm step left behind (a mark it may not have written yet reads as empty).
 std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return fs::exists(path) ? read_text_file(path) : std::string();
 }
 
-// Written next to its final name, then renamed over it.
 void write_text(const std::string& path, const std::string& text, bool executable = false) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    if (!out) throw std::runtime_error(tmp + ": cannot write");
-  }
-  if (executable)
-    fs::permissions(tmp, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
-                    fs::perm_options::add);
-  fs::rename(tmp, path);
+  write_text_file(path, text, "rockcut slurm", executable);
 }
 
 }  // namespace
@@ -181,10 +175,10 @@ std::string format_task_ranges(const std::vector<int>& tasks) {
 namespace {
 
 const std::set<std::string>& unfinished_states() {
-  static const std::set<std::string> s = {"PENDING",   "RUNNING",    "CONFIGURING",   "COMPLETING",
-                                          "SUSPENDED", "REQUEUED",   "REQUEUE_HOLD",  "REQUEUE_FED",
-                                          "RESIZING",  "SIGNALING",  "STAGE_OUT",     "RESV_DEL_HOLD",
-                                          "STOPPED",   "SPECIAL_EXIT"};
+  static const std::set<std::string> s = {
+      "PENDING",   "RUNNING",       "CONFIGURING", "COMPLETING",  "SUSPENDED",
+      "REQUEUED",  "REQUEUE_HOLD",  "REQUEUE_FED", "RESIZING",    "SIGNALING",
+      "STAGE_OUT", "RESV_DEL_HOLD", "STOPPED",     "SPECIAL_EXIT"};
   return s;
 }
 
@@ -195,8 +189,9 @@ bool SlurmJob::terminal() const { return !state.empty() && !unfinished_states().
 bool SlurmJob::ran() const {
   if (state == "PENDING") return false;
   if (!run_time.empty() && run_time != "00:00:00" && run_time != "0:00") return true;
-  return state == "COMPLETED" || state == "FAILED" || state == "TIMEOUT" || state == "OUT_OF_MEMORY" ||
-         state == "NODE_FAIL" || state == "PREEMPTED" || state == "RUNNING" || state == "COMPLETING";
+  return state == "COMPLETED" || state == "FAILED" || state == "TIMEOUT" ||
+         state == "OUT_OF_MEMORY" || state == "NODE_FAIL" || state == "PREEMPTED" ||
+         state == "RUNNING" || state == "COMPLETING";
 }
 
 std::string SlurmJob::outcome() const {
@@ -220,8 +215,9 @@ std::vector<SlurmJob> parse_scontrol_jobs(const std::string& text) {
     for (std::string w; words >> w;) {
       const auto eq = w.find('=');
       const bool key = eq != std::string::npos && eq > 0 &&
-                       std::all_of(w.begin(), w.begin() + static_cast<long>(eq),
-                                   [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == ':' || c == '/'; });
+                       std::all_of(w.begin(), w.begin() + static_cast<long>(eq), [](char c) {
+                         return std::isalnum(static_cast<unsigned char>(c)) || c == ':' || c == '/';
+                       });
       if (key) {
         last = w.substr(0, eq);
         kv[last] = w.substr(eq + 1);
@@ -251,7 +247,8 @@ std::vector<SlurmJob> parse_scontrol_jobs(const std::string& text) {
     for (int t : ids) {
       SlurmJob one = j;
       one.task = t;
-      if (ids.size() > 1) one.job_id = fmt::format("{}_{}", j.array_job_id, t);  // not split off yet
+      if (ids.size() > 1)
+        one.job_id = fmt::format("{}_{}", j.array_job_id, t);  // not split off yet
       out.push_back(one);
     }
   }
@@ -285,7 +282,8 @@ nlohmann::ordered_json SlurmSubmission::to_json() const {
   return j;
 }
 
-std::vector<int> tasks_with_work(const std::vector<JobState>& states, int shards, bool retry_failed) {
+std::vector<int> tasks_with_work(const std::vector<JobState>& states, int shards,
+                                 bool retry_failed) {
   if (shards < 1) throw std::invalid_argument("tasks_with_work: shards must be >= 1");
   std::set<int> t;
   for (const JobState& s : states) {
@@ -307,7 +305,8 @@ std::vector<JobState> states_of(const Study& study, const std::string& db) {
     if (d.tableExists("jobs")) {
       SQLite::Statement q(d, "SELECT job_id, status, COALESCE(error_kind, '') FROM jobs");
       while (q.executeStep())
-        known[q.getColumn(0).getString()] = {q.getColumn(1).getString(), q.getColumn(2).getString()};
+        known[q.getColumn(0).getString()] = {q.getColumn(1).getString(),
+                                             q.getColumn(2).getString()};
     }
   }
   std::vector<JobState> out;
@@ -358,22 +357,23 @@ std::vector<std::string> queued_jobs(const std::vector<std::string>& ids) {
 std::string sbatch(const std::vector<std::string>& argv) {
   const CommandResult r = run_command(argv);
   if (r.status == 127)
-    throw std::runtime_error("sbatch: not found on PATH; `rockcut submit --slurm` runs where Slurm's "
-                             "commands are (a login node), or use --dry-run to only write the scripts");
+    throw std::runtime_error(
+        "sbatch: not found on PATH; `rockcut submit --slurm` runs where Slurm's "
+        "commands are (a login node), or use --dry-run to only write the scripts");
   if (r.status != 0)
-    throw std::runtime_error(fmt::format("sbatch failed (exit status {}): {}\n  command: {}", r.status,
-                                         trim(r.err), command_line(argv)));
+    throw std::runtime_error(fmt::format("sbatch failed (exit status {}): {}\n  command: {}",
+                                         r.status, trim(r.err), command_line(argv)));
   std::string id = trim(r.out);
   id = id.substr(0, id.find(';'));  // "id;cluster"
   if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos)
-    throw std::runtime_error(fmt::format("sbatch printed '{}', not a job id\n  command: {}", trim(r.out),
-                                         command_line(argv)));
+    throw std::runtime_error(fmt::format("sbatch printed '{}', not a job id\n  command: {}",
+                                         trim(r.out), command_line(argv)));
   return id;
 }
 
 std::string script_head(const std::string& what, const SlurmOptions& o) {
-  std::string s = "#!/bin/bash\n# " + what + "\n# Written by `rockcut submit --slurm` at " + utc_now() +
-                  "; it writes these again on every submission.\nset -u\n";
+  std::string s = "#!/bin/bash\n# " + what + "\n# Written by `rockcut submit --slurm` at " +
+                  utc_now() + "; it writes these again on every submission.\nset -u\n";
   s += "export ROCKCUT_CACHE_DIR=" + shell_quote(o.cache_dir) + "\n";
   return s;
 }
@@ -386,7 +386,8 @@ std::string set_args(const SlurmOptions& o) {
 
 }  // namespace
 
-SlurmSubmission submit_study(const Study& study, const std::string& study_file, const SlurmOptions& o) {
+SlurmSubmission submit_study(const Study& study, const std::string& study_file,
+                             const SlurmOptions& o) {
   if (study.jobs.empty()) throw std::invalid_argument(study.name + ": the study has no jobs");
   if (o.exe.empty()) throw std::invalid_argument("submit: no rockcut executable");
   if (o.cpus_per_task < 1) throw std::invalid_argument("--cpus-per-task must be at least 1");
@@ -410,15 +411,18 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file, 
   // The shard count is the campaign's for good: shard I keeps the jobs it finished.
   const int total = static_cast<int>(study.jobs.size());
   int wanted = 0;
-  if (o.shards > 0) wanted = std::min(o.shards, total);
-  else if (o.jobs_per_task > 0) wanted = (total + o.jobs_per_task - 1) / o.jobs_per_task;
+  if (o.shards > 0)
+    wanted = std::min(o.shards, total);
+  else if (o.jobs_per_task > 0)
+    wanted = (total + o.jobs_per_task - 1) / o.jobs_per_task;
   if (record.contains("shards")) {
     sub.shards = record["shards"].get<int>();
     if (wanted > 0 && wanted != sub.shards)
-      throw std::invalid_argument(fmt::format(
-          "{} was submitted as {} shard(s) ({}); another count would run finished jobs again. Leave "
-          "--shards/--jobs-per-task out, or use another --db",
-          study.name, sub.shards, record_path));
+      throw std::invalid_argument(
+          fmt::format("{} was submitted as {} shard(s) ({}); another count would run finished jobs "
+                      "again. Leave "
+                      "--shards/--jobs-per-task out, or use another --db",
+                      study.name, sub.shards, record_path));
   } else {
     const int per = std::max(1, (total + 999) / 1000);
     sub.shards = wanted > 0 ? wanted : (total + per - 1) / per;
@@ -428,23 +432,26 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file, 
   sub.threads_per_job = std::max(1, o.cpus_per_task / sub.jobs_side_by_side);
 
   if (!o.dry_run && run_command({"sbatch", "--version"}).status == 127)
-    throw std::runtime_error("sbatch: not found on PATH; `rockcut submit --slurm` runs where Slurm's "
-                             "commands are (a login node), or use --dry-run to only write the scripts");
+    throw std::runtime_error(
+        "sbatch: not found on PATH; `rockcut submit --slurm` runs where Slurm's "
+        "commands are (a login node), or use --dry-run to only write the scripts");
 
   // An earlier submission still in the queue would write the same shard databases.
   if (!o.dry_run && record.contains("submissions") && !record["submissions"].empty()) {
     const auto& last = record["submissions"].back();
     std::vector<std::string> ids;
     for (const char* k : {"prepare_job", "array_job", "merge_job"})
-      if (last.contains(k) && !last[k].get<std::string>().empty()) ids.push_back(last[k].get<std::string>());
+      if (last.contains(k) && !last[k].get<std::string>().empty())
+        ids.push_back(last[k].get<std::string>());
     const std::vector<std::string> queued = queued_jobs(ids);
     if (!queued.empty()) {
       std::string list;
       for (const auto& q : queued) list += (list.empty() ? "" : ", ") + q;
-      throw std::runtime_error(fmt::format(
-          "the last submission of {} is still queued (Slurm job(s) {}); wait for it (rockcut status {}), "
-          "or scancel it first",
-          study.name, list, sub.db));
+      throw std::runtime_error(
+          fmt::format("the last submission of {} is still queued (Slurm job(s) {}); wait for it "
+                      "(rockcut status {}), "
+                      "or scancel it first",
+                      study.name, list, sub.db));
     }
   }
 
@@ -468,40 +475,52 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file, 
   const std::string prepare_sh = sub.folder + "/scripts/prepare.sh";
   const std::string array_sh = sub.folder + "/scripts/array.sh";
   const std::string merge_sh = sub.folder + "/scripts/merge.sh";
-  write_text(prepare_sh,
-             script_head("rockcut: build the specimens the study's jobs need, into the shared cache.", o) +
-                 fmt::format("exec {} prepare {} --threads {}{}\n", exe, study_q, o.cpus_per_task, set_args(o)),
-             true);
-  write_text(array_sh,
-             script_head(fmt::format("rockcut: array task I runs shard I/{} of study {} into shard-I.db; exit "
-                                     "status 4 means some of its jobs failed (recorded in its database).",
-                                     sub.shards, study.name),
-                         o) +
-                 "i=${SLURM_ARRAY_TASK_ID:?this script runs as a Slurm array task}\n"
-                 "# The merge job reads these if scontrol has forgotten the task by then.\n" +
-                 fmt::format("mark={}\"${{SLURM_ARRAY_JOB_ID:-0}}_$i\"\n", shell_quote(sub.folder + "/tasks/")) +
-                 "echo \"$(date -u +%Y-%m-%dT%H:%M:%SZ) on $(hostname) as job ${SLURM_JOB_ID:-?}\" > \"$mark.started\"\n" +
-                 fmt::format("{} run {} --db {}\"$i\".db --shard \"$i\"/{} --quiet --jobs {} --threads-per-job {}{}{}{}\n",
-                             exe, study_q, shell_quote(sub.folder + "/shard-"), sub.shards, sub.jobs_side_by_side,
-                             sub.threads_per_job, o.retry_failed ? " --retry-failed" : "",
-                             o.write_files ? "" : " --no-files", set_args(o)) +
-                 "status=$?\n"
-                 "echo \"$status $(date -u +%Y-%m-%dT%H:%M:%SZ)\" > \"$mark.exit\"\n"
-                 "exit \"$status\"\n",
-             true);
-  write_text(merge_sh,
-             script_head("rockcut: merge the shard databases into the campaign database; $1 is the array's job id, "
-                             "$2 its task ids.",
-                             o) +
-                 fmt::format("exec {} merge --into {} --slurm-dir {} --slurm-array \"${{1:?array job id}}\" "
-                             "--slurm-tasks \"${{2:?array task ids}}\"\n",
-                             exe, shell_quote(sub.db), shell_quote(sub.folder)),
-             true);
+  write_text(
+      prepare_sh,
+      script_head("rockcut: build the specimens the study's jobs need, into the shared cache.", o) +
+          fmt::format("exec {} prepare {} --threads {}{}\n", exe, study_q, o.cpus_per_task,
+                      set_args(o)),
+      true);
+  write_text(
+      array_sh,
+      script_head(
+          fmt::format("rockcut: array task I runs shard I/{} of study {} into shard-I.db; exit "
+                      "status 4 means some of its jobs failed (recorded in its database).",
+                      sub.shards, study.name),
+          o) +
+          "i=${SLURM_ARRAY_TASK_ID:?this script runs as a Slurm array task}\n"
+          "# The merge job reads these if scontrol has forgotten the task by then.\n" +
+          fmt::format("mark={}\"${{SLURM_ARRAY_JOB_ID:-0}}_$i\"\n",
+                      shell_quote(sub.folder + "/tasks/")) +
+          "echo \"$(date -u +%Y-%m-%dT%H:%M:%SZ) on $(hostname) as job ${SLURM_JOB_ID:-?}\" > "
+          "\"$mark.started\"\n" +
+          fmt::format("{} run {} --db {}\"$i\".db --shard \"$i\"/{} --quiet --jobs {} "
+                      "--threads-per-job {}{}{}{}\n",
+                      exe, study_q, shell_quote(sub.folder + "/shard-"), sub.shards,
+                      sub.jobs_side_by_side, sub.threads_per_job,
+                      o.retry_failed ? " --retry-failed" : "", o.write_files ? "" : " --no-files",
+                      set_args(o)) +
+          "status=$?\n"
+          "echo \"$status $(date -u +%Y-%m-%dT%H:%M:%SZ)\" > \"$mark.exit\"\n"
+          "exit \"$status\"\n",
+      true);
+  write_text(
+      merge_sh,
+      script_head("rockcut: merge the shard databases into the campaign database; $1 is the "
+                  "array's job id, "
+                  "$2 its task ids.",
+                  o) +
+          fmt::format(
+              "exec {} merge --into {} --slurm-dir {} --slurm-array \"${{1:?array job id}}\" "
+              "--slurm-tasks \"${{2:?array task ids}}\"\n",
+              exe, shell_quote(sub.db), shell_quote(sub.folder)),
+      true);
   sub.submitted_at = utc_now();
   if (sub.tasks.empty()) return sub;  // every job is finished (or failed, without --retry-failed)
 
   auto common = [&](const std::string& name, const std::string& log) {
-    std::vector<std::string> a = {"sbatch", "--parsable", "--job-name=" + name, "--output=" + sub.folder + "/logs/" + log,
+    std::vector<std::string> a = {"sbatch", "--parsable", "--job-name=" + name,
+                                  "--output=" + sub.folder + "/logs/" + log,
                                   "--chdir=" + sub.folder};
     if (!o.partition.empty()) a.push_back("--partition=" + o.partition);
     if (!o.time.empty()) a.push_back("--time=" + o.time);
@@ -536,7 +555,9 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file, 
       a.push_back("--array=" + array_spec);
       a.push_back(fmt::format("--cpus-per-task={}", o.cpus_per_task));
       // afterany: if the specimen step fails, each task builds (or fails on) its specimens itself.
-      if (o.prepare) a.push_back("--dependency=afterany:" + (o.dry_run ? std::string("PREPARE_JOB") : sub.prepare_job));
+      if (o.prepare)
+        a.push_back("--dependency=afterany:" +
+                    (o.dry_run ? std::string("PREPARE_JOB") : sub.prepare_job));
       a = finish(a, {array_sh});
       sub.commands.push_back(a);
       if (!o.dry_run) submitted.push_back(sub.array_job = sbatch(a));
@@ -573,17 +594,20 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file, 
 
 // ---------------------------------------------------------------- waiting, tasks
 
-SlurmWait wait_for_slurm_job(const std::string& job_id, const std::string& array_job, double timeout_s,
-                             double poll_s) {
+SlurmWait wait_for_slurm_job(const std::string& job_id, const std::string& array_job,
+                             double timeout_s, double poll_s) {
   const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
   SlurmWait w;
   std::string last_note;
   int failures = 0;
   for (;;) {
     const CommandResult r = run_command({"squeue", "-h", "-j", job_id, "-o", "%T %r"});
     if (r.status == 0 && trim(r.out).empty()) break;
-    if (r.status != 0 && r.err.find("Invalid job id") != std::string::npos) break;  // purged: long gone
+    if (r.status != 0 && r.err.find("Invalid job id") != std::string::npos)
+      break;  // purged: long gone
     if (r.status != 0) {
       if (++failures % 30 == 1) spdlog::warn("squeue failed ({}): {}", r.status, trim(r.err));
     } else {
@@ -593,8 +617,9 @@ SlurmWait wait_for_slurm_job(const std::string& job_id, const std::string& array
         w.waited_s = elapsed();
         return w;
       }
-      std::string note = fmt::format("job {} {}{}", job_id, w.state,
-                                     w.reason.empty() || w.reason == "None" ? "" : " (" + w.reason + ")");
+      std::string note =
+          fmt::format("job {} {}{}", job_id, w.state,
+                      w.reason.empty() || w.reason == "None" ? "" : " (" + w.reason + ")");
       if (!array_job.empty()) {
         const CommandResult a = run_command({"squeue", "-h", "-r", "-j", array_job, "-o", "%T"});
         std::map<std::string, int> n;
@@ -602,8 +627,10 @@ SlurmWait wait_for_slurm_job(const std::string& job_id, const std::string& array
         for (std::string l; std::getline(as, l);)
           if (!trim(l).empty()) ++n[trim(l)];
         std::string counts;
-        for (const auto& [st, c] : n) counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", c, st);
-        note += fmt::format("; array {}: {}", array_job, counts.empty() ? "no task queued" : counts);
+        for (const auto& [st, c] : n)
+          counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", c, st);
+        note +=
+            fmt::format("; array {}: {}", array_job, counts.empty() ? "no task queued" : counts);
       }
       if (note != last_note) spdlog::info("waiting: {}", note);
       last_note = note;
@@ -639,10 +666,12 @@ std::size_t mark_task_jobs_failed(const std::string& db, const std::string& camp
   std::size_t n = 0;
   const std::string now = utc_now();
   for (const auto& [task, reason] : task_reasons) {
-    SQLite::Statement q(d, "UPDATE jobs SET status = 'failed', error = ?, error_kind = 'slurm', finished_at = ? "
-                           "WHERE status IN ('pending', 'running') AND job_id IN (SELECT cj.job_id FROM "
-                           "campaign_jobs cj JOIN campaigns c ON c.id = cj.campaign_id WHERE c.name = ? AND "
-                           "cj.position % ? = ?)");
+    SQLite::Statement q(
+        d,
+        "UPDATE jobs SET status = 'failed', error = ?, error_kind = 'slurm', finished_at = ? "
+        "WHERE status IN ('pending', 'running') AND job_id IN (SELECT cj.job_id FROM "
+        "campaign_jobs cj JOIN campaigns c ON c.id = cj.campaign_id WHERE c.name = ? AND "
+        "cj.position % ? = ?)");
     q.bind(1, reason);
     q.bind(2, now);
     q.bind(3, campaign);
@@ -655,10 +684,12 @@ std::size_t mark_task_jobs_failed(const std::string& db, const std::string& camp
 }
 
 nlohmann::ordered_json record_array_tasks(const std::string& folder, const std::string& db,
-                                          const std::string& array_job, const std::vector<int>& submitted) {
+                                          const std::string& array_job,
+                                          const std::vector<int>& submitted) {
   const std::string record_path = folder + "/submission.json";
   if (!fs::exists(record_path))
-    throw std::invalid_argument(record_path + ": not a campaign folder of `rockcut submit --slurm`");
+    throw std::invalid_argument(record_path +
+                                ": not a campaign folder of `rockcut submit --slurm`");
   const nlohmann::ordered_json record = nlohmann::ordered_json::parse(read_text(record_path));
   const std::string campaign = record.at("study").get<std::string>();
   const int shards = record.at("shards").get<int>();
@@ -673,7 +704,8 @@ nlohmann::ordered_json record_array_tasks(const std::string& folder, const std::
   const CommandResult r = run_command({"scontrol", "-o", "show", "job", array_job});
   const bool scontrol_ok = r.status == 0 || r.err.find("Invalid job id") != std::string::npos;
   if (r.status != 0 && !scontrol_ok)
-    spdlog::warn("scontrol show job {} failed ({}): {}; using the tasks' own records", array_job, r.status, trim(r.err));
+    spdlog::warn("scontrol show job {} failed ({}): {}; using the tasks' own records", array_job,
+                 r.status, trim(r.err));
   if (r.status == 0)
     for (const SlurmJob& j : parse_scontrol_jobs(r.out))
       if (j.array_job_id == array_job && j.task >= 0) {
@@ -695,7 +727,8 @@ nlohmann::ordered_json record_array_tasks(const std::string& folder, const std::
     const std::string log = fmt::format("{}/logs/task-{}_{}.out", folder, array_job, task);
     nlohmann::ordered_json t;
     t["task"] = task;
-    for (const char* k : {"source", "job_id", "state", "reason", "exit_code", "run_time"}) t[k] = "";
+    for (const char* k : {"source", "job_id", "state", "reason", "exit_code", "run_time"})
+      t[k] = "";
     t["started"] = started;
     std::string outcome, why;
     if (const auto it = known.find(task); it != known.end()) {
@@ -719,11 +752,13 @@ nlohmann::ordered_json record_array_tasks(const std::string& folder, const std::
         why = fmt::format("exited with status {}", code);
       } else if (!started.empty()) {
         t["state"] = "UNKNOWN";
-        // Killed with its script (time limit, memory, node failure, scancel): it never said how it ended.
+        // Killed with its script (time limit, memory, node failure, scancel): it never said how it
+        // ended.
         outcome = scontrol_ok ? "failed" : "unfinished";
-        why = fmt::format("started ({}) and never reported an end: time limit, memory, node failure or "
-                          "scancel (scontrol no longer knows it)",
-                          started);
+        why = fmt::format(
+            "started ({}) and never reported an end: time limit, memory, node failure or "
+            "scancel (scontrol no longer knows it)",
+            started);
       } else {
         t["state"] = "UNKNOWN";
         outcome = "never-ran";
@@ -732,8 +767,9 @@ nlohmann::ordered_json record_array_tasks(const std::string& folder, const std::
     t["outcome"] = outcome;
     t["log"] = log;
     if (outcome == "failed")
-      dead.emplace_back(task, fmt::format("Slurm array task {}_{} {} before this job finished; log: {}", array_job,
-                                          task, why, log));
+      dead.emplace_back(task,
+                        fmt::format("Slurm array task {}_{} {} before this job finished; log: {}",
+                                    array_job, task, why, log));
     tasks.push_back(t);
   }
   out["tasks"] = tasks;

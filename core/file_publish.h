@@ -16,6 +16,14 @@ void publish_file(const std::string& tmp, const std::string& path, const char* w
 
 void remove_quietly(const std::string& path);
 
+// `text` into `path` through a unique temporary and a rename, so that nobody ever reads
+// half of it; `executable` adds the execute bits (scripts). Throws naming the file and `who`.
+void write_text_file(const std::string& path, const std::string& text, const char* who,
+                     bool executable = false);
+
+// The whole file; throws naming it when it cannot be read.
+std::string read_text_file(const std::string& path);
+
 // HDF5 prints its error stack to stderr by default; rockcut reports through
 // exceptions instead. The setting is per thread in this thread-safe HDF5 build.
 class QuietHdf5Errors {

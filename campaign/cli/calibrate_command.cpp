@@ -10,6 +10,7 @@
 #include "core/calibration.h"
 #include "core/cutter_calibration.h"
 #include "core/data_paths.h"
+#include "core/file_publish.h"
 #include "core/version.h"
 
 namespace rockcut::cli {
@@ -44,12 +45,7 @@ nlohmann::ordered_json evaluation_json(const CalibrationEvaluation& e) {
 
 void write_card(const Material& m, const std::string& out) {
   std::filesystem::create_directories(std::filesystem::path(out).parent_path());
-  {
-    std::ofstream file(out + ".tmp");
-    file << material_to_yaml(m);
-    if (!file) throw std::runtime_error(out + ": cannot write the card");
-  }
-  std::filesystem::rename(out + ".tmp", out);
+  write_text_file(out, material_to_yaml(m), "rockcut calibrate");
 }
 
 nlohmann::ordered_json cutter_evaluation_json(const CuttingTarget& t, const CutterEvaluation& e) {

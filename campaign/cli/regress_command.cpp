@@ -14,6 +14,7 @@
 #include "campaign/runner.h"
 #include "campaign/study.h"
 #include "core/data_paths.h"
+#include "core/file_publish.h"
 
 namespace rockcut::cli {
 
@@ -68,7 +69,7 @@ void regress(const RegressArgs& a) {
   if (a.update) {
     fs::path dir = fs::path(a.baseline).parent_path();
     if (!dir.empty()) fs::create_directories(dir);
-    std::ofstream(a.baseline) << make_baseline(values, s.name).dump(2) << "\n";
+    write_text_file(a.baseline, make_baseline(values, s.name).dump(2) + "\n", "rockcut regress");
     print_records(
         {{"baseline", a.baseline}, {"cases", values.size()}, {"platform", platform_signature()}},
         f);

@@ -17,6 +17,7 @@
 #include "campaign/store.h"
 #include "campaign/summary.h"
 #include "core/data_paths.h"
+#include "core/file_publish.h"
 #include "core/version.h"
 
 namespace rockcut::cli {
@@ -147,22 +148,13 @@ struct ReportArgs {
 };
 
 void write_text(const std::string& path, const std::string& text) {
-  std::ofstream o(path);
-  o << text;
-  if (!o) throw std::runtime_error(path + ": cannot write");
+  write_text_file(path, text, "rockcut report");
 }
 
 std::string cell(const Records& r, const char* key) {
   const auto it = r.find(key);
   if (it == r.end() || it->is_null()) return "?";
   return it->is_string() ? it->get<std::string>() : it->dump();
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return in ? ss.str() : std::string();
 }
 
 std::string cpu_model() {
@@ -180,7 +172,8 @@ void describe_campaign(const std::string& db, HtmlReport& h) {
   for (const auto& c : query_database(db, q)) {
     const std::string file =
         c.value("study_file", Records()).is_string() ? c["study_file"].get<std::string>() : "";
-    std::string text = file.empty() ? "" : read_text(file);
+    std::string text =
+        file.empty() || !std::filesystem::is_regular_file(file) ? "" : read_text_file(file);
     if (text.empty()) text = Records::parse(c["study_json"].get<std::string>()).dump(2) + "\n";
     h.study_name += (h.study_name.empty() ? "" : ", ") + c["name"].get<std::string>() +
                     (file.empty() ? "" : " (" + file + ")");
