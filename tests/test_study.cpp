@@ -203,6 +203,16 @@ TEST(JobIdentity, StableAcrossKeyOrderAndNumberSpelling) {
   EXPECT_EQ(job_id(a), job_id(c));
 }
 
+// A cut job with a value the key does not take is refused, and the error names the key.
+void expect_refused_naming(const Params& given, const std::string& key) {
+  try {
+    resolve_cut_params(given);
+    ADD_FAILURE() << "accepted: " << given.dump();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+  }
+}
+
 TEST(JobIdentity, TheDefaultSetupIsNotStoredSoBlockJobsKeepTheirIdentities) {
   const Params block = resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}});
   const Params named =
@@ -213,12 +223,7 @@ TEST(JobIdentity, TheDefaultSetupIsNotStoredSoBlockJobsKeepTheirIdentities) {
       {{"dim", "3d"}, {"fidelity", "test"}, {"cutter", "rectangular"}, {"setup", "slab"}});
   EXPECT_EQ(slab.at("setup"), "slab");
   EXPECT_NEAR(slab.at("block_width_mm").get<double>(), 10.0, 1e-9);  // the cutter's width
-  try {
-    resolve_cut_params({{"dim", "3d"}, {"setup", "box"}});
-    FAIL() << "an unknown setup was accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("setup"), std::string::npos) << e.what();
-  }
+  expect_refused_naming({{"dim", "3d"}, {"setup", "box"}}, "setup");
 }
 
 // The mud on the cutter is stored only off the study's convention (contact forces), so
@@ -235,12 +240,7 @@ TEST(JobIdentity, TheMudOnTheCutterIsStoredOnlyOffTheStudysConvention) {
   EXPECT_NE(job_id(plain), job_id(pile));
   EXPECT_EQ(cut_job_from(pile).cutter_mud, "pile");
   EXPECT_EQ(cut_job_from(plain).cutter_mud, "none");
-  try {
-    resolve_cut_params({{"dim", "3d"}, {"cutter_mud", "everywhere"}});
-    FAIL() << "an unknown cutter_mud was accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("cutter_mud"), std::string::npos) << e.what();
-  }
+  expect_refused_naming({{"dim", "3d"}, {"cutter_mud", "everywhere"}}, "cutter_mud");
 }
 
 // A block length is stored only when given (the profile's block keeps its identities),
