@@ -1,9 +1,8 @@
 # docs/cutting-experiments.md, E15: protocol 1's atmospheric points at the standard profile
 # on a card calibrated on the lab targets with negative tensile draws clamped to zero
-# (studies/experiments/cards/x3d-clamp-calibrated.yaml, written by
+# (studies/experiments/cards/x3d-clamp-calibrated.yaml: the proportional step of
 #  rockcut calibrate --target lab-vosges --dim 3d
-#    --start studies/experiments/cards/pfc-vosges-3d-clamp.yaml
-#    --out studies/experiments/cards/x3d-clamp-calibrated.yaml --name x3d-clamp-calibrated),
+#    --start studies/experiments/cards/pfc-vosges-3d-clamp.yaml; its header says what it meets),
 # the shipped cutter friction; seeds 1-3, paired with studies/validation-protocol-1-3d-standard.yaml.
 study: e15-clamp-calibrated-3d
 kind: cut
