@@ -13,6 +13,7 @@
 #include "campaign/study.h"
 #include "core/file_publish.h"
 #include "core/version.h"
+#include "core/xml_escape.h"
 
 namespace rockcut {
 
@@ -353,29 +354,6 @@ nlohmann::ordered_json make_baseline(const nlohmann::ordered_json& values,
 
 namespace {
 
-std::string xml(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '<':
-        o += "&lt;";
-        break;
-      case '>':
-        o += "&gt;";
-        break;
-      case '&':
-        o += "&amp;";
-        break;
-      case '"':
-        o += "&quot;";
-        break;
-      default:
-        o += c;
-    }
-  }
-  return o;
-}
-
 std::string describe(const RegressCheck& c) {
   if (c.test == "exact" || c.test == "round-off")
     return fmt::format("baseline {} now {} (allowed difference {})", c.baseline, c.now, c.allowed);
@@ -394,13 +372,15 @@ void write_junit(const RegressReport& r, const std::string& suite, const std::st
   auto testcase = [&](const std::string& name, const std::string& failure, const std::string& out,
                       const std::string& properties) {
     ++tests;
-    body << fmt::format("  <testcase classname=\"{}\" name=\"{}\">\n", xml(suite), xml(name));
+    body << fmt::format("  <testcase classname=\"{}\" name=\"{}\">\n", xml_escape(suite),
+                        xml_escape(name));
     if (!properties.empty()) body << "    <properties>" << properties << "</properties>\n";
     if (!failure.empty()) {
       ++failures;
-      body << fmt::format("    <failure message=\"regression\">{}</failure>\n", xml(failure));
+      body << fmt::format("    <failure message=\"regression\">{}</failure>\n",
+                          xml_escape(failure));
     }
-    if (!out.empty()) body << fmt::format("    <system-out>{}</system-out>\n", xml(out));
+    if (!out.empty()) body << fmt::format("    <system-out>{}</system-out>\n", xml_escape(out));
     body << "  </testcase>\n";
   };
   for (const auto& m : r.missing) testcase(m, "missing from this run (failed or removed)", "", "");
@@ -425,7 +405,7 @@ void write_junit(const RegressReport& r, const std::string& suite, const std::st
       path,
       "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" +
           fmt::format("<testsuites><testsuite name=\"{}\" tests=\"{}\" failures=\"{}\">\n",
-                      xml(suite), tests, failures) +
+                      xml_escape(suite), tests, failures) +
           body.str() + "</testsuite></testsuites>\n",
       "rockcut regress (JUnit report)");
 }
