@@ -50,7 +50,7 @@ find_package(valijson REQUIRED PATHS ${CMAKE_SOURCE_DIR}/.deps/valijson/usr/shar
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # errno is never read after a math call; without it sqrt is one instruction that the
-# bonded-pair lanes can vectorise (core/simulation.cpp).
+# bonded-pair lanes can vectorise (core/engine/simulation.cpp).
 add_compile_options(-fno-math-errno)
 # No a*b+c fused behind the source's back: where FMA is wanted it is written. (fast is
 # there to build other numerics on purpose, e.g. to measure the regression's round-off
@@ -77,7 +77,7 @@ if(ROCKCUT_SANITIZE)
 endif()
 
 # Version; the git commit the binary was built from is stamped at every build.
-configure_file(core/version.h.in ${CMAKE_BINARY_DIR}/generated/core/version.h @ONLY)
+configure_file(core/base/version.h.in ${CMAKE_BINARY_DIR}/generated/core/base/version.h @ONLY)
 set(ROCKCUT_GIT_COMMIT_SOURCE ${CMAKE_BINARY_DIR}/generated/core/git_commit.cpp)
 set(ROCKCUT_GIT_COMMIT_STAMP ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
   -DOUT=${ROCKCUT_GIT_COMMIT_SOURCE} -P ${CMAKE_SOURCE_DIR}/scripts/git_commit.cmake)
@@ -85,15 +85,37 @@ execute_process(COMMAND ${ROCKCUT_GIT_COMMIT_STAMP})
 add_custom_target(rockcut_git_commit COMMAND ${ROCKCUT_GIT_COMMIT_STAMP}
   BYPRODUCTS ${ROCKCUT_GIT_COMMIT_SOURCE} COMMENT "" VERBATIM)
 
-file(GLOB ROCKCUT_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
-add_library(rockcut_core STATIC ${ROCKCUT_CORE_SOURCES} ${ROCKCUT_GIT_COMMIT_SOURCE})
-add_dependencies(rockcut_core rockcut_git_commit)
-target_include_directories(rockcut_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_compile_definitions(rockcut_core PUBLIC ROCKCUT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+# One static library a room, each naming the rooms and packages it uses. A room links
+# only the rooms below it (docs/architecture.md); tests/test_layering.cpp checks the
+# #include lines against the same order.
+#   base < engine < io < rock < {lab, cutting} < campaign < analysis < cli
+function(rockcut_room target dir)
+  file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.cpp)
+  add_library(${target} STATIC ${_sources} ${ARGN})
+endfunction()
+
+rockcut_room(rockcut_base core/base ${ROCKCUT_GIT_COMMIT_SOURCE})
+add_dependencies(rockcut_base rockcut_git_commit)
+target_include_directories(rockcut_base PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_compile_definitions(rockcut_base PUBLIC ROCKCUT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   # GCC otherwise leaves Eigen's small fixed-size loops out of line in the pair kernels.
   "EIGEN_STRONG_INLINE=inline __attribute__((always_inline))")
-target_link_libraries(rockcut_core PUBLIC Eigen3::Eigen Boost::headers TBB::tbb hdf5::hdf5_cpp hdf5::hdf5 yaml-cpp
-  nlohmann_json::nlohmann_json fmt::fmt spdlog::spdlog NLopt::nlopt_cxx)
+target_link_libraries(rockcut_base PUBLIC fmt::fmt)
+
+rockcut_room(rockcut_engine core/engine)
+target_link_libraries(rockcut_engine PUBLIC rockcut_base Eigen3::Eigen TBB::tbb Boost::headers)
+
+rockcut_room(rockcut_io core/io)
+target_link_libraries(rockcut_io PUBLIC rockcut_engine hdf5::hdf5_cpp hdf5::hdf5 spdlog::spdlog)
+
+rockcut_room(rockcut_rock core/rock)
+target_link_libraries(rockcut_rock PUBLIC rockcut_io yaml-cpp)
+
+rockcut_room(rockcut_lab core/lab)
+target_link_libraries(rockcut_lab PUBLIC rockcut_rock NLopt::nlopt_cxx)
+
+rockcut_room(rockcut_cutting core/cutting)
+target_link_libraries(rockcut_cutting PUBLIC rockcut_rock)
 
 # The study schema and the database migrations, compiled into the binary.
 file(READ ${CMAKE_SOURCE_DIR}/schemas/study.schema.json ROCKCUT_STUDY_SCHEMA)
@@ -109,11 +131,14 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/schemas/study.schema.json ${ROCKCUT_DB_MIGRATIONS} ${CMAKE_SOURCE_DIR}/schemas/db)
 configure_file(campaign/schemas.h.in ${CMAKE_BINARY_DIR}/generated/campaign/schemas.h @ONLY)
 
-file(GLOB ROCKCUT_CAMPAIGN_SOURCES CONFIGURE_DEPENDS campaign/*.cpp)
-add_library(rockcut_campaign STATIC ${ROCKCUT_CAMPAIGN_SOURCES})
-target_link_libraries(rockcut_campaign PUBLIC rockcut_core SQLiteCpp SQLite::SQLite3 valijson Boost::headers)
+rockcut_room(rockcut_campaign campaign)
+target_link_libraries(rockcut_campaign PUBLIC rockcut_lab rockcut_cutting SQLiteCpp SQLite::SQLite3 valijson
+  nlohmann_json::nlohmann_json yaml-cpp)
 # GCC 12 raises a false -Wrestrict inside valijson's json_pointer.hpp (std::string::replace).
 set_source_files_properties(campaign/study_schema.cpp PROPERTIES COMPILE_OPTIONS -Wno-restrict)
+
+rockcut_room(rockcut_analysis campaign/analysis)
+target_link_libraries(rockcut_analysis PUBLIC rockcut_campaign)
 
 file(GLOB ROCKCUT_CLI_SOURCES CONFIGURE_DEPENDS campaign/cli/*.cpp)
 add_executable(rockcut ${ROCKCUT_CLI_SOURCES})
@@ -123,11 +148,11 @@ set_source_files_properties(${ROCKCUT_ISA_CHECK_SOURCE} PROPERTIES COMPILE_OPTIO
 if(ROCKCUT_ISA_CHECK)
   set_source_files_properties(${ROCKCUT_ISA_CHECK_SOURCE} PROPERTIES COMPILE_DEFINITIONS ROCKCUT_ISA_NAME="${ROCKCUT_ISA_CHECK}")
 endif()
-target_link_libraries(rockcut PRIVATE rockcut_campaign CLI11::CLI11)
+target_link_libraries(rockcut PRIVATE rockcut_analysis CLI11::CLI11)
 
 # `cmake --install build --prefix DIR`: the binary, and beside it (DIR/share/rockcut) the
 # material cards with their calibration targets, the schemas and the shipped studies. The
-# installed binary finds them relative to itself (core/data_paths.h).
+# installed binary finds them relative to itself (core/base/data_paths.h).
 include(GNUInstallDirs)
 install(TARGETS rockcut RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY materials schemas studies DESTINATION ${CMAKE_INSTALL_DATADIR}/rockcut)

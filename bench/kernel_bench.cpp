@@ -5,9 +5,9 @@
 
 #include <filesystem>
 
-#include "core/benchmark.h"
-#include "core/material.h"
-#include "core/simulation.h"
+#include "core/engine/simulation.h"
+#include "core/rock/benchmark.h"
+#include "core/rock/material.h"
 
 namespace {
 

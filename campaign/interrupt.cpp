@@ -1,5 +1,6 @@
 #include "campaign/interrupt.h"
 
+#include <fmt/format.h>
 #include <semaphore.h>
 
 #include <atomic>
@@ -7,8 +8,6 @@
 #include <cmath>
 #include <csignal>
 #include <ctime>
-
-#include <fmt/format.h>
 
 namespace rockcut {
 

@@ -13,12 +13,12 @@
 
 #include "campaign/interrupt.h"
 #include "campaign/records.h"
-#include "core/active_surface.h"
-#include "core/material.h"
-#include "core/simulation.h"
-#include "core/specimen_generation.h"
-#include "core/specimen_io.h"
-#include "core/version.h"
+#include "core/base/version.h"
+#include "core/cutting/active_surface.h"
+#include "core/engine/simulation.h"
+#include "core/rock/material.h"
+#include "core/rock/specimen_generation.h"
+#include "core/rock/specimen_io.h"
 
 namespace rockcut {
 

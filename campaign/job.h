@@ -4,13 +4,12 @@
 #pragma once
 
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "core/cutting.h"
-#include "core/lab.h"
+#include "core/cutting/cutting.h"
+#include "core/lab/lab.h"
 
 namespace rockcut {
 
@@ -59,8 +58,8 @@ struct JobFile {
 
 struct JobOutcome {
   bool ok = false;
-  std::string error;       // why it failed
-  std::string error_kind;  // simulation | input | exception
+  std::string error;              // why it failed
+  std::string error_kind;         // simulation | input | exception
   std::vector<Params> pass_rows;  // cut: one per pass (pass_json)
   Params lab_row;                 // lab: lab_record
   Params run;                     // particles, bonds, dt_s, steps, threads, wall_s, specimen_key...
@@ -69,9 +68,9 @@ struct JobOutcome {
 
 struct JobContext {
   int threads = 1;
-  std::string out_dir;    // this job's files; empty = none
-  bool snapshots = false; // VTK snapshots of each pass under out_dir/snapshots
-  std::string cache_dir;  // specimens; empty = default
+  std::string out_dir;     // this job's files; empty = none
+  bool snapshots = false;  // VTK snapshots of each pass under out_dir/snapshots
+  std::string cache_dir;   // specimens; empty = default
   std::string materials_dir;
   std::function<void(double fraction)> on_progress;
 };

@@ -1,13 +1,13 @@
 #include "campaign/merge.h"
 
-#include <filesystem>
-#include <map>
-#include <stdexcept>
-
 #include <SQLiteCpp/Statement.h>
 #include <SQLiteCpp/Transaction.h>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <map>
+#include <stdexcept>
 
 #include "campaign/store.h"
 
@@ -21,15 +21,18 @@ namespace fs = std::filesystem;
 const char* const kChildTables[] = {"cut_results", "lab_results", "job_runs", "job_files"};
 
 std::vector<std::string> columns_of(SQLite::Database& db, const std::string& table) {
-  SQLite::Statement q(db, fmt::format("SELECT name FROM pragma_table_info('{}', 'main') ORDER BY cid", table));
+  SQLite::Statement q(
+      db, fmt::format("SELECT name FROM pragma_table_info('{}', 'main') ORDER BY cid", table));
   std::vector<std::string> out;
   while (q.executeStep()) out.push_back(q.getColumn(0).getString());
   return out;
 }
 
 void bind_column(SQLite::Statement& q, int i, const SQLite::Column& c) {
-  if (c.isNull()) q.bind(i);
-  else q.bind(i, c.getString());
+  if (c.isNull())
+    q.bind(i);
+  else
+    q.bind(i, c.getString());
 }
 
 std::string joined(const std::vector<std::string>& cols, const std::string& prefix = "") {
@@ -74,10 +77,12 @@ class Merger {
     std::vector<std::string> set_cols;
     for (const auto& c : job_cols_)
       if (c != "job_id") set_cols.push_back(c);
-    insert_job_sql_ = fmt::format("INSERT INTO main.jobs ({0}) SELECT {0} FROM shard.jobs WHERE job_id = ?",
-                                  joined(job_cols_));
+    insert_job_sql_ =
+        fmt::format("INSERT INTO main.jobs ({0}) SELECT {0} FROM shard.jobs WHERE job_id = ?",
+                    joined(job_cols_));
     replace_job_sql_ = fmt::format(
-        "UPDATE main.jobs SET ({0}) = (SELECT {0} FROM shard.jobs WHERE job_id = ?1) WHERE job_id = ?1",
+        "UPDATE main.jobs SET ({0}) = (SELECT {0} FROM shard.jobs WHERE job_id = ?1) WHERE job_id "
+        "= ?1",
         joined(set_cols));
   }
 
@@ -90,8 +95,9 @@ class Merger {
  private:
   std::map<int, CampaignMap> merge_campaigns(MergeSummary& sum) {
     std::map<int, CampaignMap> out;
-    SQLite::Statement q(db_, "SELECT id, name, kind, study_file, study_json, created_at, updated_at "
-                             "FROM shard.campaigns ORDER BY id");
+    SQLite::Statement q(db_,
+                        "SELECT id, name, kind, study_file, study_json, created_at, updated_at "
+                        "FROM shard.campaigns ORDER BY id");
     while (q.executeStep()) {
       const int shard_id = q.getColumn(0).getInt();
       const std::string name = q.getColumn(1).getString();
@@ -100,8 +106,9 @@ class Merger {
       t.bind(1, name);
       CampaignMap m;
       if (!t.executeStep()) {
-        SQLite::Statement ins(db_, "INSERT INTO main.campaigns (name, kind, study_file, study_json, "
-                                   "created_at, updated_at) VALUES (?, ?, ?, ?, ?, ?)");
+        SQLite::Statement ins(db_,
+                              "INSERT INTO main.campaigns (name, kind, study_file, study_json, "
+                              "created_at, updated_at) VALUES (?, ?, ?, ?, ?, ?)");
         for (int c = 1; c <= 6; ++c) bind_column(ins, c, q.getColumn(c));
         ins.exec();
         m.target_id = static_cast<int>(db_.getLastInsertRowid());
@@ -111,8 +118,10 @@ class Merger {
         m.target_id = t.getColumn(0).getInt();
         // The study as it was registered last is the campaign's study (as for `rockcut run`).
         if (updated > t.getColumn(1).getString()) {
-          SQLite::Statement up(db_, "UPDATE main.campaigns SET kind = ?, study_file = ?, study_json = ?, "
-                                    "created_at = MIN(created_at, ?), updated_at = ? WHERE id = ?");
+          SQLite::Statement up(
+              db_,
+              "UPDATE main.campaigns SET kind = ?, study_file = ?, study_json = ?, "
+              "created_at = MIN(created_at, ?), updated_at = ? WHERE id = ?");
           for (int c = 2; c <= 6; ++c) bind_column(up, c - 1, q.getColumn(c));
           up.bind(6, m.target_id);
           up.exec();
@@ -132,12 +141,15 @@ class Merger {
     };
     std::vector<Row> rows;
     {
-      SQLite::Statement q(db_, "SELECT s.job_id, s.status, COALESCE(s.finished_at, ''), t.job_id IS NOT NULL, "
-                               "COALESCE(t.status, ''), COALESCE(t.finished_at, '') FROM shard.jobs s "
-                               "LEFT JOIN main.jobs t ON t.job_id = s.job_id ORDER BY s.job_id");
+      SQLite::Statement q(
+          db_,
+          "SELECT s.job_id, s.status, COALESCE(s.finished_at, ''), t.job_id IS NOT NULL, "
+          "COALESCE(t.status, ''), COALESCE(t.finished_at, '') FROM shard.jobs s "
+          "LEFT JOIN main.jobs t ON t.job_id = s.job_id ORDER BY s.job_id");
       while (q.executeStep())
-        rows.push_back({q.getColumn(0).getString(), q.getColumn(1).getString(), q.getColumn(2).getString(),
-                        q.getColumn(4).getString(), q.getColumn(5).getString(), q.getColumn(3).getInt() != 0});
+        rows.push_back({q.getColumn(0).getString(), q.getColumn(1).getString(),
+                        q.getColumn(2).getString(), q.getColumn(4).getString(),
+                        q.getColumn(5).getString(), q.getColumn(3).getInt() != 0});
     }
     SQLite::Statement insert(db_, insert_job_sql_);
     SQLite::Statement replace(db_, replace_job_sql_);
@@ -151,10 +163,11 @@ class Merger {
         continue;
       }
       const bool target_open = r.target_status == "pending" || r.target_status == "running";
-      const bool take = r.target_status != "done" &&
-                        (r.status == "done" ||
-                         (r.status == "failed" &&
-                          (target_open || (r.target_status == "failed" && r.finished > r.target_finished))));
+      const bool take =
+          r.target_status != "done" &&
+          (r.status == "done" ||
+           (r.status == "failed" &&
+            (target_open || (r.target_status == "failed" && r.finished > r.target_finished))));
       if (!take) {
         ++sum.jobs_kept;
         continue;
@@ -180,8 +193,9 @@ class Merger {
     delete_results(id);
     for (const char* t : kChildTables) {
       const std::string cols = joined(child_cols_.at(t));
-      SQLite::Statement c(db_, fmt::format("INSERT INTO main.{0} ({1}) SELECT {1} FROM shard.{0} WHERE job_id = ?",
-                                           t, cols));
+      SQLite::Statement c(
+          db_, fmt::format("INSERT INTO main.{0} ({1}) SELECT {1} FROM shard.{0} WHERE job_id = ?",
+                           t, cols));
       c.bind(1, id);
       c.exec();
     }
@@ -192,26 +206,30 @@ class Merger {
     for (const auto& [shard_id, m] : campaigns) {
       if (m.take_design) {
         // The campaign's job list becomes the shard's: rows it no longer plans go.
-        SQLite::Statement del(db_, "DELETE FROM main.campaign_jobs WHERE campaign_id = ? AND job_id NOT IN "
-                                   "(SELECT job_id FROM shard.campaign_jobs WHERE campaign_id = ?)");
+        SQLite::Statement del(
+            db_,
+            "DELETE FROM main.campaign_jobs WHERE campaign_id = ? AND job_id NOT IN "
+            "(SELECT job_id FROM shard.campaign_jobs WHERE campaign_id = ?)");
         del.bind(1, m.target_id);
         del.bind(2, shard_id);
         sum.links_changed += static_cast<std::size_t>(del.exec());
-        SQLite::Statement up(db_,
-                             "INSERT INTO main.campaign_jobs (campaign_id, job_id, position, label, levels_json) "
-                             "SELECT ?, job_id, position, label, levels_json FROM shard.campaign_jobs "
-                             "WHERE campaign_id = ? ON CONFLICT (campaign_id, job_id) DO UPDATE SET "
-                             "position = excluded.position, label = excluded.label, levels_json = "
-                             "excluded.levels_json WHERE position IS NOT excluded.position OR label IS NOT "
-                             "excluded.label OR levels_json IS NOT excluded.levels_json");
+        SQLite::Statement up(
+            db_,
+            "INSERT INTO main.campaign_jobs (campaign_id, job_id, position, label, levels_json) "
+            "SELECT ?, job_id, position, label, levels_json FROM shard.campaign_jobs "
+            "WHERE campaign_id = ? ON CONFLICT (campaign_id, job_id) DO UPDATE SET "
+            "position = excluded.position, label = excluded.label, levels_json = "
+            "excluded.levels_json WHERE position IS NOT excluded.position OR label IS NOT "
+            "excluded.label OR levels_json IS NOT excluded.levels_json");
         up.bind(1, m.target_id);
         up.bind(2, shard_id);
         sum.links_changed += static_cast<std::size_t>(up.exec());
       } else {
-        SQLite::Statement ins(db_,
-                              "INSERT INTO main.campaign_jobs (campaign_id, job_id, position, label, levels_json) "
-                              "SELECT ?, job_id, position, label, levels_json FROM shard.campaign_jobs "
-                              "WHERE campaign_id = ? ON CONFLICT (campaign_id, job_id) DO NOTHING");
+        SQLite::Statement ins(
+            db_,
+            "INSERT INTO main.campaign_jobs (campaign_id, job_id, position, label, levels_json) "
+            "SELECT ?, job_id, position, label, levels_json FROM shard.campaign_jobs "
+            "WHERE campaign_id = ? ON CONFLICT (campaign_id, job_id) DO NOTHING");
         ins.bind(1, m.target_id);
         ins.bind(2, shard_id);
         sum.links_changed += static_cast<std::size_t>(ins.exec());
@@ -252,10 +270,14 @@ MergeSummary merge_databases(const std::vector<std::string>& shards, const std::
   while (q.executeStep()) {
     const std::string st = q.getColumn(0).getString();
     const auto n = static_cast<std::size_t>(q.getColumn(1).getInt64());
-    if (st == "done") sum.done = n;
-    else if (st == "failed") sum.failed = n;
-    else if (st == "pending") sum.pending = n;
-    else if (st == "running") sum.running = n;
+    if (st == "done")
+      sum.done = n;
+    else if (st == "failed")
+      sum.failed = n;
+    else if (st == "pending")
+      sum.pending = n;
+    else if (st == "running")
+      sum.running = n;
   }
   return sum;
 }

@@ -20,11 +20,11 @@ namespace rockcut {
 struct MergeSummary {
   std::size_t shards = 0;
   std::size_t campaigns_added = 0, campaigns_updated = 0;
-  std::size_t jobs_added = 0;     // new in the target
-  std::size_t jobs_replaced = 0;  // the target's row replaced by the shard's
-  std::size_t jobs_kept = 0;      // the target's row kept (the shard's is not newer news)
-  std::size_t results_copied = 0; // done jobs whose results were copied
-  std::size_t links_changed = 0;  // campaign_jobs rows added, replaced or removed
+  std::size_t jobs_added = 0;      // new in the target
+  std::size_t jobs_replaced = 0;   // the target's row replaced by the shard's
+  std::size_t jobs_kept = 0;       // the target's row kept (the shard's is not newer news)
+  std::size_t results_copied = 0;  // done jobs whose results were copied
+  std::size_t links_changed = 0;   // campaign_jobs rows added, replaced or removed
   // What the target holds after the merge, over all its campaigns.
   std::size_t done = 0, failed = 0, pending = 0, running = 0;
   bool changed() const {

@@ -1,10 +1,10 @@
 #include "campaign/output.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <stdexcept>
 #include <vector>
-
-#include <fmt/format.h>
 
 namespace rockcut {
 
@@ -67,7 +67,8 @@ std::string format_records(const nlohmann::ordered_json& j, OutputFormat f) {
     for (const auto& k : keys) w = std::max(w, k.size());
     for (const auto& [k, v] : rows[0].items()) {
       if (v.is_object()) {
-        for (const auto& [k2, v2] : v.items()) out += fmt::format("{:<{}}  {}\n", k + "." + k2, w, cell(v2));
+        for (const auto& [k2, v2] : v.items())
+          out += fmt::format("{:<{}}  {}\n", k + "." + k2, w, cell(v2));
       } else {
         out += fmt::format("{:<{}}  {}\n", k, w, cell(v));
       }
@@ -92,6 +93,8 @@ std::string format_records(const nlohmann::ordered_json& j, OutputFormat f) {
   return out;
 }
 
-void print_records(const nlohmann::ordered_json& j, OutputFormat f) { fmt::print("{}", format_records(j, f)); }
+void print_records(const nlohmann::ordered_json& j, OutputFormat f) {
+  fmt::print("{}", format_records(j, f));
+}
 
 }  // namespace rockcut

@@ -1,8 +1,7 @@
 #include "campaign/progress.h"
 
-#include <unistd.h>
-
 #include <fmt/format.h>
+#include <unistd.h>
 
 namespace rockcut {
 
@@ -37,8 +36,8 @@ void Progress::print(double done, const std::string& note, bool final) {
   const double rate = elapsed > 0.0 ? done / elapsed : 0.0;
   const double eta = rate > 0.0 ? (total_ - done) / rate : 0.0;
   const double pct = total_ > 0.0 ? 100.0 * done / total_ : 100.0;
-  std::string line = fmt::format("{}: {:.4g}/{:.4g} {} ({:.0f}%), {:.3g} {}/s, elapsed {:.0f} s", what_,
-                                 done, total_, unit_, pct, rate, unit_, elapsed);
+  std::string line = fmt::format("{}: {:.4g}/{:.4g} {} ({:.0f}%), {:.3g} {}/s, elapsed {:.0f} s",
+                                 what_, done, total_, unit_, pct, rate, unit_, elapsed);
   if (!final) line += fmt::format(", ETA {:.0f} s", eta);
   if (!note.empty()) line += ", " + note;
   if (tty_) {

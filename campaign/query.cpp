@@ -1,14 +1,14 @@
 #include "campaign/query.h"
 
+#include <SQLiteCpp/Database.h>
+#include <SQLiteCpp/Statement.h>
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <map>
 #include <regex>
 #include <set>
 #include <stdexcept>
-
-#include <SQLiteCpp/Database.h>
-#include <SQLiteCpp/Statement.h>
-#include <fmt/format.h>
 
 #include "campaign/store.h"
 
@@ -29,10 +29,14 @@ nlohmann::ordered_json rows_of(SQLite::Statement& q) {
     for (int c = 0; c < q.getColumnCount(); ++c) {
       const SQLite::Column col = q.getColumn(c);
       const std::string name = q.getColumnName(c);
-      if (col.isNull()) row[name] = nullptr;
-      else if (col.isInteger()) row[name] = col.getInt64();
-      else if (col.isFloat()) row[name] = col.getDouble();
-      else row[name] = col.getString();
+      if (col.isNull())
+        row[name] = nullptr;
+      else if (col.isInteger())
+        row[name] = col.getInt64();
+      else if (col.isFloat())
+        row[name] = col.getDouble();
+      else
+        row[name] = col.getString();
     }
     out.push_back(row);
   }
@@ -60,7 +64,8 @@ Condition parse_condition(const std::string& s, const std::set<std::string>& kno
   if (!known.count(c.column)) {
     std::string list;
     for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-    throw std::invalid_argument(fmt::format("--where '{}': no column '{}' (columns: {})", s, c.column, list));
+    throw std::invalid_argument(
+        fmt::format("--where '{}': no column '{}' (columns: {})", s, c.column, list));
   }
   return c;
 }
@@ -92,14 +97,17 @@ nlohmann::ordered_json query_database(const std::string& path, const QueryOption
     const int cuts = db.execAndGet("SELECT COUNT(*) FROM v_cut_results").getInt();
     kind = cuts > 0 ? "cut" : "lab";
   }
-  const std::string view = kind == "cut" ? "v_cut_results" : kind == "lab" ? "v_lab_results"
-                                                           : kind == "jobs" ? "v_jobs" : "";
+  const std::string view = kind == "cut"    ? "v_cut_results"
+                           : kind == "lab"  ? "v_lab_results"
+                           : kind == "jobs" ? "v_jobs"
+                                            : "";
   if (view.empty()) throw std::invalid_argument("--kind must be cut, lab, jobs or auto");
   const std::vector<std::string> all = columns_of(db, view);
   const std::set<std::string> known(all.begin(), all.end());
   std::string select;
   for (const auto& c : o.columns.empty() ? all : o.columns) {
-    if (!known.count(c)) throw std::invalid_argument(fmt::format("--columns: no column '{}' in {}", c, view));
+    if (!known.count(c))
+      throw std::invalid_argument(fmt::format("--columns: no column '{}' in {}", c, view));
     select += (select.empty() ? "" : ", ") + std::string("v.") + c;
   }
   std::vector<Condition> conds;
@@ -108,10 +116,11 @@ nlohmann::ordered_json query_database(const std::string& path, const QueryOption
   std::string order = "v.job_id";
   if (view != "v_jobs") {
     // The design order of the (first) study that planned each job.
-    sql += " LEFT JOIN (SELECT cj.job_id, MIN(cj.position) AS position FROM campaign_jobs cj JOIN "
-           "campaigns c ON c.id = cj.campaign_id" +
-           std::string(o.study.empty() ? "" : " WHERE c.name = ?") +
-           " GROUP BY cj.job_id) d ON d.job_id = v.job_id";
+    sql +=
+        " LEFT JOIN (SELECT cj.job_id, MIN(cj.position) AS position FROM campaign_jobs cj JOIN "
+        "campaigns c ON c.id = cj.campaign_id" +
+        std::string(o.study.empty() ? "" : " WHERE c.name = ?") +
+        " GROUP BY cj.job_id) d ON d.job_id = v.job_id";
     order = "d.position";
     if (view == "v_cut_results") order += ", v.pass";
   } else {
@@ -125,7 +134,8 @@ nlohmann::ordered_json query_database(const std::string& path, const QueryOption
   }
   if (!where.empty()) sql += " WHERE " + where;
   if (!o.order_by.empty()) {
-    if (!known.count(o.order_by)) throw std::invalid_argument(fmt::format("--order-by: no column '{}'", o.order_by));
+    if (!known.count(o.order_by))
+      throw std::invalid_argument(fmt::format("--order-by: no column '{}'", o.order_by));
     order = "v." + o.order_by;
   }
   sql += " ORDER BY " + order;
@@ -139,7 +149,8 @@ nlohmann::ordered_json query_database(const std::string& path, const QueryOption
 nlohmann::ordered_json database_status(const std::string& path) {
   SQLite::Database db = open_readonly(path);
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
-  SQLite::Statement studies(db, "SELECT id, name, kind, study_file, updated_at FROM campaigns ORDER BY id");
+  SQLite::Statement studies(
+      db, "SELECT id, name, kind, study_file, updated_at FROM campaigns ORDER BY id");
   while (studies.executeStep()) {
     nlohmann::ordered_json s;
     const int id = studies.getColumn(0).getInt();
@@ -149,8 +160,9 @@ nlohmann::ordered_json database_status(const std::string& path) {
     s["updated_at"] = studies.getColumn(4).getString();
     std::map<std::string, long long> counts{
         {"pending", 0}, {"running", 0}, {"interrupted", 0}, {"done", 0}, {"failed", 0}};
-    SQLite::Statement c(db, "SELECT j.status, COUNT(*) FROM campaign_jobs cj JOIN jobs j ON j.job_id = "
-                            "cj.job_id WHERE cj.campaign_id = ? GROUP BY j.status");
+    SQLite::Statement c(db,
+                        "SELECT j.status, COUNT(*) FROM campaign_jobs cj JOIN jobs j ON j.job_id = "
+                        "cj.job_id WHERE cj.campaign_id = ? GROUP BY j.status");
     c.bind(1, id);
     long long total = 0;
     while (c.executeStep()) {

@@ -2,20 +2,19 @@
 // filtered by simple conditions, or any SQL, as JSON records.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace rockcut {
 
 struct QueryOptions {
-  std::string kind = "auto";            // cut | lab | jobs | auto (cut if any, else lab)
-  std::vector<std::string> where;       // "doc_mm=1", "e_mpa>100", "edge!=blunt", "material~vosges%"
-  std::vector<std::string> columns;     // empty = all
-  std::string study;                    // only this study's jobs
-  std::string sql;                      // anything else (read-only)
-  std::string order_by;                 // a column; default: the design order
+  std::string kind = "auto";         // cut | lab | jobs | auto (cut if any, else lab)
+  std::vector<std::string> where;    // "doc_mm=1", "e_mpa>100", "edge!=blunt", "material~vosges%"
+  std::vector<std::string> columns;  // empty = all
+  std::string study;                 // only this study's jobs
+  std::string sql;                   // anything else (read-only)
+  std::string order_by;              // a column; default: the design order
 };
 
 // One object per row. Throws std::invalid_argument for an unknown column or a bad condition.

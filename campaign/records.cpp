@@ -6,8 +6,8 @@
 #include <filesystem>
 
 #include "campaign/output.h"
-#include "core/material.h"
-#include "core/table_io.h"
+#include "core/io/table_io.h"
+#include "core/rock/material.h"
 
 namespace rockcut {
 
@@ -44,7 +44,7 @@ nlohmann::ordered_json pass_json(const PassResult& p, int dim) {
   j["fn_max_n"] = p.metrics.fn_max;
   j["fl_mean_n"] = p.metrics.fl_mean;
   j["fl_std_n"] = p.metrics.fl_std;
-  // The steady window's own uncertainty (batch means, core/cut_signal.h): null when the
+  // The steady window's own uncertainty (batch means, core/cutting/cut_signal.h): null when the
   // window is too short to batch.
   const WindowPrecision& q = p.metrics.precision;
   j["e_ci95_pct"] = finite_or_null(q.e_pct);

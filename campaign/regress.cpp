@@ -11,9 +11,9 @@
 #include "campaign/query.h"
 #include "campaign/store.h"
 #include "campaign/study.h"
-#include "core/file_publish.h"
-#include "core/version.h"
-#include "core/xml_escape.h"
+#include "core/base/version.h"
+#include "core/io/file_publish.h"
+#include "core/io/xml_escape.h"
 
 namespace rockcut {
 

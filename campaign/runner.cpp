@@ -22,7 +22,7 @@
 #include "campaign/interrupt.h"
 #include "campaign/progress.h"
 #include "campaign/store.h"
-#include "core/data_paths.h"
+#include "core/base/data_paths.h"
 
 namespace rockcut {
 

@@ -24,7 +24,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "core/file_publish.h"
+#include "core/io/file_publish.h"
 
 extern char** environ;
 

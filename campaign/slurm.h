@@ -7,17 +7,16 @@
 // compute nodes share:
 //   <db dir>/<study>-slurm/submission.json   study, shard count, every submission's job ids
 //                          scripts/          prepare.sh, array.sh, merge.sh
-//                          logs/             prepare-<job>.out, task-<array>_<task>.out, merge-<job>.out
-//                          shard-<I>.db      array task I's database (it keeps its finished jobs)
-//                          <study>/<job_id>/ the jobs' signal and plot files
-//                          tasks/            <array>_<task>.started, .exit: written by each task
-//                          tasks-<array>.json how each task ended, written by the merge
+//                          logs/             prepare-<job>.out, task-<array>_<task>.out,
+//                          merge-<job>.out shard-<I>.db      array task I's database (it keeps its
+//                          finished jobs) <study>/<job_id>/ the jobs' signal and plot files tasks/
+//                          <array>_<task>.started, .exit: written by each task tasks-<array>.json
+//                          how each task ended, written by the merge
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "campaign/store.h"
 #include "campaign/study.h"
@@ -69,15 +68,16 @@ struct SlurmOptions {
   std::string cache_dir;         // specimen cache the jobs share (exported as ROCKCUT_CACHE_DIR)
   std::vector<std::string> set;  // --set KEY=VALUE overrides, passed on to every job
   std::string partition, time;   // sbatch --partition, --time (all jobs)
-  std::vector<std::string> sbatch_args;  // more sbatch options for every job (--account=..., --mem=...)
+  std::vector<std::string>
+      sbatch_args;  // more sbatch options for every job (--account=..., --mem=...)
   int cpus_per_task = 1;
-  int shards = 0;          // array tasks; 0 = from jobs_per_task
-  int jobs_per_task = 0;   // 0 = 1 (at most 1000 tasks)
-  int array_max = 0;       // tasks running at once (--array=...%M); 0 = no limit
-  bool prepare = true;     // a specimen step before the array
+  int shards = 0;         // array tasks; 0 = from jobs_per_task
+  int jobs_per_task = 0;  // 0 = 1 (at most 1000 tasks)
+  int array_max = 0;      // tasks running at once (--array=...%M); 0 = no limit
+  bool prepare = true;    // a specimen step before the array
   bool retry_failed = false;
   bool write_files = true;
-  bool dry_run = false;    // write the scripts, submit nothing
+  bool dry_run = false;  // write the scripts, submit nothing
 };
 
 struct SlurmSubmission {
@@ -85,7 +85,7 @@ struct SlurmSubmission {
   int shards = 0;
   std::vector<int> tasks;  // array tasks submitted; empty: nothing left to run
   int jobs_side_by_side = 1, threads_per_job = 1;
-  std::string prepare_job, array_job, merge_job;  // Slurm job ids; empty when not submitted
+  std::string prepare_job, array_job, merge_job;   // Slurm job ids; empty when not submitted
   std::vector<std::vector<std::string>> commands;  // the sbatch command lines
   std::string submitted_at;
   nlohmann::ordered_json to_json() const;
@@ -94,13 +94,15 @@ struct SlurmSubmission {
 // Which array tasks have work left: a task whose shard holds a job that is pending or
 // running, or failed because its task died (error_kind 'slurm'), or failed at all with
 // retry_failed. `states` by design position (JobState::position).
-std::vector<int> tasks_with_work(const std::vector<JobState>& states, int shards, bool retry_failed);
+std::vector<int> tasks_with_work(const std::vector<JobState>& states, int shards,
+                                 bool retry_failed);
 
 // Registers the study in the database (all jobs pending that are not there yet), writes
 // the scripts into the campaign folder and submits them (unless dry_run). Resubmitting
 // keeps the shard count of the first submission and submits only the tasks with work
 // left; it is refused while an earlier submission's jobs are still queued.
-SlurmSubmission submit_study(const Study& study, const std::string& study_file, const SlurmOptions& o);
+SlurmSubmission submit_study(const Study& study, const std::string& study_file,
+                             const SlurmOptions& o);
 
 // The campaign folder of a database and study.
 std::string slurm_folder(const std::string& db, const std::string& study);
@@ -115,8 +117,8 @@ struct SlurmWait {
 
 // Polls squeue until the job has left the queue (or timeout_s > 0 passes), then asks
 // scontrol how it ended. `array_job` (may be empty) is only for the progress lines.
-SlurmWait wait_for_slurm_job(const std::string& job_id, const std::string& array_job, double timeout_s,
-                             double poll_s = 2.0);
+SlurmWait wait_for_slurm_job(const std::string& job_id, const std::string& array_job,
+                             double timeout_s, double poll_s = 2.0);
 
 // For the merge job: how the array's tasks ended, from scontrol, or, for a task it has
 // forgotten (MinJobAge after the task ended), from what the task's script wrote into
@@ -126,7 +128,8 @@ SlurmWait wait_for_slurm_job(const std::string& job_id, const std::string& array
 // the task's log). `tasks`: the ids submitted (empty: from submission.json). Returns
 // the record.
 nlohmann::ordered_json record_array_tasks(const std::string& folder, const std::string& db,
-                                          const std::string& array_job, const std::vector<int>& tasks = {});
+                                          const std::string& array_job,
+                                          const std::vector<int>& tasks = {});
 
 // The marking part, for the given tasks of an N-task array: every pending or running
 // job of the campaign whose position % N is the task's becomes failed with its reason.

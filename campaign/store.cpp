@@ -18,7 +18,7 @@
 
 #include "campaign/job.h"
 #include "campaign/schemas.h"
-#include "core/version.h"
+#include "core/base/version.h"
 
 namespace rockcut {
 
@@ -47,14 +47,16 @@ WriterLock::WriterLock(const std::string& db_path) {
   const std::filesystem::path dir = std::filesystem::path(db_path).parent_path();
   if (!dir.empty()) std::filesystem::create_directories(dir);
   fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::runtime_error(fmt::format("{}: cannot open: {}", lock, std::strerror(errno)));
+  if (fd_ < 0)
+    throw std::runtime_error(fmt::format("{}: cannot open: {}", lock, std::strerror(errno)));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     char holder[256] = {};
     const ssize_t n = ::pread(fd_, holder, sizeof holder - 1, 0);
     ::close(fd_);
     fd_ = -1;
     throw std::runtime_error(fmt::format(
-        "{} is being written by another rockcut run ({}); wait for it to finish, or use another --db",
+        "{} is being written by another rockcut run ({}); wait for it to finish, or use another "
+        "--db",
         db_path, n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : "holder unknown"));
   }
   const std::string me = fmt::format("pid {} on {} since {}", ::getpid(), host_name(), utc_now());
@@ -70,26 +72,35 @@ WriterLock::~WriterLock() {
 namespace {
 
 void bind_value(SQLite::Statement& q, int i, const Params& v) {
-  if (v.is_null()) q.bind(i);
-  else if (v.is_boolean()) q.bind(i, v.get<bool>() ? 1 : 0);
-  else if (v.is_number_integer()) q.bind(i, static_cast<std::int64_t>(v.get<long long>()));
+  if (v.is_null())
+    q.bind(i);
+  else if (v.is_boolean())
+    q.bind(i, v.get<bool>() ? 1 : 0);
+  else if (v.is_number_integer())
+    q.bind(i, static_cast<std::int64_t>(v.get<long long>()));
   else if (v.is_number()) {
     const double d = v.get<double>();
-    if (std::isfinite(d)) q.bind(i, d);
-    else q.bind(i);  // NaN (no steady window, no Ac) is stored as NULL
-  } else if (v.is_string()) q.bind(i, v.get<std::string>());
-  else q.bind(i, v.dump());
+    if (std::isfinite(d))
+      q.bind(i, d);
+    else
+      q.bind(i);  // NaN (no steady window, no Ac) is stored as NULL
+  } else if (v.is_string())
+    q.bind(i, v.get<std::string>());
+  else
+    q.bind(i, v.dump());
 }
 
 // INSERT of the given columns, values taken from `row` by name (missing = NULL).
-void insert_row(SQLite::Database& db, const std::string& table, const std::vector<std::string>& cols,
-                const Params& row, const std::string& conflict = "") {
+void insert_row(SQLite::Database& db, const std::string& table,
+                const std::vector<std::string>& cols, const Params& row,
+                const std::string& conflict = "") {
   std::string names, marks;
   for (const auto& c : cols) {
     names += (names.empty() ? "" : ", ") + c;
     marks += marks.empty() ? "?" : ", ?";
   }
-  SQLite::Statement q(db, fmt::format("INSERT INTO {} ({}) VALUES ({}) {}", table, names, marks, conflict));
+  SQLite::Statement q(
+      db, fmt::format("INSERT INTO {} ({}) VALUES ({}) {}", table, names, marks, conflict));
   for (std::size_t i = 0; i < cols.size(); ++i)
     bind_value(q, static_cast<int>(i) + 1, row.contains(cols[i]) ? row.at(cols[i]) : Params());
   q.exec();
@@ -107,7 +118,8 @@ const std::vector<std::string> kJobColumns = [] {
 CampaignStore::CampaignStore(const std::string& path)
     : path_(path),
       db_((std::filesystem::path(path).has_parent_path()
-               ? (std::filesystem::create_directories(std::filesystem::path(path).parent_path()), path)
+               ? (std::filesystem::create_directories(std::filesystem::path(path).parent_path()),
+                  path)
                : path),
           SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE, 10000) {
   db_.exec("PRAGMA journal_mode = WAL");
@@ -142,11 +154,12 @@ int CampaignStore::register_study(const Study& study, const std::vector<double>&
   SQLite::Transaction t(db_);
   const std::string now = utc_now();
   {
-    SQLite::Statement q(db_,
-                        "INSERT INTO campaigns (name, kind, study_file, study_json, created_at, updated_at) "
-                        "VALUES (?, ?, ?, ?, ?, ?) ON CONFLICT (name) DO UPDATE SET kind = excluded.kind, "
-                        "study_file = excluded.study_file, study_json = excluded.study_json, "
-                        "updated_at = excluded.updated_at");
+    SQLite::Statement q(
+        db_,
+        "INSERT INTO campaigns (name, kind, study_file, study_json, created_at, updated_at) "
+        "VALUES (?, ?, ?, ?, ?, ?) ON CONFLICT (name) DO UPDATE SET kind = excluded.kind, "
+        "study_file = excluded.study_file, study_json = excluded.study_json, "
+        "updated_at = excluded.updated_at");
     q.bind(1, study.name);
     q.bind(2, study.kind);
     q.bind(3, study.file);
@@ -168,13 +181,17 @@ int CampaignStore::register_study(const Study& study, const std::vector<double>&
     Params row = job.params;
     row["job_id"] = job.id;
     row["params_json"] = job.params.dump();
-    row["pass_count"] = static_cast<long long>(job.params.contains("passes") ? job.params["passes"].size() : 0);
+    row["pass_count"] =
+        static_cast<long long>(job.params.contains("passes") ? job.params["passes"].size() : 0);
     row["est_particle_steps"] = i < cost.size() ? cost[i] : 0.0;
-    std::vector<std::string> cols = {"job_id", "kind", "params_json", "pass_count", "est_particle_steps"};
+    std::vector<std::string> cols = {"job_id", "kind", "params_json", "pass_count",
+                                     "est_particle_steps"};
     cols.insert(cols.end(), kJobColumns.begin(), kJobColumns.end());
     insert_row(db_, "jobs", cols, row, "ON CONFLICT (job_id) DO NOTHING");
-    SQLite::Statement link(db_, "INSERT INTO campaign_jobs (campaign_id, job_id, position, label, levels_json) "
-                                "VALUES (?, ?, ?, ?, ?)");
+    SQLite::Statement link(
+        db_,
+        "INSERT INTO campaign_jobs (campaign_id, job_id, position, label, levels_json) "
+        "VALUES (?, ?, ?, ?, ?)");
     link.bind(1, campaign);
     link.bind(2, job.id);
     link.bind(3, static_cast<int>(i));
@@ -193,16 +210,17 @@ int CampaignStore::reset_interrupted() {
 
 std::vector<JobState> CampaignStore::jobs_of(int campaign_id) {
   std::lock_guard<std::mutex> lock(mu_);
-  SQLite::Statement q(db_,
-                      "SELECT j.job_id, j.status, COALESCE(j.error, ''), COALESCE(j.error_kind, ''), "
-                      "cj.label, j.attempts, cj.position FROM campaign_jobs cj JOIN jobs j ON "
-                      "j.job_id = cj.job_id WHERE cj.campaign_id = ? ORDER BY cj.position");
+  SQLite::Statement q(
+      db_,
+      "SELECT j.job_id, j.status, COALESCE(j.error, ''), COALESCE(j.error_kind, ''), "
+      "cj.label, j.attempts, cj.position FROM campaign_jobs cj JOIN jobs j ON "
+      "j.job_id = cj.job_id WHERE cj.campaign_id = ? ORDER BY cj.position");
   q.bind(1, campaign_id);
   std::vector<JobState> out;
   while (q.executeStep())
-    out.push_back({q.getColumn(0).getString(), q.getColumn(1).getString(), q.getColumn(2).getString(),
-                   q.getColumn(3).getString(), q.getColumn(4).getString(), q.getColumn(5).getInt(),
-                   q.getColumn(6).getInt()});
+    out.push_back({q.getColumn(0).getString(), q.getColumn(1).getString(),
+                   q.getColumn(2).getString(), q.getColumn(3).getString(),
+                   q.getColumn(4).getString(), q.getColumn(5).getInt(), q.getColumn(6).getInt()});
   return out;
 }
 
@@ -250,7 +268,9 @@ void CampaignStore::mark_pending(const std::vector<std::string>& ids) {
   std::lock_guard<std::mutex> lock(mu_);
   SQLite::Transaction t(db_);
   for (const auto& id : ids) {
-    SQLite::Statement q(db_, "UPDATE jobs SET status = 'pending', error = NULL, error_kind = NULL WHERE job_id = ?");
+    SQLite::Statement q(
+        db_,
+        "UPDATE jobs SET status = 'pending', error = NULL, error_kind = NULL WHERE job_id = ?");
     q.bind(1, id);
     q.exec();
   }
@@ -278,12 +298,39 @@ void CampaignStore::record(const JobSpec& job, const JobOutcome& o, const std::s
       row["window_method"] = p.at("steady_window_method");
       row["result_json"] = p.dump();
       insert_row(db_, "cut_results",
-                 {"job_id", "pass", "pass_doc_mm", "offset_mm", "ac_mm2", "ac_nominal_mm2",
-                  "ac_bookkeeping_face_mm2", "ac_bookkeeping_chamfer_mm2", "mean_doc_mm", "e_mpa",
-                  "s_mpa", "m", "e_nominal_mpa", "s_nominal_mpa", "ft_mean_n", "ft_std_n", "ft_max_n",
-                  "fn_mean_n", "fn_std_n", "fn_max_n", "fl_mean_n", "fl_std_n", "cracks_tension",
-                  "cracks_shear", "cracks_penetration", "cracks_per_mm", "window_begin_mm",
-                  "window_end_mm", "window_found", "window_method", "steps", "wall_s", "result_json"},
+                 {"job_id",
+                  "pass",
+                  "pass_doc_mm",
+                  "offset_mm",
+                  "ac_mm2",
+                  "ac_nominal_mm2",
+                  "ac_bookkeeping_face_mm2",
+                  "ac_bookkeeping_chamfer_mm2",
+                  "mean_doc_mm",
+                  "e_mpa",
+                  "s_mpa",
+                  "m",
+                  "e_nominal_mpa",
+                  "s_nominal_mpa",
+                  "ft_mean_n",
+                  "ft_std_n",
+                  "ft_max_n",
+                  "fn_mean_n",
+                  "fn_std_n",
+                  "fn_max_n",
+                  "fl_mean_n",
+                  "fl_std_n",
+                  "cracks_tension",
+                  "cracks_shear",
+                  "cracks_penetration",
+                  "cracks_per_mm",
+                  "window_begin_mm",
+                  "window_end_mm",
+                  "window_found",
+                  "window_method",
+                  "steps",
+                  "wall_s",
+                  "result_json"},
                  row);
     }
     if (!o.lab_row.is_null()) {
@@ -292,8 +339,8 @@ void CampaignStore::record(const JobSpec& job, const JobOutcome& o, const std::s
       row["result_json"] = o.lab_row.dump();
       insert_row(db_, "lab_results",
                  {"job_id", "peak_stress_mpa", "peak_deviatoric_mpa", "strain_at_peak",
-                  "young_modulus_gpa", "poisson_ratio", "behaviour", "termination", "cracks_tension",
-                  "cracks_shear", "porosity", "result_json"},
+                  "young_modulus_gpa", "poisson_ratio", "behaviour", "termination",
+                  "cracks_tension", "cracks_shear", "porosity", "result_json"},
                  row);
     }
     Params run = o.run;
@@ -313,7 +360,8 @@ void CampaignStore::record(const JobSpec& job, const JobOutcome& o, const std::s
                 "started_at", "finished_at", "run_json"},
                run);
     for (const JobFile& f : o.files) {
-      SQLite::Statement q(db_, "INSERT INTO job_files (job_id, kind, pass, path, checksum) VALUES (?, ?, ?, ?, ?)");
+      SQLite::Statement q(
+          db_, "INSERT INTO job_files (job_id, kind, pass, path, checksum) VALUES (?, ?, ?, ?, ?)");
       q.bind(1, job.id);
       q.bind(2, f.kind);
       q.bind(3, f.pass);
@@ -322,16 +370,21 @@ void CampaignStore::record(const JobSpec& job, const JobOutcome& o, const std::s
       q.exec();
     }
   }
-  SQLite::Statement q(db_, "UPDATE jobs SET status = ?, error = ?, error_kind = ?, started_at = ?, "
-                           "finished_at = ?, host = ?, wall_s = ? WHERE job_id = ?");
+  SQLite::Statement q(db_,
+                      "UPDATE jobs SET status = ?, error = ?, error_kind = ?, started_at = ?, "
+                      "finished_at = ?, host = ?, wall_s = ? WHERE job_id = ?");
   q.bind(1, o.ok ? "done" : "failed");
-  if (o.ok) q.bind(2), q.bind(3);
-  else q.bind(2, o.error), q.bind(3, o.error_kind);
+  if (o.ok)
+    q.bind(2), q.bind(3);
+  else
+    q.bind(2, o.error), q.bind(3, o.error_kind);
   q.bind(4, started);
   q.bind(5, finished);
   q.bind(6, host);
-  if (o.ok) q.bind(7, wall);
-  else q.bind(7);
+  if (o.ok)
+    q.bind(7, wall);
+  else
+    q.bind(7);
   q.bind(8, job.id);
   q.exec();
   t.commit();

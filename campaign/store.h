@@ -4,12 +4,12 @@
 // (a lock file held by `rockcut run`), one transaction per finished job.
 #pragma once
 
+#include <SQLiteCpp/Database.h>
+
 #include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
-
-#include <SQLiteCpp/Database.h>
 
 #include "campaign/job.h"
 #include "campaign/study.h"

@@ -1,5 +1,7 @@
 #include "campaign/study.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -10,9 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <fmt/format.h>
-
-#include "core/cutter.h"
+#include "core/cutting/cutter.h"
 
 namespace rockcut {
 
@@ -25,7 +25,8 @@ std::string level_text(const Params& v) {
     std::string s;
     for (const auto& e : v) {
       std::string pass;
-      for (const auto& [k, x] : e.items()) pass += (pass.empty() ? "" : " ") + k + "=" + level_text(x);
+      for (const auto& [k, x] : e.items())
+        pass += (pass.empty() ? "" : " ") + k + "=" + level_text(x);
       s += (s.empty() ? "" : "; ") + pass;
     }
     return "[" + s + "]";
@@ -47,7 +48,8 @@ bool matches(const Params& rule, const Params& point) {
     if (!point.contains(k)) return false;
     const Params& x = point.at(k);
     if (v.is_array() && !x.is_array()) {
-      if (std::none_of(v.begin(), v.end(), [&](const Params& e) { return same_value(e, x); })) return false;
+      if (std::none_of(v.begin(), v.end(), [&](const Params& e) { return same_value(e, x); }))
+        return false;
     } else if (!same_value(v, x)) {
       return false;
     }
@@ -85,14 +87,21 @@ class Expander {
     auto add = [&](Params point, Params levels, const std::string& origin) {
       for (int r = 0; r < replicates; ++r) {
         Params pt = point, lv = levels;
-        if (replicates > 1) pt["seed"] = seed0 + static_cast<std::uint64_t>(r), lv["seed"] = pt["seed"];
+        if (replicates > 1)
+          pt["seed"] = seed0 + static_cast<std::uint64_t>(r), lv["seed"] = pt["seed"];
         apply_cutter(pt);
         JobSpec job;
         try {
           job.params = resolve_params(st.kind, pt, materials_dir_);
         } catch (const std::exception& e) {
           fail(origin_of(e.what(), origin), fmt::format("job {} ({}): {}", st.jobs.size() + 1,
-                                                         JobSpec{"", Params(), lv, }.label(), e.what()));
+                                                        JobSpec{
+                                                            "",
+                                                            Params(),
+                                                            lv,
+                                                        }
+                                                            .label(),
+                                                        e.what()));
         }
         job.levels = lv;
         job.id = job_id(job.params);
@@ -168,7 +177,8 @@ class Expander {
     for (const auto& [name, bundle] : cutters_.items()) {
       const std::string shape = bundle.at("cutter").get<std::string>();
       if (!shapes.count(shape))
-        fail("/cutters/" + pointer_token(name) + "/cutter", fmt::format("unknown cutter shape '{}'", shape));
+        fail("/cutters/" + pointer_token(name) + "/cutter",
+             fmt::format("unknown cutter shape '{}'", shape));
     }
   }
 
@@ -195,8 +205,8 @@ class Expander {
         if (group_of.count(n)) fail(ptr, fmt::format("factor '{}' is in two zip groups", n));
         group_of[n] = g;
         if (factors[n].size() != factors[zips[g][0].get<std::string>()].size())
-          fail(ptr, fmt::format("zipped factors need lists of one length: '{}' has {}, '{}' has {}", n,
-                                factors[n].size(), zips[g][0].get<std::string>(),
+          fail(ptr, fmt::format("zipped factors need lists of one length: '{}' has {}, '{}' has {}",
+                                n, factors[n].size(), zips[g][0].get<std::string>(),
                                 factors[zips[g][0].get<std::string>()].size()));
       }
     std::vector<Unit> units;
@@ -279,14 +289,16 @@ Study expand_suite(const YamlDocument& doc, const std::string& materials_dir,
 Study parse_study(const std::string& yaml_text, const std::string& file,
                   const std::string& materials_dir, const std::vector<std::string>& set) {
   YamlDocument doc = parse_yaml_document(yaml_text, file);
-  if (!doc.json.is_object()) throw InputError(file + ": a study file is a map (study, kind, factors, ...)");
+  if (!doc.json.is_object())
+    throw InputError(file + ": a study file is a map (study, kind, factors, ...)");
   for (const std::string& kv : set) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0)
       throw InputError(fmt::format("--set '{}': expected KEY=VALUE", kv));
     const std::string key = kv.substr(0, eq);
     if (doc.json.contains("factors") && doc.json["factors"].contains(key))
-      throw InputError(fmt::format("--set {}: '{}' is a factor of {}; edit the study instead", kv, key, file));
+      throw InputError(
+          fmt::format("--set {}: '{}' is a factor of {}; edit the study instead", kv, key, file));
     const YamlDocument value = parse_yaml_document(kv.substr(eq + 1), "--set " + key);
     doc.json["defaults"][key] = value.json;
   }

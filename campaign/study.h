@@ -11,9 +11,9 @@
 namespace rockcut {
 
 struct JobSpec {
-  std::string id;   // job_id(params)
-  Params params;    // fully resolved
-  Params levels;    // the factor values (and point keys) that made it: its label
+  std::string id;  // job_id(params)
+  Params params;   // fully resolved
+  Params levels;   // the factor values (and point keys) that made it: its label
   std::string label() const;
 };
 

@@ -1,11 +1,11 @@
 // Validation of a study document against schemas/study.schema.json (valijson,
 // through its nlohmann-json adapter), with each error mapped back to its YAML position.
 // Alone in its file: GCC 12 raises a false -Wrestrict inside valijson's json_pointer.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <regex>
 #include <set>
-
-#include <fmt/format.h>
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
 #include <valijson/schema_parser.hpp>
@@ -31,9 +31,7 @@ const valijson::Schema& study_schema() {
   return *schema;
 }
 
-bool is_wrapper(const std::string& d) {
-  return d.rfind("Failed to validate", 0) == 0;
-}
+bool is_wrapper(const std::string& d) { return d.rfind("Failed to validate", 0) == 0; }
 
 }  // namespace
 
@@ -69,7 +67,8 @@ std::vector<std::string> schema_errors(const YamlDocument& doc) {
       ptr += "/" + pointer_token(m[1].str());
     const bool unknown_key = d.find("could not be validated") != std::string::npos;
     std::string why = unknown_key ? "unknown key" : d;
-    if (d.rfind("Failed to match against any enum values", 0) == 0) why = "not one of the allowed values";
+    if (d.rfind("Failed to match against any enum values", 0) == 0)
+      why = "not one of the allowed values";
     // An unknown key is pointed at itself, anything else at its value.
     const bool keyed = unknown_key && doc.positions.count(ptr + "#key") > 0;
     const std::string line =

@@ -1,14 +1,14 @@
 #include "campaign/yaml_json.h"
 
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <fstream>
 #include <regex>
 #include <sstream>
-
-#include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
 
 namespace rockcut {
 
@@ -28,7 +28,8 @@ nlohmann::ordered_json typed_scalar(const YAML::Node& n) {
   static const std::regex false_re("false|False|FALSE");
   static const std::regex int_re("[-+]?[0-9]+");
   static const std::regex float_re(
-      "[-+]?(\\.[0-9]+|[0-9]+(\\.[0-9]*)?)([eE][-+]?[0-9]+)?|[-+]?\\.(inf|Inf|INF)|\\.(nan|NaN|NAN)");
+      "[-+]?(\\.[0-9]+|[0-9]+(\\.[0-9]*)?)([eE][-+]?[0-9]+)?|[-+]?\\.(inf|Inf|INF)|\\.(nan|NaN|"
+      "NAN)");
   if (std::regex_match(s, null_re)) return nullptr;
   if (std::regex_match(s, true_re)) return true;
   if (std::regex_match(s, false_re)) return false;
@@ -69,8 +70,9 @@ struct Converter {
           if (o.contains(key)) {
             // yaml-cpp accepts a repeated key silently and keeps the first.
             const SourcePosition again = position_of(kv.first);
-            throw InputError(fmt::format("{}:{}:{}: key '{}' is given twice (first at {})", doc.file,
-                                         again.line, again.column, key, doc.where(child + "#key")));
+            throw InputError(fmt::format("{}:{}:{}: key '{}' is given twice (first at {})",
+                                         doc.file, again.line, again.column, key,
+                                         doc.where(child + "#key")));
           }
           doc.positions[child + "#key"] = position_of(kv.first);
           o[key] = convert(kv.second, child);
@@ -103,9 +105,12 @@ std::string key_path(const std::string& pointer) {
 std::string pointer_token(const std::string& key) {
   std::string out;
   for (char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
   }
   return out;
 }
@@ -119,9 +124,12 @@ std::string YamlDocument::where(const std::string& pointer) const {
     if (p.empty()) return file;
     const auto hash = p.rfind('#');
     const auto slash = p.rfind('/');
-    if (hash != std::string::npos && (slash == std::string::npos || hash > slash)) p.erase(hash);
-    else if (slash != std::string::npos) p.erase(slash);
-    else p.clear();
+    if (hash != std::string::npos && (slash == std::string::npos || hash > slash))
+      p.erase(hash);
+    else if (slash != std::string::npos)
+      p.erase(slash);
+    else
+      p.clear();
   }
 }
 

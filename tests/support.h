@@ -2,6 +2,7 @@
 // for hand-derived checks (no damping, one thread).
 #pragma once
 
+#include <SQLiteCpp/Database.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -11,10 +12,8 @@
 #include <string>
 #include <vector>
 
-#include <SQLiteCpp/Database.h>
-
 #include "campaign/schemas.h"
-#include "core/simulation.h"
+#include "core/engine/simulation.h"
 
 namespace rockcut::testing_support {
 
@@ -47,8 +46,9 @@ inline void write_schema_v1_database(const std::string& path) {
   SQLite::Database d(path, SQLite::OPEN_READWRITE | SQLite::OPEN_CREATE);
   d.exec(std::string(kDatabaseMigrations[0].second));
   d.exec("PRAGMA user_version = 1");
-  d.exec("INSERT INTO jobs (job_id, kind, params_json, dim, doc_mm, status) "
-         "VALUES ('a1', 'cut', '{}', '3d', 1.0, 'done')");
+  d.exec(
+      "INSERT INTO jobs (job_id, kind, params_json, dim, doc_mm, status) "
+      "VALUES ('a1', 'cut', '{}', '3d', 1.0, 'done')");
   d.exec("INSERT INTO cut_results (job_id, pass, e_mpa, result_json) VALUES ('a1', 1, 42.0, '{}')");
 }
 

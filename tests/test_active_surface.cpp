@@ -7,8 +7,8 @@
 #include <numbers>
 #include <string>
 
-#include "core/active_surface.h"
-#include "core/cutter.h"
+#include "core/cutting/active_surface.h"
+#include "core/cutting/cutter.h"
 
 namespace rockcut {
 namespace {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "campaign/analysis.h"
+#include "campaign/analysis/analysis.h"
 
 namespace rockcut {
 namespace {

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/benchmark.h"
-#include "core/material.h"
+#include "core/rock/benchmark.h"
+#include "core/rock/material.h"
 
 namespace rockcut {
 namespace {

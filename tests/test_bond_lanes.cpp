@@ -6,9 +6,9 @@
 
 #include <cmath>
 
-#include "core/bond_lanes.h"
-#include "core/dimension.h"
-#include "core/random.h"
+#include "core/base/random.h"
+#include "core/engine/bond_lanes.h"
+#include "core/engine/dimension.h"
 
 namespace rockcut {
 namespace {

@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "core/contact_linear.h"
-#include "core/dimension.h"
-#include "core/parallel_bond.h"
-#include "core/random.h"
-#include "core/simulation.h"
-#include "core/specimen_generation.h"
+#include "core/base/random.h"
+#include "core/engine/contact_linear.h"
+#include "core/engine/dimension.h"
+#include "core/engine/parallel_bond.h"
+#include "core/engine/simulation.h"
+#include "core/rock/specimen_generation.h"
 #include "tests/support.h"
 
 namespace rockcut {
@@ -576,8 +576,9 @@ TEST(Bonds, LooseDebrisJoinsNothingWhenCompactionIsAsked) {
   SimulationParams params = testing_support::hand_check_params(kEc, 3.0, 0.5);
   params.skin = r;  // the pair lists reach the face diagonals (a gap of 0.687 r)
   Simulation<Space3D> sim(params);
-  for (int k = 0; k < 8; ++k) sim.add_particle(Vec3(a * (k & 1), a * ((k >> 1) & 1), a * (k >> 2)), r);
-  sim.add_particle(Vec3(-a, 0, 0), r);                  // 8: touches corner 0 only
+  for (int k = 0; k < 8; ++k)
+    sim.add_particle(Vec3(a * (k & 1), a * ((k >> 1) & 1), a * (k >> 2)), r);
+  sim.add_particle(Vec3(-a, 0, 0), r);                // 8: touches corner 0 only
   sim.add_particle(Vec3(-2 * a - 0.3 * r, 0, 0), r);  // 9: no contact with 8, bonded to it
   sim.step();
   std::vector<std::uint32_t> at(10);  // storage index of each ball as added
@@ -607,7 +608,8 @@ TEST(Bonds, LooseDebrisJoinsNothingWhenCompactionIsAsked) {
 
   // A grain held by an intact bond is never loose: 8, bonded to 9, joins the cube again.
   Simulation<Space3D> held(testing_support::hand_check_params(kEc, 3.0, 0.5));
-  for (int k = 0; k < 8; ++k) held.add_particle(Vec3(a * (k & 1), a * ((k >> 1) & 1), a * (k >> 2)), r);
+  for (int k = 0; k < 8; ++k)
+    held.add_particle(Vec3(a * (k & 1), a * ((k >> 1) & 1), a * (k >> 2)), r);
   held.add_particle(Vec3(-a, 0, 0), r);
   held.add_particle(Vec3(-2 * a - 0.3 * r, 0, 0), r);
   held.add_bond(8, 9, r, 1e30, 1e30);

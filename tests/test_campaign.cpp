@@ -1,6 +1,9 @@
 // Campaigns end to end on tiny 2D jobs: storage and migrations, resume, failure
 // isolation, one writer at a time, kill -9 in the middle, query filters, and results
 // that do not depend on how the cores are split between and inside jobs.
+#include <SQLiteCpp/Database.h>
+#include <SQLiteCpp/Statement.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -8,13 +11,9 @@
 
 #include <chrono>
 #include <filesystem>
-#include <iterator>
 #include <fstream>
+#include <iterator>
 #include <thread>
-
-#include <SQLiteCpp/Database.h>
-#include <SQLiteCpp/Statement.h>
-#include <fmt/format.h>
 
 #include "campaign/query.h"
 #include "campaign/runner.h"
@@ -36,7 +35,8 @@ constexpr const char* kSlowCut = "{dim: 2d, fidelity: test, cut_length_mm: 3}";
 std::string tiny_study(const std::string& extra = "", const std::string& defaults = kFastCut) {
   return std::string(R"(study: tiny
 kind: cut
-defaults: )") + defaults + R"(
+defaults: )") +
+         defaults + R"(
 factors:
   confinement_mpa: [0, 5]
   doc_mm: [0.5, 1.0, 1.5]
@@ -70,9 +70,11 @@ TEST_F(Campaign, AnOlderDatabaseKeepsItsResultsThroughTheMigrations) {
   testing_support::write_schema_v1_database(db);
   CampaignStore s(db);
   EXPECT_EQ(s.schema_version(), CampaignStore::latest_schema_version());
-  EXPECT_EQ(s.db().execAndGet("SELECT e_mpa FROM v_cut_results WHERE job_id = 'a1'").getDouble(), 42.0);
+  EXPECT_EQ(s.db().execAndGet("SELECT e_mpa FROM v_cut_results WHERE job_id = 'a1'").getDouble(),
+            42.0);
   // Jobs from before the slab setup existed were block cuts.
-  EXPECT_EQ(s.db().execAndGet("SELECT setup FROM v_cut_results WHERE job_id = 'a1'").getString(), "block");
+  EXPECT_EQ(s.db().execAndGet("SELECT setup FROM v_cut_results WHERE job_id = 'a1'").getString(),
+            "block");
 }
 
 TEST_F(Campaign, SnapshotsAreRecordedPerPassAndExist) {
@@ -81,20 +83,24 @@ kind: cut
 defaults: {dim: 2d, fidelity: test, cut_length_mm: 3, velocity_m_s: 4, doc_mm: 1}
 factors:
   confinement_mpa: [0]
-)", "snaps.yaml");
+)",
+                               "snaps.yaml");
   const std::string db = file("snaps.db");
   RunOptions o = options();
   o.snapshots = true;
   ASSERT_EQ(run_study(st, db, o).succeeded, 1u);
   SQLite::Database d(db, SQLite::OPEN_READONLY);
-  SQLite::Statement q(d, "SELECT kind, pass, path FROM job_files WHERE kind LIKE 'snapshot_%' ORDER BY kind");
+  SQLite::Statement q(
+      d, "SELECT kind, pass, path FROM job_files WHERE kind LIKE 'snapshot_%' ORDER BY kind");
   std::vector<std::string> kinds;
   while (q.executeStep()) {
     kinds.push_back(q.getColumn(0).getString());
     EXPECT_EQ(q.getColumn(1).getInt(), 1);
-    EXPECT_TRUE(std::filesystem::is_regular_file(q.getColumn(2).getString())) << q.getColumn(2).getString();
+    EXPECT_TRUE(std::filesystem::is_regular_file(q.getColumn(2).getString()))
+        << q.getColumn(2).getString();
   }
-  EXPECT_EQ(kinds, (std::vector<std::string>{"snapshot_cracks", "snapshot_cutter", "snapshot_particles"}));
+  EXPECT_EQ(kinds,
+            (std::vector<std::string>{"snapshot_cracks", "snapshot_cutter", "snapshot_particles"}));
 }
 
 TEST_F(Campaign, RunsStoresAndSkipsFinishedJobs) {
@@ -120,7 +126,8 @@ TEST_F(Campaign, RunsStoresAndSkipsFinishedJobs) {
   // Each stored file's checksum is the file's.
   SQLite::Database d(db, SQLite::OPEN_READONLY);
   SQLite::Statement q(d, "SELECT path, checksum FROM job_files");
-  while (q.executeStep()) EXPECT_EQ(file_checksum(q.getColumn(0).getString()), q.getColumn(1).getString());
+  while (q.executeStep())
+    EXPECT_EQ(file_checksum(q.getColumn(0).getString()), q.getColumn(1).getString());
 }
 
 TEST_F(Campaign, AFailingJobIsRecordedAndTheOthersFinish) {
@@ -137,7 +144,8 @@ defaults: {dim: 2d, fidelity: test, cut_length_mm: 3}
 factors:
   material: [stable, edited]
   doc_mm: [0.5, 1.0]
-)", "two-cards.yaml", cards);
+)",
+                               "two-cards.yaml", cards);
   ASSERT_EQ(st.jobs.size(), 4u);
   {
     std::ofstream edit(cards + "/edited.yaml", std::ios::app);
@@ -163,7 +171,8 @@ factors:
   ASSERT_EQ(status.size(), 1u);
   EXPECT_EQ(status[0]["failed"], 2);
   ASSERT_EQ(status[0]["failed_jobs"].size(), 2u);
-  EXPECT_NE(status[0]["failed_jobs"][0]["error"].get<std::string>().find("has changed since"), std::string::npos)
+  EXPECT_NE(status[0]["failed_jobs"][0]["error"].get<std::string>().find("has changed since"),
+            std::string::npos)
       << status[0]["failed_jobs"][0].dump();
   EXPECT_EQ(count(db, "SELECT COUNT(*) FROM cut_results"), 2);
   EXPECT_EQ(count(db, "SELECT COUNT(*) FROM job_runs"), 2);
@@ -241,7 +250,8 @@ TEST_F(Campaign, QueryFiltersColumnsAndRefusesUnknownColumns) {
   QueryOptions sql;
   // Any read-only statement; the fast cut's shallow atmospheric job may meet no rock at
   // all on another build's round-off, so count results, not positive energies.
-  sql.sql = "SELECT COUNT(*) AS n FROM v_cut_results WHERE e_mpa IS NOT NULL AND confinement_mpa = 5";
+  sql.sql =
+      "SELECT COUNT(*) AS n FROM v_cut_results WHERE e_mpa IS NOT NULL AND confinement_mpa = 5";
   EXPECT_EQ(query_database(db, sql)[0]["n"], 3);
   sql.sql = "DELETE FROM jobs";
   EXPECT_ANY_THROW(query_database(db, sql));

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "campaign/compare.h"
+#include "campaign/analysis/compare.h"
 #include "support.h"
 
 namespace rockcut {

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "core/confinement.h"
-#include "core/random.h"
+#include "core/base/random.h"
+#include "core/cutting/confinement.h"
 
 namespace rockcut {
 namespace {

@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "core/material.h"
-#include "core/random.h"
-#include "core/simulation.h"
-#include "core/specimen.h"
-#include "core/specimen_generation.h"
+#include "core/base/random.h"
+#include "core/engine/simulation.h"
+#include "core/engine/specimen.h"
+#include "core/rock/material.h"
+#include "core/rock/specimen_generation.h"
 
 namespace rockcut {
 namespace {

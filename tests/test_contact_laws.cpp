@@ -8,12 +8,12 @@
 #include <set>
 #include <vector>
 
-#include "core/contact_linear.h"
-#include "core/dimension.h"
-#include "core/pair_kinematics.h"
-#include "core/random.h"
-#include "core/simulation.h"
-#include "core/walls.h"
+#include "core/base/random.h"
+#include "core/engine/contact_linear.h"
+#include "core/engine/dimension.h"
+#include "core/engine/pair_kinematics.h"
+#include "core/engine/simulation.h"
+#include "core/engine/walls.h"
 #include "tests/support.h"
 
 namespace rockcut {

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <limits>
 
-#include "core/active_surface.h"
-#include "core/cut_container.h"
-#include "core/cutting.h"
-#include "core/material.h"
+#include "core/cutting/active_surface.h"
+#include "core/cutting/cut_container.h"
+#include "core/cutting/cutting.h"
+#include "core/rock/material.h"
 
 namespace rockcut {
 namespace {

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/cut_signal.h"
+#include "core/cutting/cut_signal.h"
 
 namespace rockcut {
 namespace {

@@ -10,8 +10,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/cutter.h"
-#include "core/walls.h"
+#include "core/cutting/cutter.h"
+#include "core/engine/walls.h"
 
 namespace rockcut {
 namespace {
@@ -226,7 +226,7 @@ TEST(CutterFaces, TrianglesAreWoundOutwardAndClose) {
   }
 }
 
-// A wall touches a ball at one point, that of its nearest face (core/simulation.cpp):
+// A wall touches a ball at one point, that of its nearest face (core/engine/simulation.cpp):
 // exact for a convex body only, so every shape must be one. Each vertex lies on or
 // behind the plane of every triangle (3D) or the line of every segment (2D).
 TEST(CutterFaces, EveryShapeIsConvex) {

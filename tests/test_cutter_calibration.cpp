@@ -6,7 +6,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "core/cutter_calibration.h"
+#include "core/cutting/cutter_calibration.h"
 #include "support.h"
 
 namespace rockcut {

@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <vector>
 
-#include "core/cutting.h"
-#include "core/material.h"
-#include "core/simulation.h"
+#include "core/cutting/cutting.h"
+#include "core/engine/simulation.h"
+#include "core/rock/material.h"
 
 namespace rockcut {
 namespace {

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "campaign/slurm.h"
-#include "core/fingerprint.h"
+#include "core/io/fingerprint.h"
 
 namespace rockcut {
 namespace {

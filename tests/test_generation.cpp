@@ -15,11 +15,11 @@
 #include <utility>
 #include <vector>
 
-#include "core/cutting.h"
-#include "core/material.h"
-#include "core/specimen.h"
-#include "core/specimen_generation.h"
-#include "core/specimen_io.h"
+#include "core/cutting/cutting.h"
+#include "core/engine/specimen.h"
+#include "core/rock/material.h"
+#include "core/rock/specimen_generation.h"
+#include "core/rock/specimen_io.h"
 
 namespace rockcut {
 namespace {

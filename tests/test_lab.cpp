@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <numbers>
 
-#include "core/calibration.h"
-#include "core/lab.h"
-#include "core/material.h"
-#include "core/mohr_coulomb.h"
+#include "core/lab/calibration.h"
+#include "core/lab/lab.h"
+#include "core/lab/mohr_coulomb.h"
+#include "core/rock/material.h"
 
 namespace rockcut {
 namespace {
@@ -91,7 +91,8 @@ TEST(Lab, RefusesNegativeConfinement) {
 // sigma1 = 2 c cos(phi) / (1 - sin(phi)) + sigma3 (1 + sin(phi)) / (1 - sin(phi)).
 double mohr_coulomb_sigma1(double c, double phi_deg, double s3) {
   const double p = phi_deg * std::numbers::pi / 180.0;
-  return 2.0 * c * std::cos(p) / (1.0 - std::sin(p)) + s3 * (1.0 + std::sin(p)) / (1.0 - std::sin(p));
+  return 2.0 * c * std::cos(p) / (1.0 - std::sin(p)) +
+         s3 * (1.0 + std::sin(p)) / (1.0 - std::sin(p));
 }
 
 TEST(MohrCoulomb, RecoversCohesionAndFrictionFromExactCircles) {

@@ -2,7 +2,7 @@
 // transposes; they must put every double exactly where the element-by-element copy does.
 #include <gtest/gtest.h>
 
-#include "core/lane_transpose.h"
+#include "core/engine/lane_transpose.h"
 
 namespace rockcut {
 namespace {

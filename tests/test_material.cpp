@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "core/material.h"
+#include "core/rock/material.h"
 
 namespace rockcut {
 namespace {
@@ -249,13 +249,12 @@ TEST(Material, OptionalKeysTakeTheStructDefaults) {
 TEST(Material, ShippedCardsMakeTheCutterStifferThanAGrain) {
   for (const char* name : {"vosges-3d", "vosges-2d", "pfc-vosges-3d", "pfc-vosges-2d"}) {
     const Material m = shipped(name);
-    const double kn_grain = m.dim == 3 ? 4.0 * m.radius_max * m.contact_modulus
-                                       : 2.0 * 1.0 * m.contact_modulus;
+    const double kn_grain =
+        m.dim == 3 ? 4.0 * m.radius_max * m.contact_modulus : 2.0 * 1.0 * m.contact_modulus;
     EXPECT_GT(m.cutter_normal_stiffness, 5.0 * kn_grain) << name;
     EXPECT_GT(default_cutter_normal_stiffness(m.dim), 5.0 * kn_grain) << name;
   }
-  const Material no_cutter_2d = parse_material(
-      replaced(kCard, "dim: 3", "dim: 2"), "card.yaml");
+  const Material no_cutter_2d = parse_material(replaced(kCard, "dim: 3", "dim: 2"), "card.yaml");
   EXPECT_EQ(no_cutter_2d.cutter_normal_stiffness, default_cutter_normal_stiffness(2));
 }
 

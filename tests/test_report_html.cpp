@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "campaign/report_html.h"
-#include "core/xml_escape.h"
+#include "campaign/analysis/report_html.h"
+#include "core/io/xml_escape.h"
 
 namespace rockcut {
 namespace {

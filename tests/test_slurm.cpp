@@ -3,6 +3,9 @@
 // suite, as two shards and as one local run. The SlurmCluster tests submit to a real
 // Slurm cluster and run only where one is configured (SLURM_CONF set, sbatch on PATH),
 // e.g. through scripts/slurm-integration.sh.
+#include <SQLiteCpp/Database.h>
+#include <SQLiteCpp/Statement.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -12,10 +15,6 @@
 #include <iterator>
 #include <map>
 #include <string>
-
-#include <SQLiteCpp/Database.h>
-#include <SQLiteCpp/Statement.h>
-#include <fmt/format.h>
 
 #include "campaign/merge.h"
 #include "campaign/query.h"
@@ -51,7 +50,8 @@ QueryOptions result_columns() {
 std::string dump(const std::string& db) {
   SQLite::Database d(db, SQLite::OPEN_READONLY);
   std::string out;
-  for (const char* t : {"campaigns", "jobs", "campaign_jobs", "cut_results", "lab_results", "job_runs", "job_files"}) {
+  for (const char* t : {"campaigns", "jobs", "campaign_jobs", "cut_results", "lab_results",
+                        "job_runs", "job_files"}) {
     SQLite::Statement cols(d, fmt::format("SELECT COUNT(*) FROM pragma_table_info('{}')", t));
     cols.executeStep();
     const int n = cols.getColumn(0).getInt();
@@ -143,10 +143,11 @@ TEST_F(Merge, ShardsMergedEqualALocalRun) {
   ASSERT_EQ(status.size(), 1u);
   EXPECT_EQ(status[0]["done"], 4);
   // The design, provenance and files are the local run's too.
-  for (const char* sql : {"SELECT group_concat(job_id || ':' || position || ':' || label, ',') FROM "
-                          "(SELECT * FROM campaign_jobs ORDER BY position)",
-                          "SELECT group_concat(job_id || ':' || particles || ':' || steps, ',') FROM "
-                          "(SELECT * FROM job_runs ORDER BY job_id)"}) {
+  for (const char* sql :
+       {"SELECT group_concat(job_id || ':' || position || ':' || label, ',') FROM "
+        "(SELECT * FROM campaign_jobs ORDER BY position)",
+        "SELECT group_concat(job_id || ':' || particles || ':' || steps, ',') FROM "
+        "(SELECT * FROM job_runs ORDER BY job_id)"}) {
     SQLite::Database a(into, SQLite::OPEN_READONLY), b(local(), SQLite::OPEN_READONLY);
     EXPECT_EQ(a.execAndGet(sql).getString(), b.execAndGet(sql).getString()) << sql;
   }
@@ -181,17 +182,21 @@ TEST_F(Merge, ADoneJobIsNeverReplaced) {
   // A later attempt of the same job failed in some shard.
   const std::string bad = copy(shard(1), "bad.db");
   const std::string id = job_at(bad, 1);
-  exec(bad, fmt::format("DELETE FROM cut_results WHERE job_id = '{0}'; DELETE FROM job_runs WHERE job_id = '{0}'; "
-                        "DELETE FROM job_files WHERE job_id = '{0}'; UPDATE jobs SET status = 'failed', "
-                        "error = 'later failure', error_kind = 'simulation', finished_at = '2999-01-01T00:00:00Z' "
-                        "WHERE job_id = '{0}'",
-                        id));
+  exec(bad,
+       fmt::format("DELETE FROM cut_results WHERE job_id = '{0}'; DELETE FROM job_runs WHERE "
+                   "job_id = '{0}'; "
+                   "DELETE FROM job_files WHERE job_id = '{0}'; UPDATE jobs SET status = 'failed', "
+                   "error = 'later failure', error_kind = 'simulation', finished_at = "
+                   "'2999-01-01T00:00:00Z' "
+                   "WHERE job_id = '{0}'",
+                   id));
   const MergeSummary m = merge_databases({bad}, into);
   EXPECT_EQ(m.jobs_replaced, 0u);
   EXPECT_EQ(dump(into), before);
   EXPECT_EQ(count(into, "SELECT COUNT(*) FROM cut_results WHERE job_id = '" + id + "'"), 1);
   // Nor by a pending one (a shard whose task never got to it).
-  exec(bad, "UPDATE jobs SET status = 'pending', error = NULL, error_kind = NULL WHERE job_id = '" + id + "'");
+  exec(bad, "UPDATE jobs SET status = 'pending', error = NULL, error_kind = NULL WHERE job_id = '" +
+                id + "'");
   EXPECT_FALSE(merge_databases({bad}, into).changed());
   EXPECT_EQ(dump(into), before);
 }
@@ -200,16 +205,22 @@ TEST_F(Merge, FinishedOrFailedRowsReplaceOpenOnes) {
   // The target holds shard 0 only: shard 1's jobs are pending there.
   const std::string into = copy(shard(0), "target.db");
   const std::string id = job_at(into, 1);
-  ASSERT_EQ(count(into, "SELECT COUNT(*) FROM jobs WHERE status = 'pending' AND job_id = '" + id + "'"), 1);
+  ASSERT_EQ(
+      count(into, "SELECT COUNT(*) FROM jobs WHERE status = 'pending' AND job_id = '" + id + "'"),
+      1);
   // A shard in which that job failed: the failure replaces 'pending', with its reason.
   const std::string failed = copy(shard(1), "failed.db");
-  exec(failed, fmt::format("DELETE FROM cut_results WHERE job_id = '{0}'; DELETE FROM job_runs WHERE job_id = '{0}'; "
-                           "DELETE FROM job_files WHERE job_id = '{0}'; UPDATE jobs SET status = 'failed', "
-                           "error = 'it broke', error_kind = 'simulation' WHERE job_id = '{0}'",
-                           id));
+  exec(failed,
+       fmt::format("DELETE FROM cut_results WHERE job_id = '{0}'; DELETE FROM job_runs WHERE "
+                   "job_id = '{0}'; "
+                   "DELETE FROM job_files WHERE job_id = '{0}'; UPDATE jobs SET status = 'failed', "
+                   "error = 'it broke', error_kind = 'simulation' WHERE job_id = '{0}'",
+                   id));
   merge_databases({failed}, into);
-  EXPECT_EQ(count(into, "SELECT COUNT(*) FROM jobs WHERE status = 'failed' AND error = 'it broke' AND job_id = '" +
-                            id + "'"),
+  EXPECT_EQ(count(into,
+                  "SELECT COUNT(*) FROM jobs WHERE status = 'failed' AND error = 'it broke' AND "
+                  "job_id = '" +
+                      id + "'"),
             1);
   EXPECT_EQ(count(into, "SELECT COUNT(*) FROM jobs WHERE status = 'done'"), 3);
   // The real shard's 'done' replaces the failure, results and provenance included.
@@ -218,7 +229,8 @@ TEST_F(Merge, FinishedOrFailedRowsReplaceOpenOnes) {
   EXPECT_EQ(m.results_copied, 1u);
   EXPECT_EQ(m.done, 4u);
   EXPECT_EQ(count(into, "SELECT COUNT(*) FROM jobs WHERE error IS NOT NULL"), 0);
-  EXPECT_EQ(query_database(into, result_columns()).dump(), query_database(local(), result_columns()).dump());
+  EXPECT_EQ(query_database(into, result_columns()).dump(),
+            query_database(local(), result_columns()).dump());
   SQLite::Database d(into, SQLite::OPEN_READONLY);
   EXPECT_EQ(d.execAndGet("PRAGMA integrity_check").getString(), "ok");
 }
@@ -245,7 +257,8 @@ TEST_F(Merge, TheJobsOfADeadTaskAreFailedUntilItsShardIsMerged) {
   std::vector<JobState> states = CampaignStore(into).jobs_of("tinymerge");
   EXPECT_EQ(tasks_with_work(states, 2, false), std::vector<int>{1});
   // Array task 1 timed out: its open jobs fail with the reason, task 0's stay done.
-  EXPECT_EQ(mark_task_jobs_failed(into, "tinymerge", 2, {{1, "Slurm array task 7_1 ended TIMEOUT"}}), 2u);
+  EXPECT_EQ(
+      mark_task_jobs_failed(into, "tinymerge", 2, {{1, "Slurm array task 7_1 ended TIMEOUT"}}), 2u);
   const auto st = database_status(into);
   EXPECT_EQ(st[0]["failed"], 2);
   EXPECT_EQ(st[0]["done"], 2);
@@ -267,7 +280,8 @@ TEST_F(Merge, RecordsHowTasksEndedFromScontrolOrTheTasksOwnMarkers) {
   const std::string into = copy(shard(0), "target.db");  // positions 0 and 2 done, 1 and 3 pending
   const std::string folder = file("tinymerge-slurm");
   fs::create_directories(folder + "/tasks");
-  std::ofstream(folder + "/submission.json") << R"({"study": "tinymerge", "shards": 4, "submissions": []})";
+  std::ofstream(folder + "/submission.json")
+      << R"({"study": "tinymerge", "shards": 4, "submissions": []})";
   std::ofstream(folder + "/tasks/9_0.started") << "2024-05-01T10:00:00Z on n1 as job 10\n";
   std::ofstream(folder + "/tasks/9_0.exit") << "0 2024-05-01T10:00:09Z\n";
   std::ofstream(folder + "/tasks/9_1.started") << "2024-05-01T10:00:00Z on n2 as job 11\n";
@@ -275,8 +289,10 @@ TEST_F(Merge, RecordsHowTasksEndedFromScontrolOrTheTasksOwnMarkers) {
   fs::create_directories(bin);
   std::ofstream(bin + "/scontrol")
       << "#!/bin/sh\n"
-         "echo 'JobId=9 ArrayJobId=9 ArrayTaskId=3 JobState=TIMEOUT Reason=TimeLimit ExitCode=0:15 RunTime=00:10:01'\n"
-         "echo 'JobId=12 ArrayJobId=9 ArrayTaskId=2 JobState=COMPLETED Reason=None ExitCode=0:0 RunTime=00:00:04'\n";
+         "echo 'JobId=9 ArrayJobId=9 ArrayTaskId=3 JobState=TIMEOUT Reason=TimeLimit ExitCode=0:15 "
+         "RunTime=00:10:01'\n"
+         "echo 'JobId=12 ArrayJobId=9 ArrayTaskId=2 JobState=COMPLETED Reason=None ExitCode=0:0 "
+         "RunTime=00:00:04'\n";
   fs::permissions(bin + "/scontrol", fs::perms::owner_all);
   const std::string path = std::getenv("PATH");
   setenv("PATH", (bin + ":" + path).c_str(), 1);
@@ -294,9 +310,11 @@ TEST_F(Merge, RecordsHowTasksEndedFromScontrolOrTheTasksOwnMarkers) {
   EXPECT_TRUE(fs::exists(folder + "/tasks-9.json"));
   const auto st = database_status(into);
   ASSERT_EQ(st[0]["failed_jobs"].size(), 2u);
-  EXPECT_NE(st[0]["failed_jobs"][0]["error"].get<std::string>().find("task 9_1 started"), std::string::npos)
+  EXPECT_NE(st[0]["failed_jobs"][0]["error"].get<std::string>().find("task 9_1 started"),
+            std::string::npos)
       << st[0]["failed_jobs"][0].dump();
-  EXPECT_NE(st[0]["failed_jobs"][1]["error"].get<std::string>().find("task 9_3 ended TIMEOUT"), std::string::npos)
+  EXPECT_NE(st[0]["failed_jobs"][1]["error"].get<std::string>().find("task 9_3 ended TIMEOUT"),
+            std::string::npos)
       << st[0]["failed_jobs"][1].dump();
 }
 
@@ -318,13 +336,17 @@ TEST(SlurmScripts, TaskRangesAndWork) {
 TEST(SlurmScripts, ReadsHowArrayTasksEnded) {
   // `scontrol -o show job 40` after the array's tasks ended (fields cut down).
   const std::string text =
-      "JobId=41 ArrayJobId=40 ArrayTaskId=1 JobName=rockcut-x UserId=root(0) JobState=COMPLETED Reason=None "
-      "Dependency=(null) ExitCode=0:0 RunTime=00:00:12 TimeLimit=00:10:00 StartTime=2024-05-01T10:00:00\n"
-      "JobId=42 ArrayJobId=40 ArrayTaskId=2 JobName=rockcut-x JobState=FAILED Reason=NonZeroExitCode "
+      "JobId=41 ArrayJobId=40 ArrayTaskId=1 JobName=rockcut-x UserId=root(0) JobState=COMPLETED "
+      "Reason=None "
+      "Dependency=(null) ExitCode=0:0 RunTime=00:00:12 TimeLimit=00:10:00 "
+      "StartTime=2024-05-01T10:00:00\n"
+      "JobId=42 ArrayJobId=40 ArrayTaskId=2 JobName=rockcut-x JobState=FAILED "
+      "Reason=NonZeroExitCode "
       "ExitCode=4:0 RunTime=00:00:09 StartTime=2024-05-01T10:00:00\n"
       "JobId=43 ArrayJobId=40 ArrayTaskId=3 JobName=rockcut-x JobState=TIMEOUT Reason=TimeLimit "
       "ExitCode=0:15 RunTime=00:10:02 StartTime=2024-05-01T10:00:00 WorkDir=/data/with space/x\n"
-      "JobId=44 ArrayJobId=40 ArrayTaskId=4 JobName=rockcut-x JobState=FAILED Reason=NonZeroExitCode "
+      "JobId=44 ArrayJobId=40 ArrayTaskId=4 JobName=rockcut-x JobState=FAILED "
+      "Reason=NonZeroExitCode "
       "ExitCode=1:0 RunTime=00:00:00 StartTime=2024-05-01T10:00:00\n"
       "JobId=40 ArrayJobId=40 ArrayTaskId=5-6 JobName=rockcut-x JobState=CANCELLED Reason=None "
       "ExitCode=0:0 RunTime=00:00:00 StartTime=2024-05-01T10:01:00\n"
@@ -341,7 +363,7 @@ TEST(SlurmScripts, ReadsHowArrayTasksEnded) {
   EXPECT_EQ(outcome[1], "ok");
   EXPECT_EQ(outcome[2], "jobs-failed");  // rockcut's exit 4: the shard recorded its failures
   EXPECT_EQ(outcome[3], "failed");
-  EXPECT_EQ(outcome[4], "failed");       // died at once: still ran
+  EXPECT_EQ(outcome[4], "failed");  // died at once: still ran
   EXPECT_EQ(outcome[5], "never-ran");
   EXPECT_EQ(outcome[6], "never-ran");
   EXPECT_EQ(jobs[2].exit_code, "0:15");
@@ -393,8 +415,9 @@ TEST_F(SlurmScriptsDir, DryRunWritesScriptsThatRunTheShards) {
   unsetenv("SLURM_ARRAY_TASK_ID");
   unsetenv("SLURM_ARRAY_JOB_ID");
   EXPECT_EQ(task.status, 0) << task.err;
-  EXPECT_EQ(task.out, "run " + fs::absolute(study_file).string() + " --db " + sub.folder +
-                          "/shard-2.db --shard 2/3 --quiet --jobs 2 --threads-per-job 2 --set seed=2\n");
+  EXPECT_EQ(task.out,
+            "run " + fs::absolute(study_file).string() + " --db " + sub.folder +
+                "/shard-2.db --shard 2/3 --quiet --jobs 2 --threads-per-job 2 --set seed=2\n");
   // The task says when it started and how it ended, for the merge.
   EXPECT_TRUE(fs::exists(sub.folder + "/tasks/77_2.started"));
   std::ifstream exit_mark(sub.folder + "/tasks/77_2.exit");
@@ -408,8 +431,11 @@ TEST_F(SlurmScriptsDir, DryRunWritesScriptsThatRunTheShards) {
   EXPECT_EQ(p.out, "prepare " + fs::absolute(study_file).string() + " --threads 4 --set seed=2\n");
   std::ifstream in(sub.folder + "/scripts/prepare.sh");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("export ROCKCUT_CACHE_DIR=" + shell_quote(o.cache_dir) + "\n"), std::string::npos) << text;
-  EXPECT_EQ(run_command({"bash", sub.folder + "/scripts/array.sh"}).status, 1);  // not an array task
+  EXPECT_NE(text.find("export ROCKCUT_CACHE_DIR=" + shell_quote(o.cache_dir) + "\n"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(run_command({"bash", sub.folder + "/scripts/array.sh"}).status,
+            1);  // not an array task
 }
 
 // ---------------------------------------------------------------- a real cluster
@@ -422,9 +448,12 @@ bool have_slurm() {
 class SlurmCluster : public ScratchDirTest {
  protected:
   void SetUp() override {
-    if (!have_slurm()) GTEST_SKIP() << "no Slurm cluster (SLURM_CONF unset or no sbatch): scripts/slurm-integration.sh";
+    if (!have_slurm())
+      GTEST_SKIP()
+          << "no Slurm cluster (SLURM_CONF unset or no sbatch): scripts/slurm-integration.sh";
     ScratchDirTest::SetUp();
-    fs::permissions(dir_, fs::perms::all, fs::perm_options::add);  // slurmd runs the jobs as the submitter
+    fs::permissions(dir_, fs::perms::all,
+                    fs::perm_options::add);  // slurmd runs the jobs as the submitter
     study_file_ = file("study.yaml");
   }
   CommandResult rockcut(std::vector<std::string> args) const {
@@ -446,8 +475,9 @@ class SlurmCluster : public ScratchDirTest {
 TEST_F(SlurmCluster, SubmitWaitEqualsALocalRun) {
   std::ofstream(study_file_) << four_jobs("slurmtiny");
   const std::string db = file("campaign.db");
-  const CommandResult r = rockcut({"submit", study_file_, "--slurm", "--db", db, "--shards", "2", "--wait",
-                                   "--wait-timeout", "600", "--cache-dir", file("specimens"), "--format", "json"});
+  const CommandResult r =
+      rockcut({"submit", study_file_, "--slurm", "--db", db, "--shards", "2", "--wait",
+               "--wait-timeout", "600", "--cache-dir", file("specimens"), "--format", "json"});
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   const nlohmann::ordered_json out = nlohmann::ordered_json::parse(r.out);
   EXPECT_EQ(out["submission"]["shards"], 2);
@@ -457,11 +487,13 @@ TEST_F(SlurmCluster, SubmitWaitEqualsALocalRun) {
   EXPECT_EQ(out["status"]["done"], 4);
   EXPECT_TRUE(fs::exists(file("slurmtiny-slurm/shard-0.db")));
   EXPECT_TRUE(fs::exists(file("slurmtiny-slurm/shard-1.db")));
-  EXPECT_EQ(query_database(db, result_columns()).dump(), query_database(local_run("local.db"), result_columns()).dump());
+  EXPECT_EQ(query_database(db, result_columns()).dump(),
+            query_database(local_run("local.db"), result_columns()).dump());
   SQLite::Database d(db, SQLite::OPEN_READONLY);
   EXPECT_EQ(d.execAndGet("PRAGMA integrity_check").getString(), "ok");
   // Submitting again finds nothing to do.
-  const CommandResult again = rockcut({"submit", study_file_, "--slurm", "--db", db, "--format", "json"});
+  const CommandResult again =
+      rockcut({"submit", study_file_, "--slurm", "--db", db, "--format", "json"});
   ASSERT_EQ(again.status, 0) << again.err;
   EXPECT_EQ(nlohmann::ordered_json::parse(again.out)["task_count"], 0);
 }
@@ -471,9 +503,10 @@ TEST_F(SlurmCluster, ADeadTaskShowsInStatusAndARetryRunsOnlyIt) {
   const std::string db = file("campaign.db");
   // Task 1 cannot open its database (a folder stands where it goes): it dies at once.
   fs::create_directories(file("slurmdead-slurm/shard-1.db"));
-  const std::vector<std::string> submit = {"submit", study_file_, "--slurm", "--db", db, "--shards", "2",
-                                           "--no-prepare", "--wait", "--wait-timeout", "600", "--cache-dir",
-                                           file("specimens"), "--format", "json"};
+  const std::vector<std::string> submit = {
+      "submit",   study_file_,   "--slurm",         "--db",     db,
+      "--shards", "2",           "--no-prepare",    "--wait",   "--wait-timeout",
+      "600",      "--cache-dir", file("specimens"), "--format", "json"};
   const CommandResult r = rockcut(submit);
   ASSERT_EQ(r.status, 4) << r.out << r.err;  // not every job finished
   const nlohmann::ordered_json out = nlohmann::ordered_json::parse(r.out);
@@ -491,7 +524,12 @@ TEST_F(SlurmCluster, ADeadTaskShowsInStatusAndARetryRunsOnlyIt) {
   const std::string array = out["submission"]["array_job"];
   EXPECT_TRUE(fs::exists(file("slurmdead-slurm/tasks-" + array + ".json")));
   const std::string finished_before =
-      query_database(db, [] { QueryOptions q; q.sql = "SELECT job_id, finished_at FROM job_runs ORDER BY job_id"; return q; }())
+      query_database(db,
+                     [] {
+                       QueryOptions q;
+                       q.sql = "SELECT job_id, finished_at FROM job_runs ORDER BY job_id";
+                       return q;
+                     }())
           .dump();
 
   fs::remove(file("slurmdead-slurm/shard-1.db"));
@@ -505,12 +543,18 @@ TEST_F(SlurmCluster, ADeadTaskShowsInStatusAndARetryRunsOnlyIt) {
   EXPECT_EQ(out2["status"]["failed"], 0);
   // Task 0's jobs were not run again: their provenance is as it was.
   const std::string finished_after =
-      query_database(db, [] { QueryOptions q; q.sql = "SELECT job_id, finished_at FROM job_runs ORDER BY job_id"; return q; }())
+      query_database(db,
+                     [] {
+                       QueryOptions q;
+                       q.sql = "SELECT job_id, finished_at FROM job_runs ORDER BY job_id";
+                       return q;
+                     }())
           .dump();
   const auto before = nlohmann::ordered_json::parse(finished_before);
   for (const auto& row : before)
     EXPECT_NE(finished_after.find(row.dump()), std::string::npos) << row.dump();
-  EXPECT_EQ(query_database(db, result_columns()).dump(), query_database(local_run("local.db"), result_columns()).dump());
+  EXPECT_EQ(query_database(db, result_columns()).dump(),
+            query_database(local_run("local.db"), result_columns()).dump());
 }
 
 }  // namespace

@@ -1,7 +1,5 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
-
-#include "tests/support.h"
 #include <unistd.h>
 
 #include <atomic>
@@ -12,15 +10,15 @@
 #include <fstream>
 #include <latch>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "campaign/slurm.h"
-#include "core/specimen_io.h"
+#include "core/rock/specimen_io.h"
+#include "tests/support.h"
 
 namespace rockcut {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "campaign/job.h"
 #include "campaign/study.h"
-#include "core/cutting.h"
+#include "core/cutting/cutting.h"
 
 namespace rockcut {
 namespace {

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <set>
 
-#include "campaign/summary.h"
+#include "campaign/analysis/summary.h"
 #include "support.h"
 
 namespace rockcut {

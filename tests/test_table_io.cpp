@@ -1,6 +1,4 @@
 #include <gtest/gtest.h>
-
-#include "tests/support.h"
 #include <unistd.h>
 
 #include <bit>
@@ -16,7 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "core/table_io.h"
+#include "core/io/table_io.h"
+#include "tests/support.h"
 
 namespace rockcut {
 namespace {
@@ -136,7 +135,8 @@ TEST_F(TableIoTest, ReadCsvNamesTheLineOfABadField) {
     read_csv(file("bad.csv"));
     FAIL() << "a bad field was accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.csv:3: column 'peak_mpa': '12x'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bad.csv:3: column 'peak_mpa': '12x'"), std::string::npos)
+        << e.what();
   }
   std::ofstream(file("ragged.csv")) << "a,b\n1,2,3\n";
   EXPECT_THROW(read_csv(file("ragged.csv")), std::runtime_error);

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "campaign/slurm.h"
-#include "core/version.h"
+#include "core/base/version.h"
 
 namespace rockcut {
 namespace {

@@ -2,8 +2,6 @@
 // that read back exactly, empty inputs, atomic writes, the damage per ball of a run, and,
 // where Python's vtk module is installed, a read-back through VTK's own reader.
 #include <gtest/gtest.h>
-
-#include "tests/support.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,10 +20,11 @@
 #include <utility>
 #include <vector>
 
-#include "core/dimension.h"
-#include "core/simulation.h"
-#include "core/vtk_writer.h"
-#include "core/walls.h"
+#include "core/engine/dimension.h"
+#include "core/engine/simulation.h"
+#include "core/engine/walls.h"
+#include "core/io/vtk_writer.h"
+#include "tests/support.h"
 
 namespace rockcut {
 namespace {

@@ -8,10 +8,10 @@
 
 #include "campaign/cli/commands.h"
 #include "campaign/output.h"
-#include "core/benchmark.h"
-#include "core/material.h"
-#include "core/specimen_generation.h"
-#include "core/specimen_io.h"
+#include "core/rock/benchmark.h"
+#include "core/rock/material.h"
+#include "core/rock/specimen_generation.h"
+#include "core/rock/specimen_io.h"
 
 namespace rockcut::cli {
 

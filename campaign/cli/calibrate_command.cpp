@@ -7,11 +7,11 @@
 
 #include "campaign/cli/commands.h"
 #include "campaign/output.h"
-#include "core/calibration.h"
-#include "core/cutter_calibration.h"
-#include "core/data_paths.h"
-#include "core/file_publish.h"
-#include "core/version.h"
+#include "core/base/data_paths.h"
+#include "core/base/version.h"
+#include "core/cutting/cutter_calibration.h"
+#include "core/io/file_publish.h"
+#include "core/lab/calibration.h"
 
 namespace rockcut::cli {
 
@@ -63,7 +63,7 @@ nlohmann::ordered_json cutter_evaluation_json(const CuttingTarget& t, const Cutt
 }
 
 // `--target` of kind cutting: the cutter-rock friction of a calibrated rock card, fitted
-// on the target's reference points (core/cutter_calibration.h).
+// on the target's reference points (core/cutting/cutter_calibration.h).
 void run_cutting(const CalibrateArgs& a, OutputFormat f) {
   const CuttingTarget t = load_cutting_target(a.target);
   const std::string start_card = a.start.empty() ? "vosges-" + a.dim : a.start;

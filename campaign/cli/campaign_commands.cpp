@@ -13,7 +13,7 @@
 #include "campaign/runner.h"
 #include "campaign/slurm.h"
 #include "campaign/study.h"
-#include "core/cutting.h"
+#include "core/cutting/cutting.h"
 
 namespace rockcut::cli {
 
@@ -91,8 +91,10 @@ void plan(const PlanArgs& a) {
   }
   print_records(jobs, f);
   if (f == OutputFormat::Table)
-    fmt::print("\n{}: {} jobs, about {:.3g} particle-steps, ~{:.0f} core-seconds ({:.1f} min on 2 cores)\n",
-               s.name, s.jobs.size(), total_cost, total_s, total_s / 120.0);
+    fmt::print(
+        "\n{}: {} jobs, about {:.3g} particle-steps, ~{:.0f} core-seconds ({:.1f} min on 2 "
+        "cores)\n",
+        s.name, s.jobs.size(), total_cost, total_s, total_s / 120.0);
 }
 
 struct RunArgs {
@@ -172,7 +174,8 @@ void status(const StatusArgs& a) {
     print_records(st, f);
     return;
   }
-  nlohmann::ordered_json counts = nlohmann::ordered_json::array(), problems = nlohmann::ordered_json::array();
+  nlohmann::ordered_json counts = nlohmann::ordered_json::array(),
+                         problems = nlohmann::ordered_json::array();
   for (const auto& s : st) {
     counts.push_back({{"study", s["study"]},
                       {"total", s["total"]},
@@ -219,43 +222,54 @@ void query(QueryArgs a) {
 
 void add_campaign_commands(CLI::App& app) {
   auto p = std::make_shared<PlanArgs>();
-  CLI::App* plan_cmd = app.add_subcommand("plan", "expand a study into its jobs, with their estimated cost");
-  plan_cmd->add_option("study", p->study, "study file (YAML)")->required()->check(CLI::ExistingFile);
+  CLI::App* plan_cmd =
+      app.add_subcommand("plan", "expand a study into its jobs, with their estimated cost");
+  plan_cmd->add_option("study", p->study, "study file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   plan_cmd->add_option("--set", p->set, "KEY=VALUE: override a default of the study (repeatable)");
   plan_cmd->add_option("--format", p->format, "table | json | csv")->capture_default_str();
   plan_cmd->callback([p] { plan(*p); });
 
   auto r = std::make_shared<RunArgs>();
-  CLI::App* run_cmd = app.add_subcommand("run", "run a study's jobs into a database (resumes; skips finished jobs)");
+  CLI::App* run_cmd = app.add_subcommand(
+      "run", "run a study's jobs into a database (resumes; skips finished jobs)");
   run_cmd->add_option("study", r->study, "study file (YAML)")->required()->check(CLI::ExistingFile);
   run_cmd->add_option("--set", r->set, "KEY=VALUE: override a default of the study (repeatable)");
   run_cmd->add_option("--db", r->db, "database (default results/<study>.db)");
   run_cmd->add_option("--jobs", r->jobs, "jobs side by side (default: min(cores, jobs))");
-  run_cmd->add_option("--threads-per-job", r->threads_per_job, "threads in each job (default: cores / jobs)");
+  run_cmd->add_option("--threads-per-job", r->threads_per_job,
+                      "threads in each job (default: cores / jobs)");
   run_cmd->add_flag("--retry-failed", r->retry_failed, "run failed jobs again");
   run_cmd->add_flag("--force", r->force, "run every job again, finished ones too");
-  run_cmd->add_option("--shard", r->shard, "run only shard I of N (I/N): jobs whose position % N == I");
+  run_cmd->add_option("--shard", r->shard,
+                      "run only shard I of N (I/N): jobs whose position % N == I");
   run_cmd->add_flag("--no-files", r->no_files, "write no signal or plot files");
-  run_cmd->add_flag("--snapshots", r->snapshots, "also write VTK snapshots (ParaView) at the end of each pass");
+  run_cmd->add_flag("--snapshots", r->snapshots,
+                    "also write VTK snapshots (ParaView) at the end of each pass");
   run_cmd->add_flag("--quiet", r->quiet, "no progress output");
   run_cmd->add_option("--format", r->format, "table | json | csv")->capture_default_str();
   run_cmd->callback([r] { run(*r); });
 
   auto s = std::make_shared<StatusArgs>();
-  CLI::App* status_cmd = app.add_subcommand("status", "what is done, running, pending and failed (and why)");
+  CLI::App* status_cmd =
+      app.add_subcommand("status", "what is done, running, pending and failed (and why)");
   status_cmd->add_option("db", s->db, "database")->required();
   status_cmd->add_option("--format", s->format, "table | json | csv")->capture_default_str();
   status_cmd->callback([s] { status(*s); });
 
   auto q = std::make_shared<QueryArgs>();
-  CLI::App* query_cmd = app.add_subcommand("query", "result rows: job parameters and results together");
+  CLI::App* query_cmd =
+      app.add_subcommand("query", "result rows: job parameters and results together");
   query_cmd->add_option("db", q->db, "database")->required();
-  query_cmd->add_option("--where", q->q.where, "COLUMN OP VALUE (= != < <= > >= ~), repeatable, ANDed");
+  query_cmd->add_option("--where", q->q.where,
+                        "COLUMN OP VALUE (= != < <= > >= ~), repeatable, ANDed");
   query_cmd->add_option("--columns", q->columns, "comma-separated columns (default: all)");
   query_cmd->add_option("--kind", q->q.kind, "cut | lab | jobs | auto")->capture_default_str();
   query_cmd->add_option("--study", q->q.study, "only this study's jobs");
   query_cmd->add_option("--order-by", q->q.order_by, "a column (default: design order)");
-  query_cmd->add_option("--sql", q->q.sql, "any read-only SQL (views: v_cut_results, v_lab_results, v_jobs)");
+  query_cmd->add_option("--sql", q->q.sql,
+                        "any read-only SQL (views: v_cut_results, v_lab_results, v_jobs)");
   query_cmd->add_option("--format", q->format, "table | json | csv")->capture_default_str();
   query_cmd->callback([q] { query(*q); });
 }

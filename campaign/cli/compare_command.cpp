@@ -6,11 +6,11 @@
 #include <memory>
 #include <sstream>
 
+#include "campaign/analysis/compare.h"
+#include "campaign/analysis/summary.h"
 #include "campaign/cli/commands.h"
-#include "campaign/compare.h"
 #include "campaign/output.h"
-#include "campaign/summary.h"
-#include "core/cut_signal.h"
+#include "core/cutting/cut_signal.h"
 
 namespace rockcut::cli {
 

@@ -11,8 +11,8 @@
 #include "campaign/progress.h"
 #include "campaign/records.h"
 #include "campaign/yaml_json.h"
-#include "core/cutting.h"
-#include "core/data_paths.h"
+#include "core/base/data_paths.h"
+#include "core/cutting/cutting.h"
 
 namespace rockcut::cli {
 

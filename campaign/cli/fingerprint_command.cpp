@@ -11,12 +11,12 @@
 
 #include "campaign/cli/commands.h"
 #include "campaign/output.h"
-#include "core/cutting.h"
-#include "core/fingerprint.h"
-#include "core/lab.h"
-#include "core/material.h"
-#include "core/specimen_generation.h"
-#include "core/version.h"
+#include "core/base/version.h"
+#include "core/cutting/cutting.h"
+#include "core/io/fingerprint.h"
+#include "core/lab/lab.h"
+#include "core/rock/material.h"
+#include "core/rock/specimen_generation.h"
 
 namespace rockcut::cli {
 

@@ -11,11 +11,11 @@
 #include "campaign/output.h"
 #include "campaign/progress.h"
 #include "campaign/records.h"
-#include "core/data_paths.h"
-#include "core/lab.h"
-#include "core/material.h"
-#include "core/mohr_coulomb.h"
-#include "core/specimen_generation.h"
+#include "core/base/data_paths.h"
+#include "core/lab/lab.h"
+#include "core/lab/mohr_coulomb.h"
+#include "core/rock/material.h"
+#include "core/rock/specimen_generation.h"
 
 namespace rockcut::cli {
 

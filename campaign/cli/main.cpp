@@ -1,15 +1,15 @@
-#include <cstdio>
-#include <exception>
-
 #include <fmt/format.h>
 #include <spdlog/cfg/env.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
+#include <exception>
+
 #include "campaign/cli/commands.h"
-#include "core/material.h"
-#include "core/simulation.h"
-#include "core/version.h"
+#include "core/base/version.h"
+#include "core/engine/simulation.h"
+#include "core/rock/material.h"
 
 int main(int argc, char** argv) {
   // Logs go to stderr: stdout carries the results (JSON for scripts).
@@ -17,9 +17,8 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
   spdlog::cfg::load_env_levels();  // SPDLOG_LEVEL=debug for the engine's chatter
   CLI::App app{"rockcut: DEM simulation of PDC single-cutter rock cutting under confinement"};
-  app.set_version_flag(
-      "--version", fmt::format("rockcut {} (commit {}; {})", rockcut::kVersion, rockcut::git_commit(),
-                               rockcut::kNumerics));
+  app.set_version_flag("--version", fmt::format("rockcut {} (commit {}; {})", rockcut::kVersion,
+                                                rockcut::git_commit(), rockcut::kNumerics));
   app.require_subcommand(1);
   rockcut::cli::add_lab_commands(app);
   rockcut::cli::add_bench_command(app);

@@ -13,8 +13,8 @@
 #include "campaign/regress.h"
 #include "campaign/runner.h"
 #include "campaign/study.h"
-#include "core/data_paths.h"
-#include "core/file_publish.h"
+#include "core/base/data_paths.h"
+#include "core/io/file_publish.h"
 
 namespace rockcut::cli {
 

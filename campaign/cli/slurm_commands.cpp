@@ -2,6 +2,9 @@
 // `rockcut prepare STUDY`: a study on a Slurm cluster (campaign/slurm.h), shard
 // databases merged into the campaign database (campaign/merge.h), and the specimens a
 // study needs built into the shared cache before its jobs start.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -13,9 +16,6 @@
 #include <sstream>
 #include <thread>
 
-#include <fmt/format.h>
-#include <spdlog/spdlog.h>
-
 #include "campaign/cli/commands.h"
 #include "campaign/merge.h"
 #include "campaign/output.h"
@@ -23,7 +23,7 @@
 #include "campaign/runner.h"
 #include "campaign/slurm.h"
 #include "campaign/study.h"
-#include "core/specimen_generation.h"
+#include "core/rock/specimen_generation.h"
 
 namespace rockcut::cli {
 
@@ -55,7 +55,8 @@ std::vector<std::string> shards_in(const std::string& dir) {
   for (const auto& e : fs::directory_iterator(dir)) {
     std::smatch m;
     const std::string name = e.path().filename().string();
-    if (e.is_regular_file() && std::regex_match(name, m, re)) found.emplace_back(std::stol(m[1].str()), e.path().string());
+    if (e.is_regular_file() && std::regex_match(name, m, re))
+      found.emplace_back(std::stol(m[1].str()), e.path().string());
   }
   std::sort(found.begin(), found.end());
   std::vector<std::string> out;
@@ -65,7 +66,8 @@ std::vector<std::string> shards_in(const std::string& dir) {
 
 void merge(const MergeArgs& a) {
   const OutputFormat f = parse_format(a.format);
-  if (!a.slurm_array.empty() && a.slurm_dir.empty()) throw UsageError("--slurm-array needs --slurm-dir");
+  if (!a.slurm_array.empty() && a.slurm_dir.empty())
+    throw UsageError("--slurm-array needs --slurm-dir");
   std::vector<std::string> shards = a.shards;
   if (shards.empty()) {
     if (a.slurm_dir.empty()) throw UsageError("merge: name the shard databases (or a --slurm-dir)");
@@ -162,14 +164,17 @@ void print_status(const nlohmann::ordered_json& s, OutputFormat f) {
 void submit(const SubmitArgs& a) {
   const OutputFormat f = parse_format(a.format);
   if (!a.slurm) throw UsageError("submit: name the scheduler: --slurm (the only one so far)");
-  if (a.shards > 0 && a.jobs_per_task > 0) throw UsageError("--shards and --jobs-per-task: give one of them");
+  if (a.shards > 0 && a.jobs_per_task > 0)
+    throw UsageError("--shards and --jobs-per-task: give one of them");
   const Study s = load(a.study, a.set);
   SlurmOptions o;
   o.db = a.db.empty() ? default_database(s) : a.db;
   std::error_code ec;
   o.exe = fs::read_symlink("/proc/self/exe", ec).string();
-  if (ec || o.exe.empty()) throw std::runtime_error("cannot tell where this rockcut executable is (/proc/self/exe)");
-  o.cache_dir = fs::absolute(a.cache_dir.empty() ? default_specimen_cache_dir() : a.cache_dir).string();
+  if (ec || o.exe.empty())
+    throw std::runtime_error("cannot tell where this rockcut executable is (/proc/self/exe)");
+  o.cache_dir =
+      fs::absolute(a.cache_dir.empty() ? default_specimen_cache_dir() : a.cache_dir).string();
   o.set = a.set;
   o.partition = a.partition;
   o.time = a.time;
@@ -195,8 +200,8 @@ void submit(const SubmitArgs& a) {
   else if (a.dry_run)
     spdlog::info("dry run: scripts written to {}/scripts, nothing submitted", sub.folder);
   else
-    spdlog::info("{}: submitted array job {} (tasks {} of {} shard(s)), merge job {}{}", s.name, sub.array_job,
-                 format_task_ranges(sub.tasks), sub.shards, sub.merge_job,
+    spdlog::info("{}: submitted array job {} (tasks {} of {} shard(s)), merge job {}{}", s.name,
+                 sub.array_job, format_task_ranges(sub.tasks), sub.shards, sub.merge_job,
                  sub.prepare_job.empty() ? "" : ", specimen job " + sub.prepare_job);
   const bool wait = a.wait && !a.dry_run && !sub.tasks.empty();
   if (!wait || f != OutputFormat::Json) {
@@ -223,16 +228,19 @@ void submit(const SubmitArgs& a) {
     out["waited_s"] = w.waited_s;
     if (!w.left_queue) {
       if (w.reason == "DependencyNeverSatisfied") {
-        spdlog::error("merge job {} can never run (DependencyNeverSatisfied); see {}/logs", sub.merge_job, sub.folder);
+        spdlog::error("merge job {} can never run (DependencyNeverSatisfied); see {}/logs",
+                      sub.merge_job, sub.folder);
         code = 1;
       } else {
-        spdlog::error("gave up waiting after {:.0f} s: merge job {} is {}; the jobs go on (rockcut status {})",
-                      w.waited_s, sub.merge_job, w.state, sub.db);
+        spdlog::error(
+            "gave up waiting after {:.0f} s: merge job {} is {}; the jobs go on (rockcut status "
+            "{})",
+            w.waited_s, sub.merge_job, w.state, sub.db);
         code = 5;
       }
     } else if (!w.state.empty() && w.state != "COMPLETED") {
-      spdlog::error("merge job {} ended {} (exit code {}); see {}/logs/merge-{}.out", sub.merge_job, w.state,
-                    w.exit_code, sub.folder, sub.merge_job);
+      spdlog::error("merge job {} ended {} (exit code {}); see {}/logs/merge-{}.out", sub.merge_job,
+                    w.state, w.exit_code, sub.folder, sub.merge_job);
       code = 1;
     }
     const std::string tasks_file = fmt::format("{}/tasks-{}.json", sub.folder, sub.array_job);
@@ -244,12 +252,14 @@ void submit(const SubmitArgs& a) {
         if (task["outcome"] != "ok") bad.push_back(task);
       out["tasks_not_ok"] = bad;
       for (const auto& task : bad)
-        spdlog::warn("array task {}_{} {} ({}, exit code {}): {}", sub.array_job, task["task"].get<int>(),
-                     task["outcome"].get<std::string>(), task["state"].get<std::string>(),
-                     task["exit_code"].get<std::string>(), task["log"].get<std::string>());
+        spdlog::warn("array task {}_{} {} ({}, exit code {}): {}", sub.array_job,
+                     task["task"].get<int>(), task["outcome"].get<std::string>(),
+                     task["state"].get<std::string>(), task["exit_code"].get<std::string>(),
+                     task["log"].get<std::string>());
     }
   }
-  const nlohmann::ordered_json st = fs::exists(sub.db) ? study_status(sub.db, s.name) : nlohmann::ordered_json::object();
+  const nlohmann::ordered_json st =
+      fs::exists(sub.db) ? study_status(sub.db, s.name) : nlohmann::ordered_json::object();
   out["status"] = st;
   if (f == OutputFormat::Json) {
     print_records(out, f);
@@ -257,7 +267,8 @@ void submit(const SubmitArgs& a) {
     fmt::print("\n");
     print_status(st, f);
   }
-  if (code == 0 && !st.empty() && st["done"] != st["total"]) code = 4;  // failed or never run: see the status
+  if (code == 0 && !st.empty() && st["done"] != st["total"])
+    code = 4;  // failed or never run: see the status
   if (code != 0) {
     std::fflush(stdout);
     std::exit(code);
@@ -277,7 +288,9 @@ struct PrepareArgs {
 void prepare(const PrepareArgs& a) {
   const OutputFormat f = parse_format(a.format);
   const Study s = load(a.study, a.set);
-  const int threads = a.threads > 0 ? a.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = a.threads > 0
+                          ? a.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const std::string cache = a.cache_dir.empty() ? default_specimen_cache_dir() : a.cache_dir;
   // Distinct specimens in design order, with the jobs that share each.
   std::vector<std::string> keys;
@@ -289,7 +302,10 @@ void prepare(const PrepareArgs& a) {
     try {
       key = job_specimen_key(s.jobs[i].params);
     } catch (const std::exception& e) {
-      rows.push_back({{"specimen_key", ""}, {"jobs", 1}, {"status", "failed"}, {"wall_s", 0.0},
+      rows.push_back({{"specimen_key", ""},
+                      {"jobs", 1},
+                      {"status", "failed"},
+                      {"wall_s", 0.0},
                       {"error", fmt::format("job {}: {}", s.jobs[i].id, e.what())}});
       ++failed;
       continue;
@@ -327,49 +343,73 @@ void prepare(const PrepareArgs& a) {
 
 void add_slurm_commands(CLI::App& app) {
   auto m = std::make_shared<MergeArgs>();
-  CLI::App* merge_cmd = app.add_subcommand(
-      "merge", "merge shard databases into a campaign database (idempotent; finished jobs are never replaced)");
-  merge_cmd->add_option("shards", m->shards, "shard databases (default: the shard-*.db of --slurm-dir)");
-  merge_cmd->add_option("--into", m->into, "the campaign database (created if missing)")->required();
+  CLI::App* merge_cmd = app.add_subcommand("merge",
+                                           "merge shard databases into a campaign database "
+                                           "(idempotent; finished jobs are never replaced)");
+  merge_cmd->add_option("shards", m->shards,
+                        "shard databases (default: the shard-*.db of --slurm-dir)");
+  merge_cmd->add_option("--into", m->into, "the campaign database (created if missing)")
+      ->required();
   merge_cmd->add_option("--slurm-dir", m->slurm_dir, "campaign folder of `rockcut submit --slurm`");
-  merge_cmd->add_option("--slurm-array", m->slurm_array,
-                        "array job id: record how its tasks ended; the jobs of dead tasks become failed");
-  merge_cmd->add_option("--slurm-tasks", m->slurm_tasks, "the array's task ids, e.g. 0-23 (default: from submission.json)");
+  merge_cmd->add_option(
+      "--slurm-array", m->slurm_array,
+      "array job id: record how its tasks ended; the jobs of dead tasks become failed");
+  merge_cmd->add_option("--slurm-tasks", m->slurm_tasks,
+                        "the array's task ids, e.g. 0-23 (default: from submission.json)");
   merge_cmd->add_option("--format", m->format, "table | json | csv")->capture_default_str();
   merge_cmd->callback([m] { merge(*m); });
 
   auto s = std::make_shared<SubmitArgs>();
   CLI::App* submit_cmd = app.add_subcommand(
-      "submit", "run a study on a Slurm cluster: a specimen step, a job array of shards, a merge job");
-  submit_cmd->add_option("study", s->study, "study file (YAML)")->required()->check(CLI::ExistingFile);
+      "submit",
+      "run a study on a Slurm cluster: a specimen step, a job array of shards, a merge job");
+  submit_cmd->add_option("study", s->study, "study file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   submit_cmd->add_flag("--slurm", s->slurm, "submit to Slurm (sbatch)");
-  submit_cmd->add_option("--set", s->set, "KEY=VALUE: override a default of the study (repeatable)");
-  submit_cmd->add_option("--db", s->db, "campaign database (default results/<study>.db); the campaign "
-                                        "folder <db dir>/<study>-slurm/ goes beside it");
+  submit_cmd->add_option("--set", s->set,
+                         "KEY=VALUE: override a default of the study (repeatable)");
+  submit_cmd->add_option("--db", s->db,
+                         "campaign database (default results/<study>.db); the campaign "
+                         "folder <db dir>/<study>-slurm/ goes beside it");
   submit_cmd->add_option("--partition", s->partition, "sbatch --partition");
   submit_cmd->add_option("--time", s->time, "sbatch --time of each job, e.g. 2:00:00");
-  submit_cmd->add_option("--cpus-per-task", s->cpus_per_task, "CPUs of each array task")->capture_default_str();
-  submit_cmd->add_option("--shards", s->shards, "array tasks N (kept for the campaign's later submissions)");
-  submit_cmd->add_option("--jobs-per-task", s->jobs_per_task, "or: N = ceil(jobs / J) (default J = 1, at most 1000 tasks)");
+  submit_cmd->add_option("--cpus-per-task", s->cpus_per_task, "CPUs of each array task")
+      ->capture_default_str();
+  submit_cmd->add_option("--shards", s->shards,
+                         "array tasks N (kept for the campaign's later submissions)");
+  submit_cmd->add_option("--jobs-per-task", s->jobs_per_task,
+                         "or: N = ceil(jobs / J) (default J = 1, at most 1000 tasks)");
   submit_cmd->add_option("--array-max", s->array_max, "tasks running at once (--array=...%M)");
-  submit_cmd->add_option("--sbatch-arg", s->sbatch_args, "more sbatch options for every job, e.g. --sbatch-arg=--account=rock");
-  submit_cmd->add_option("--cache-dir", s->cache_dir, "shared specimen cache (default $ROCKCUT_CACHE_DIR or results/specimens)");
-  submit_cmd->add_flag("--no-prepare", s->no_prepare, "no specimen step: each task builds the specimens it needs");
+  submit_cmd->add_option("--sbatch-arg", s->sbatch_args,
+                         "more sbatch options for every job, e.g. --sbatch-arg=--account=rock");
+  submit_cmd->add_option("--cache-dir", s->cache_dir,
+                         "shared specimen cache (default $ROCKCUT_CACHE_DIR or results/specimens)");
+  submit_cmd->add_flag("--no-prepare", s->no_prepare,
+                       "no specimen step: each task builds the specimens it needs");
   submit_cmd->add_flag("--no-files", s->no_files, "the jobs write no signal or plot files");
-  submit_cmd->add_flag("--retry-failed", s->retry_failed, "run failed jobs again (finished ones are never repeated)");
-  submit_cmd->add_flag("--dry-run", s->dry_run, "write the scripts and print the sbatch commands; submit nothing");
-  submit_cmd->add_flag("--wait", s->wait, "wait for the merge job, then print the campaign's status");
-  submit_cmd->add_option("--wait-timeout", s->wait_timeout, "seconds --wait waits at most (0 = no limit)");
+  submit_cmd->add_flag("--retry-failed", s->retry_failed,
+                       "run failed jobs again (finished ones are never repeated)");
+  submit_cmd->add_flag("--dry-run", s->dry_run,
+                       "write the scripts and print the sbatch commands; submit nothing");
+  submit_cmd->add_flag("--wait", s->wait,
+                       "wait for the merge job, then print the campaign's status");
+  submit_cmd->add_option("--wait-timeout", s->wait_timeout,
+                         "seconds --wait waits at most (0 = no limit)");
   submit_cmd->add_option("--format", s->format, "table | json | csv")->capture_default_str();
   submit_cmd->callback([s] { submit(*s); });
 
   auto p = std::make_shared<PrepareArgs>();
-  CLI::App* prepare_cmd =
-      app.add_subcommand("prepare", "build the specimens a study's jobs need into the specimen cache");
-  prepare_cmd->add_option("study", p->study, "study file (YAML)")->required()->check(CLI::ExistingFile);
-  prepare_cmd->add_option("--set", p->set, "KEY=VALUE: override a default of the study (repeatable)");
+  CLI::App* prepare_cmd = app.add_subcommand(
+      "prepare", "build the specimens a study's jobs need into the specimen cache");
+  prepare_cmd->add_option("study", p->study, "study file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  prepare_cmd->add_option("--set", p->set,
+                          "KEY=VALUE: override a default of the study (repeatable)");
   prepare_cmd->add_option("--threads", p->threads, "threads per specimen (default: all cores)");
-  prepare_cmd->add_option("--cache-dir", p->cache_dir, "specimen cache (default $ROCKCUT_CACHE_DIR or results/specimens)");
+  prepare_cmd->add_option("--cache-dir", p->cache_dir,
+                          "specimen cache (default $ROCKCUT_CACHE_DIR or results/specimens)");
   prepare_cmd->add_option("--format", p->format, "table | json | csv")->capture_default_str();
   prepare_cmd->callback([p] { prepare(*p); });
 }

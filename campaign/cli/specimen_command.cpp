@@ -4,10 +4,10 @@
 
 #include "campaign/cli/commands.h"
 #include "campaign/output.h"
-#include "core/data_paths.h"
-#include "core/material.h"
-#include "core/specimen_generation.h"
-#include "core/specimen_io.h"
+#include "core/base/data_paths.h"
+#include "core/rock/material.h"
+#include "core/rock/specimen_generation.h"
+#include "core/rock/specimen_io.h"
 
 namespace rockcut::cli {
 

@@ -9,16 +9,16 @@
 #include <sstream>
 #include <thread>
 
+#include "campaign/analysis/compare.h"
+#include "campaign/analysis/report_html.h"
+#include "campaign/analysis/summary.h"
 #include "campaign/cli/commands.h"
-#include "campaign/compare.h"
 #include "campaign/output.h"
 #include "campaign/query.h"
-#include "campaign/report_html.h"
 #include "campaign/store.h"
-#include "campaign/summary.h"
-#include "core/data_paths.h"
-#include "core/file_publish.h"
-#include "core/version.h"
+#include "core/base/data_paths.h"
+#include "core/base/version.h"
+#include "core/io/file_publish.h"
 
 namespace rockcut::cli {
 

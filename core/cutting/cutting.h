@@ -1,0 +1,165 @@
+// The single-cutter cutting test (brief section 5): a rock block in frictionless
+// walls, optionally under mud pressure (shining lamp in 3D, spanning chain in 2D),
+// cut at constant depth and velocity by a rigid cutter whose faces are force sensors.
+// One job may hold several passes on the same block (grooves).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/cutting/active_surface.h"
+#include "core/cutting/cut_container.h"
+#include "core/cutting/cut_signal.h"
+#include "core/cutting/cutter.h"
+#include "core/engine/specimen.h"
+#include "core/io/table_io.h"
+#include "core/rock/material.h"
+
+namespace rockcut {
+
+// Resolution and size of a cut. `thesis` is the reference study's (brief sections 2-5);
+// the others trade accuracy for time (docs/cutting.md measures how much).
+struct FidelityProfile {
+  std::string name;
+  std::string description;
+  double radius_multiplier_3d = 1.0;  // on the card's grain sizes
+  double radius_multiplier_2d = 1.0;
+  double block_length_3d = 25e-3, block_height_3d = 8e-3;
+  double block_length_2d = 40e-3, block_height_2d = 15e-3;
+  double cut_length_3d = 20e-3, cut_length_2d = 25e-3;
+  double sample_distance = 0.05e-3;  // m of cutter travel between samples
+};
+const FidelityProfile& fidelity_profile(const std::string& name);
+struct CutJob;
+// Steps between two evaluations of the confinement: the job's, or 200 (3D lamp) / 20 (2D chain).
+int effective_confinement_interval(const CutJob& job);
+std::vector<std::string> fidelity_names();
+
+struct CutPass {
+  double doc = 1e-3;      // m
+  double y_offset = 0.0;  // lateral offset of the cutter from the block's centre line, m
+};
+
+struct CutJob {
+  Material material;
+  CutterParams cutter;
+  std::vector<CutPass> passes{CutPass{}};
+  double velocity = 1.0;     // m/s
+  double confinement = 0.0;  // mud pressure, Pa
+  std::string fidelity = "quick";
+  double cut_length = 0.0;    // m; 0 = the profile's
+  double block_width = 0.0;   // 3D, m; 0 = 2.5 x the widest groove (slab: the groove)
+  double block_length = 0.0;  // m; 0 = the profile's (a longer block for a longer cut)
+  CutSetup setup = CutSetup::Block;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::string cache_dir;  // specimens; empty = default
+  // Steps between re-evaluations of the pressure; 0 = the dimension's default. A load
+  // left in place too long on a grain that has lost its support launches it: in 2D the
+  // chain puts the pressure of a whole bridged span on its end grains, and at the thesis
+  // resolution 200 steps of such a load sent chip grains off at 500 m/s under 40 MPa.
+  int confinement_interval = 0;
+  // What the mud pressure loads (docs/cutting-experiments.md): "touching", the body and
+  // every grain in contact with it (the debris piled on the face too), or "bonded", the
+  // body held by intact bonds (broken grains are permeable to the mud and carry none), or
+  // "below-surface", touching but not the grains wholly above the initial surface (the
+  // pile on the face), or "compacted", touching but not through loose debris (a grain
+  // with no intact bond touching fewer than 4 grains, 3 in 2D: the mud flows through it).
+  std::string confinement_loads = "touching";
+  // "compacted": neighbours within this fraction of the smallest grain radius count as
+  // touching (0: real contacts only; at most the Verlet skin, a quarter of it).
+  double debris_contact_gap = 0.0;
+  // What of the mud's pressure on the cutter itself counts in its forces
+  // (docs/cutting-experiments.md, E3 and E12). A closed body in a uniform pressure feels
+  // no net force, so the mud on the cutter's exposed faces pushes it by as much as the mud
+  // would push on the faces the rock covers, the other way:
+  // - "none": the cutter's forces are its contact forces, as in the study;
+  // - "uncovered": the mud on every face the lamp sees as uncovered (x and y;
+  //   Confinement::occluder_force); the lamp cannot tell rock touching the face from rock
+  //   farther ahead, so it counts too much of the face as covered;
+  // - "pile": the mud on the cutter's back behind the debris piled on its face, which
+  //   gives back along x the lamp's load on the grains wholly above the initial surface
+  //   (the pile's push into the face); nothing shines from below, so z has no share.
+  std::string cutter_mud = "none";
+  std::string snapshot_dir;  // VTK snapshots at the end of each pass when set
+  std::function<void(int pass, double done, double total)> on_progress;
+};
+
+// Refuses a job that cannot make sense, naming the parameter (std::invalid_argument).
+void validate_job(const CutJob& job);
+
+struct PassResult {
+  int pass = 0;
+  double doc = 0.0, y_offset = 0.0;
+  double ac = 0.0;          // geometric, against the rock left by earlier passes, m^2
+  double ac_nominal = 0.0;  // the sharp cutter's closed form (the study's E convention)
+  std::map<std::string, double> ac_per_face;  // exact projection per face
+  AcSplit ac_bookkeeping;  // the study's flat face/chamfer bookkeeping (circular)
+  double mean_doc = 0.0, groove_width = 0.0;
+  SteadyWindow window;
+  CutMetrics metrics{};                              // E and S on the geometric Ac
+  double e_nominal = 0.0, s_nominal = 0.0;           // on ac_nominal
+  std::size_t cracks_tension = 0, cracks_shear = 0;  // during this pass
+  double cracks_penetration = 0.0, cracks_per_mm = 0.0;
+  Table signals;                                 // x_mm, ft_n, fn_n, fl_n, per-face forces, cracks
+  std::map<std::string, std::string> snapshots;  // particles, cracks, cutter -> VTK file
+  std::int64_t steps = 0;
+  std::int64_t neighbour_rebuilds = 0;  // what a debris cloud costs: see the signals' column
+  double wall_s = 0.0;
+};
+
+struct CutResult {
+  int dim = 3;
+  std::vector<PassResult> passes;
+  std::size_t particles = 0, bonds = 0;
+  double block_length = 0, block_width = 0, block_height = 0;
+  double cut_length = 0.0;
+  double dt = 0.0;
+  std::int64_t steps = 0;
+  std::int64_t confinement_steps = 0;
+  std::size_t cracks_confinement = 0;
+  std::size_t balls_escaped = 0;   // debris frozen after leaving the scene (or cleared)
+  std::size_t debris_cleared = 0;  // chips of earlier passes where a later cutter appeared
+  double wall_s = 0.0;
+  int threads = 0;
+  std::string specimen_key;
+  std::string fidelity;
+};
+
+CutResult run_cut(const CutJob& job);
+
+// The block a job cuts: the card's grains at the profile's size, the block's size and
+// the packing that fills it (three size zones in 3D).
+struct CutBlock {
+  Material material;  // radii scaled by the profile
+  SpecimenSpec spec;
+  double length = 0.0, width = 0.0, height = 0.0;
+  double cut_length = 0.0;
+  double doc_max = 0.0;
+};
+CutBlock plan_cut_block(const CutJob& job);
+
+// The specimen a job cuts, generated once and cached; jobs with the same key share it,
+// so a campaign builds each before the jobs that need it.
+std::string cut_specimen_key(const CutJob& job);
+Specimen cut_specimen(const CutJob& job, bool* was_cached = nullptr);
+
+// An estimate from the block size and the smallest grain's time step, good to a factor
+// of about two: enough to schedule the longest jobs first and to plan a study.
+struct CutCost {
+  std::size_t particles = 0;
+  double dt = 0.0;  // estimated automatic time step, s
+  std::int64_t steps = 0;
+  double particle_steps = 0.0;
+  // One core's wall seconds: particle-steps x the cost of one, which grows slowly with
+  // the block (caches) and by half under pressure (the lamp, the debris' rebuilds),
+  // fitted on the protocol-1 studies at the quick and standard profiles (docs/cutting.md,
+  // "What a study costs").
+  double seconds = 0.0;
+};
+CutCost estimate_cut_cost(const CutJob& job);
+
+}  // namespace rockcut
