@@ -215,11 +215,14 @@ CutJob cut_job_on(const Params& p, const Material& m) {
 
 }  // namespace
 
-Params resolve_cut_params(const Params& given, const std::string& materials_dir) {
+namespace {
+
+// The resolution of each kind, giving back the card it read.
+Params resolve_cut_on(const Params& given, const std::string& materials_dir, Material& m) {
   refuse_unknown(given, kCutKeys, "cut");
   Params p;
   p["kind"] = "cut";
-  const Material m = resolve_dim_and_material(given, materials_dir, p);
+  m = resolve_dim_and_material(given, materials_dir, p);
   const std::string dim = p["dim"].get<std::string>();
   std::string shape = text(given, "cutter", dim == "2d" ? "polyline2d" : "circular");
   if (dim == "2d" && shape == "circular") shape = "polyline2d";  // the 2D section of a cutter
@@ -278,11 +281,11 @@ Params resolve_cut_params(const Params& given, const std::string& materials_dir)
   return p;
 }
 
-Params resolve_lab_params(const Params& given, const std::string& materials_dir) {
+Params resolve_lab_on(const Params& given, const std::string& materials_dir, Material& m) {
   refuse_unknown(given, kLabKeys, "lab");
   Params p;
   p["kind"] = "lab";
-  const Material m = resolve_dim_and_material(given, materials_dir, p);
+  m = resolve_dim_and_material(given, materials_dir, p);
   const double sigma3 = number(given, "sigma3_mpa", 0.0);
   if (sigma3 < 0.0) bad("sigma3_mpa", "must not be negative");
   const std::string test = text(given, "test", sigma3 > 0.0 ? "triaxial" : "ucs");
@@ -300,23 +303,36 @@ Params resolve_lab_params(const Params& given, const std::string& materials_dir)
   return p;
 }
 
+Params resolve_on(const std::string& kind, const Params& given, const std::string& materials_dir,
+                  Material& m) {
+  if (kind == "cut") return resolve_cut_on(given, materials_dir, m);
+  if (kind == "lab") return resolve_lab_on(given, materials_dir, m);
+  throw std::invalid_argument("kind: must be cut or lab");
+}
+
+}  // namespace
+
+Params resolve_cut_params(const Params& given, const std::string& materials_dir) {
+  Material m;
+  return resolve_cut_on(given, materials_dir, m);
+}
+
+Params resolve_lab_params(const Params& given, const std::string& materials_dir) {
+  Material m;
+  return resolve_lab_on(given, materials_dir, m);
+}
+
 Params resolve_params(const std::string& kind, const Params& given,
                       const std::string& materials_dir) {
-  if (kind == "cut") return resolve_cut_params(given, materials_dir);
-  if (kind == "lab") return resolve_lab_params(given, materials_dir);
-  throw std::invalid_argument("kind: must be cut or lab");
+  Material m;
+  return resolve_on(kind, given, materials_dir, m);
 }
 
 std::string job_id(const Params& resolved) {
   return hash_key(resolved.dump() + "|physics " + kPhysicsVersion);
 }
 
-CutJob cut_job_from(const Params& p, const std::string& materials_dir) {
-  const Material m = card(p.at("material").get<std::string>(), materials_dir);
-  if (card_key(m) != p.at("material_key").get<std::string>())
-    bad("material", fmt::format("card '{}' has changed since this job was planned", m.name));
-  return cut_job_on(p, m);
-}
+namespace {
 
 LabOptions lab_options_from(const Params& p) {
   LabOptions o;
@@ -327,47 +343,41 @@ LabOptions lab_options_from(const Params& p) {
   return o;
 }
 
-std::string job_specimen_key(const Params& p, const std::string& materials_dir) {
-  if (p.at("kind") == "cut") return cut_specimen_key(cut_job_from(p, materials_dir));
-  const Material m = card(p.at("material").get<std::string>(), materials_dir);
-  return lab_specimen_key(m, lab_options_from(p));
+}  // namespace
+
+ResolvedJob resolve_job(const std::string& kind, const Params& given,
+                        const std::string& materials_dir) {
+  ResolvedJob j;
+  Material m;
+  j.params = resolve_on(kind, given, materials_dir, m);
+  j.id = job_id(j.params);
+  if (kind == "cut") {
+    j.cut = cut_job_on(j.params, m);
+    j.specimen_key = cut_specimen_key(*j.cut);
+    const CutCost c = estimate_cut_cost(*j.cut);
+    j.estimate = {c.particle_steps, c.seconds, c.particles, c.steps};
+  } else {
+    j.lab = LabJob{m, lab_options_from(j.params)};
+    j.specimen_key = lab_specimen_key(m, j.lab->options);
+    // Lab tests: ~5 M particle-steps/s per thread in 3D, ~8 M in 2D (the 2-core dev box).
+    const double cost = estimate_lab_particle_steps(m, j.lab->options);
+    j.estimate = {cost, cost / (m.dim == 3 ? 5e6 : 8e6), 0, 0};
+  }
+  return j;
 }
 
-void prepare_job_specimen(const Params& p, int threads, const std::string& cache_dir,
-                          const std::string& materials_dir) {
-  if (p.at("kind") == "cut") {
-    CutJob job = cut_job_from(p, materials_dir);
+void prepare_job_specimen(const ResolvedJob& j, int threads, const std::string& cache_dir) {
+  if (j.cut) {
+    CutJob job = *j.cut;
     job.threads = threads;
     job.cache_dir = cache_dir;
     cut_specimen(job);
     return;
   }
-  const Material m = card(p.at("material").get<std::string>(), materials_dir);
-  LabOptions o = lab_options_from(p);
+  LabOptions o = j.lab->options;
   o.threads = threads;
   o.cache_dir = cache_dir;
-  lab_specimen(m, o);
-}
-
-double estimate_job_cost(const Params& p, const std::string& materials_dir) {
-  if (p.at("kind") == "cut")
-    return estimate_cut_cost(cut_job_from(p, materials_dir)).particle_steps;
-  const Material m = card(p.at("material").get<std::string>(), materials_dir);
-  return estimate_lab_particle_steps(m, lab_options_from(p));
-}
-
-JobEstimate estimate_job(const Params& p, const std::string& materials_dir) {
-  if (p.at("kind") == "cut") {
-    const CutCost c = estimate_cut_cost(cut_job_from(p, materials_dir));
-    return {c.particle_steps, c.seconds};
-  }
-  // Lab tests: ~5 M particle-steps/s per thread in 3D, ~8 M in 2D (the 2-core dev box).
-  const double cost = estimate_job_cost(p, materials_dir);
-  return {cost, cost / (p.at("dim") == "3d" ? 5e6 : 8e6)};
-}
-
-double estimate_job_seconds(const Params& p, const std::string& materials_dir) {
-  return estimate_job(p, materials_dir).seconds;
+  lab_specimen(j.lab->material, o);
 }
 
 std::string file_checksum(const std::string& path) {
@@ -385,8 +395,8 @@ void add_file(JobOutcome& o, const std::string& kind, int pass, const Params& pa
   o.files.push_back({kind, pass, f, file_checksum(f)});
 }
 
-void run_cut_job(const Params& p, const JobContext& ctx, JobOutcome& o) {
-  CutJob job = cut_job_from(p, ctx.materials_dir);
+void run_cut_job(const CutJob& planned, const JobContext& ctx, JobOutcome& o) {
+  CutJob job = planned;
   job.threads = ctx.threads;
   job.cache_dir = ctx.cache_dir;
   if (ctx.snapshots && !ctx.out_dir.empty()) job.snapshot_dir = ctx.out_dir + "/snapshots";
@@ -417,9 +427,9 @@ void run_cut_job(const Params& p, const JobContext& ctx, JobOutcome& o) {
       add_file(o, "snapshot_" + what, pass.pass, path);
 }
 
-void run_lab_job(const Params& p, const JobContext& ctx, JobOutcome& o) {
-  const Material m = card(p.at("material").get<std::string>(), ctx.materials_dir);
-  LabOptions opt = lab_options_from(p);
+void run_lab_job(const LabJob& planned, const JobContext& ctx, JobOutcome& o) {
+  const Material& m = planned.material;
+  LabOptions opt = planned.options;
   opt.threads = ctx.threads;
   opt.cache_dir = ctx.cache_dir;
   if (ctx.on_progress)
@@ -440,13 +450,13 @@ void run_lab_job(const Params& p, const JobContext& ctx, JobOutcome& o) {
 
 }  // namespace
 
-JobOutcome execute_job(const Params& p, const JobContext& ctx) {
+JobOutcome execute_job(const ResolvedJob& j, const JobContext& ctx) {
   JobOutcome o;
   try {
-    if (p.at("kind") == "cut")
-      run_cut_job(p, ctx, o);
+    if (j.cut)
+      run_cut_job(*j.cut, ctx, o);
     else
-      run_lab_job(p, ctx, o);
+      run_lab_job(*j.lab, ctx, o);
     o.ok = true;
   } catch (const Interrupted&) {
     throw;  // not the job's failure: the runner puts it back to pending

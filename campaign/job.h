@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,23 +32,38 @@ const std::vector<std::string>& lab_parameter_keys();
 // Hash (16 hex digits) of the canonical parameters and the physics version.
 std::string job_id(const Params& resolved);
 
-CutJob cut_job_from(const Params& resolved, const std::string& materials_dir = "");
-LabOptions lab_options_from(const Params& resolved);
-
-// The key of the specimen a job needs; jobs with equal keys share one specimen.
-std::string job_specimen_key(const Params& resolved, const std::string& materials_dir = "");
-// Builds (or finds in the cache) that specimen.
-void prepare_job_specimen(const Params& resolved, int threads, const std::string& cache_dir,
-                          const std::string& materials_dir = "");
-// Estimated cost, particle-steps (for longest-first scheduling and `rockcut plan`).
-double estimate_job_cost(const Params& resolved, const std::string& materials_dir = "");
-// Estimated wall seconds on one thread of this class of machine.
-double estimate_job_seconds(const Params& resolved, const std::string& materials_dir = "");
-// Both at once (the card is read and the block planned once).
+// Estimated cost: particle-steps (longest-first scheduling, `rockcut plan`) and wall
+// seconds on one thread of this class of machine.
 struct JobEstimate {
   double particle_steps = 0.0, seconds = 0.0;
+  std::size_t particles = 0;  // a cut's block and steps, what the estimate is made of
+  std::int64_t steps = 0;
 };
-JobEstimate estimate_job(const Params& resolved, const std::string& materials_dir = "");
+
+// What a lab job runs: the card and the test.
+struct LabJob {
+  Material material;
+  LabOptions options;
+};
+
+// A job resolved once, into everything that planning, scheduling, storing and the Slurm
+// shards read: its parameters, its identity, the core job it runs (on the card as it was
+// read then), the key of the specimen it needs and its cost.
+struct ResolvedJob {
+  Params params;              // fully resolved, canonical
+  std::string id;             // job_id(params)
+  std::optional<CutJob> cut;  // a cut job's core job
+  std::optional<LabJob> lab;  // a lab job's
+  std::string specimen_key;   // jobs with equal keys share one specimen
+  JobEstimate estimate;
+};
+
+// resolve_params, then everything else the job's value holds. Throws like resolve_params.
+ResolvedJob resolve_job(const std::string& kind, const Params& given,
+                        const std::string& materials_dir = "");
+
+// Builds (or finds in the cache) the job's specimen.
+void prepare_job_specimen(const ResolvedJob& job, int threads, const std::string& cache_dir);
 
 struct JobFile {
   std::string kind;  // signals_h5, signals_csv, plot, curve_csv, curve_h5
@@ -71,13 +87,12 @@ struct JobContext {
   std::string out_dir;     // this job's files; empty = none
   bool snapshots = false;  // VTK snapshots of each pass under out_dir/snapshots
   std::string cache_dir;   // specimens; empty = default
-  std::string materials_dir;
   std::function<void(double fraction)> on_progress;
 };
 
 // Runs one job and never throws but Interrupted (campaign/interrupt.h, from on_progress):
 // a failure is an outcome with its reason.
-JobOutcome execute_job(const Params& resolved, const JobContext& ctx);
+JobOutcome execute_job(const ResolvedJob& job, const JobContext& ctx);
 
 std::string file_checksum(const std::string& path);
 

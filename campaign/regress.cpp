@@ -83,7 +83,7 @@ nlohmann::ordered_json collect_regress_values(const std::string& db) {
     Json levels = Json::parse(r["levels_json"].get<std::string>());
     const Json seed = levels.contains("seed") ? levels["seed"] : Json();
     levels.erase("seed");
-    const std::string label = JobSpec{"", Json(), levels}.label();
+    const std::string label = levels_label(levels);
     Json& c = out[label];
     if (c.is_null())
       c = {{"kind", r["kind"]},

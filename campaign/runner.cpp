@@ -128,8 +128,7 @@ class Scheduler {
   void build(const Task& t) {
     std::string error;
     try {
-      prepare_job_specimen(study_.jobs[waiting_.at(t.key).front().job].params, tpj_, opt_.cache_dir,
-                           opt_.materials_dir);
+      prepare_job_specimen(study_.jobs[waiting_.at(t.key).front().job], tpj_, opt_.cache_dir);
     } catch (const std::exception& e) {
       error = e.what();
     }
@@ -161,7 +160,6 @@ class Scheduler {
     JobContext ctx;
     ctx.threads = tpj_;
     ctx.cache_dir = opt_.cache_dir;
-    ctx.materials_dir = opt_.materials_dir;
     if (opt_.write_files) ctx.out_dir = files_dir_ + "/" + job.id;
     ctx.snapshots = opt_.snapshots;
     // A long job moves the log too: its done fraction counts toward the total. A stop
@@ -175,7 +173,7 @@ class Scheduler {
     const std::string started = utc_now();
     JobOutcome o;
     try {
-      o = execute_job(job.params, ctx);
+      o = execute_job(job, ctx);
     } catch (const Interrupted& e) {
       const int n = store_.mark_interrupted({job.id}, fmt::format("{} at {}", e.what(), utc_now()));
       std::lock_guard<std::mutex> lock(mu_);
@@ -266,13 +264,8 @@ RunSummary run_study(const Study& study, const std::string& db_path, const RunOp
   CampaignStore store(db_path);
   std::vector<double> cost(study.jobs.size(), 0.0), seconds(study.jobs.size(), 0.0);
   for (std::size_t i = 0; i < study.jobs.size(); ++i) {
-    try {
-      const JobEstimate e = estimate_job(study.jobs[i].params, opt.materials_dir);
-      cost[i] = e.particle_steps;
-      seconds[i] = e.seconds;
-    } catch (const std::exception&) {
-      cost[i] = seconds[i] = 0.0;  // the job itself will say what is wrong when it runs
-    }
+    cost[i] = study.jobs[i].estimate.particle_steps;
+    seconds[i] = study.jobs[i].estimate.seconds;
   }
   const int campaign = store.register_study(study, cost);
   if (const int n = store.reset_interrupted(); n > 0)
@@ -328,15 +321,7 @@ RunSummary run_study(const Study& study, const std::string& db_path, const RunOp
       opt.resume_command.empty() ? "rockcut run " + study.file : opt.resume_command;
   if (n > 0) {
     Scheduler s(study, store, opt, sum.threads_per_job, files_dir, progress, resume, grace);
-    for (std::size_t i : todo) {
-      std::string key;
-      try {
-        key = job_specimen_key(study.jobs[i].params, opt.materials_dir);
-      } catch (const std::exception& e) {
-        key = "unplannable:" + study.jobs[i].id;  // fails alone when its specimen is built
-      }
-      s.add_job(i, key, cost[i]);
-    }
+    for (std::size_t i : todo) s.add_job(i, study.jobs[i].specimen_key, cost[i]);
     s.run(sum.jobs);
     sum.succeeded = s.succeeded();
     sum.failed = s.failed();

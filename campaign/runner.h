@@ -21,7 +21,6 @@ struct RunOptions {
   bool snapshots = false;   // and VTK snapshots at the end of each pass (needs write_files)
   std::string files_dir;    // default: beside the database, <db dir>/<study>/
   std::string cache_dir;    // specimens; empty = default
-  std::string materials_dir;
   int shard_index = 0, shard_count = 1;  // run only jobs whose position % count == index
   std::string resume_command;  // told when a signal stops the run; default "rockcut run <study>"
 };

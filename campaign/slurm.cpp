@@ -326,12 +326,8 @@ std::vector<JobState> states_of(const Study& study, const std::string& db) {
 
 void register_in(const Study& study, const std::string& db) {
   std::vector<double> cost(study.jobs.size(), 0.0);
-  for (std::size_t i = 0; i < study.jobs.size(); ++i) {
-    try {
-      cost[i] = estimate_job_cost(study.jobs[i].params);
-    } catch (const std::exception&) {
-    }
-  }
+  for (std::size_t i = 0; i < study.jobs.size(); ++i)
+    cost[i] = study.jobs[i].estimate.particle_steps;
   WriterLock lock(db);
   CampaignStore store(db);
   store.register_study(study, cost);

@@ -92,19 +92,12 @@ class Expander {
         apply_cutter(pt);
         JobSpec job;
         try {
-          job.params = resolve_params(st.kind, pt, materials_dir_);
+          static_cast<ResolvedJob&>(job) = resolve_job(st.kind, pt, materials_dir_);
         } catch (const std::exception& e) {
-          fail(origin_of(e.what(), origin), fmt::format("job {} ({}): {}", st.jobs.size() + 1,
-                                                        JobSpec{
-                                                            "",
-                                                            Params(),
-                                                            lv,
-                                                        }
-                                                            .label(),
-                                                        e.what()));
+          fail(origin_of(e.what(), origin),
+               fmt::format("job {} ({}): {}", st.jobs.size() + 1, levels_label(lv), e.what()));
         }
         job.levels = lv;
-        job.id = job_id(job.params);
         if (seen.insert(job.id).second) st.jobs.push_back(std::move(job));
       }
     };
@@ -241,7 +234,7 @@ class Expander {
 
 }  // namespace
 
-std::string JobSpec::label() const {
+std::string levels_label(const Params& levels) {
   std::string s;
   for (const auto& [k, v] : levels.items()) s += (s.empty() ? "" : ", ") + k + "=" + level_text(v);
   return s.empty() ? "defaults" : s;

@@ -10,11 +10,14 @@
 
 namespace rockcut {
 
-struct JobSpec {
-  std::string id;  // job_id(params)
-  Params params;   // fully resolved
-  Params levels;   // the factor values (and point keys) that made it: its label
-  std::string label() const;
+// The label of a job made from these factor values: "doc_mm=1, confinement_mpa=20".
+std::string levels_label(const Params& levels);
+
+// One job of a study: the job resolved once (campaign/job.h), and the factor values that
+// made it.
+struct JobSpec : ResolvedJob {
+  Params levels;  // the factor values (and point keys) that made it: its label
+  std::string label() const { return levels_label(levels); }
 };
 
 struct Study {

@@ -131,37 +131,32 @@ TEST_F(Campaign, RunsStoresAndSkipsFinishedJobs) {
 }
 
 TEST_F(Campaign, AFailingJobIsRecordedAndTheOthersFinish) {
-  // One of two cards is edited between planning and running: its jobs are no longer
-  // the ones planned, so they fail when they run, with the reason; the others finish.
+  // Grains of 0.01 kg/m3: the first step of their packing throws them faster than the
+  // engine's 500 m/s limit, so the jobs on that card fail when their specimen is built,
+  // with the reason; the others finish.
   namespace fs = std::filesystem;
   const std::string cards = file("materials");
   fs::create_directories(cards);
   fs::copy_file(ROCKCUT_SOURCE_DIR "/materials/vosges-2d.yaml", cards + "/stable.yaml");
-  fs::copy_file(ROCKCUT_SOURCE_DIR "/materials/vosges-2d.yaml", cards + "/edited.yaml");
+  std::string text;
+  {
+    std::ifstream in(cards + "/stable.yaml");
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const auto at = text.find("density_kg_m3: 2650");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 19, "density_kg_m3: 0.01");
+  std::ofstream(cards + "/light.yaml") << text;
   const Study st = parse_study(R"(study: two-cards
 kind: cut
 defaults: {dim: 2d, fidelity: test, cut_length_mm: 3}
 factors:
-  material: [stable, edited]
+  material: [stable, light]
   doc_mm: [0.5, 1.0]
 )",
                                "two-cards.yaml", cards);
   ASSERT_EQ(st.jobs.size(), 4u);
-  {
-    std::ofstream edit(cards + "/edited.yaml", std::ios::app);
-    edit << "# edited\n";
-  }
-  std::string text;
-  {
-    std::ifstream in(cards + "/edited.yaml");
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  const auto at = text.find("friction: 0.4");
-  ASSERT_NE(at, std::string::npos);
-  text.replace(at, 13, "friction: 0.5");
-  std::ofstream(cards + "/edited.yaml") << text;
   RunOptions o = options();
-  o.materials_dir = cards;
   const std::string db = file("two.db");
   const RunSummary r = run_study(st, db, o);
   EXPECT_EQ(r.succeeded, 2u);
@@ -171,9 +166,10 @@ factors:
   ASSERT_EQ(status.size(), 1u);
   EXPECT_EQ(status[0]["failed"], 2);
   ASSERT_EQ(status[0]["failed_jobs"].size(), 2u);
-  EXPECT_NE(status[0]["failed_jobs"][0]["error"].get<std::string>().find("has changed since"),
+  EXPECT_NE(status[0]["failed_jobs"][0]["error"].get<std::string>().find("blow-up"),
             std::string::npos)
       << status[0]["failed_jobs"][0].dump();
+  EXPECT_EQ(status[0]["failed_jobs"][0]["error_kind"], "specimen");
   EXPECT_EQ(count(db, "SELECT COUNT(*) FROM cut_results"), 2);
   EXPECT_EQ(count(db, "SELECT COUNT(*) FROM job_runs"), 2);
   // Failed jobs are skipped unless asked for.
@@ -181,6 +177,46 @@ factors:
   RunOptions retry = o;
   retry.retry_failed = true;
   EXPECT_EQ(run_study(st, db, retry).ran, 2u);
+}
+
+// A job is resolved once, when the study is read: it runs the card as it was then, the
+// card its identity (material_key) names, also when the file is edited before it runs.
+TEST_F(Campaign, AJobRunsTheCardItWasPlannedWith) {
+  namespace fs = std::filesystem;
+  const std::string cards = file("materials");
+  fs::create_directories(cards);
+  const std::string card = cards + "/card.yaml";
+  fs::copy_file(ROCKCUT_SOURCE_DIR "/materials/vosges-2d.yaml", card);
+  std::string original;
+  {
+    std::ifstream in(card);
+    original.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const char* yaml = R"(study: one-card
+kind: cut
+defaults: {dim: 2d, fidelity: test, cut_length_mm: 3, material: card, doc_mm: 1.0}
+)";
+  const Study planned = parse_study(yaml, "one-card.yaml", cards);
+  ASSERT_EQ(planned.jobs.size(), 1u);
+  std::string edited = original;
+  const auto at = edited.find("friction: 0.4");
+  ASSERT_NE(at, std::string::npos);
+  edited.replace(at, 13, "friction: 0.9");
+  std::ofstream(card) << edited;
+  EXPECT_NE(parse_study(yaml, "one-card.yaml", cards).jobs[0].id, planned.jobs[0].id);
+  auto e_of = [](const std::string& db) {
+    SQLite::Database d(db, SQLite::OPEN_READONLY);
+    SQLite::Statement q(d, "SELECT e_mpa FROM cut_results");
+    EXPECT_TRUE(q.executeStep());
+    return q.getColumn(0).getDouble();
+  };
+  const RunSummary r = run_study(planned, file("planned.db"), options());
+  EXPECT_EQ(r.succeeded, 1u);
+  std::ofstream(card) << original;
+  const Study again = parse_study(yaml, "one-card.yaml", cards);
+  EXPECT_EQ(again.jobs[0].id, planned.jobs[0].id);
+  run_study(again, file("again.db"), options());
+  EXPECT_EQ(e_of(file("planned.db")), e_of(file("again.db")));  // the same bits
 }
 
 TEST_F(Campaign, ImpossibleJobsAreRefusedBeforeAnythingRuns) {

@@ -37,7 +37,6 @@ points:
     o.jobs = threads > 0 ? 1 : 0;
     o.quiet = true;
     o.write_files = false;
-    o.materials_dir = cards;
     o.cache_dir = file("specimens");
     run_study(st, file(name), o);
     return collect_regress_values(file(name));
@@ -204,7 +203,6 @@ defaults: {dim: 2d, fidelity: test, cut_length_mm: 2, velocity_m_s: 4, material:
   RunOptions o;
   o.quiet = true;
   o.write_files = false;
-  o.materials_dir = cards;
   o.cache_dir = file("specimens");
   run_study(st, file("rep.db"), o);
   const nlohmann::ordered_json v = collect_regress_values(file("rep.db"));

@@ -238,8 +238,8 @@ TEST(JobIdentity, TheMudOnTheCutterIsStoredOnlyOffTheStudysConvention) {
       resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}, {"cutter_mud", "pile"}});
   EXPECT_EQ(pile.at("cutter_mud"), "pile");
   EXPECT_NE(job_id(plain), job_id(pile));
-  EXPECT_EQ(cut_job_from(pile).cutter_mud, "pile");
-  EXPECT_EQ(cut_job_from(plain).cutter_mud, "none");
+  EXPECT_EQ(resolve_job("cut", pile).cut->cutter_mud, "pile");
+  EXPECT_EQ(resolve_job("cut", plain).cut->cutter_mud, "none");
   expect_refused_naming({{"dim", "3d"}, {"cutter_mud", "everywhere"}}, "cutter_mud");
 }
 
@@ -252,10 +252,11 @@ TEST(JobIdentity, ABlockLengthIsStoredOnlyWhenGiven) {
       {{"dim", "3d"}, {"fidelity", "test"}, {"block_length_mm", 20}, {"cut_length_mm", 12}});
   EXPECT_NEAR(longer.at("block_length_mm").get<double>(), 20.0, 1e-12);
   EXPECT_NE(job_id(plain), job_id(longer));
-  const CutBlock b = plan_cut_block(cut_job_from(longer));
+  const CutBlock b = plan_cut_block(*resolve_job("cut", longer).cut);
   EXPECT_NEAR(b.length, 20e-3, 1e-15);
   EXPECT_NEAR(b.cut_length, 12e-3, 1e-15);
-  EXPECT_NEAR(plan_cut_block(cut_job_from(plain)).length, 12e-3, 1e-15);  // the test profile's
+  EXPECT_NEAR(plan_cut_block(*resolve_job("cut", plain).cut).length, 12e-3,
+              1e-15);  // the test profile's
   EXPECT_THROW(resolve_cut_params({{"dim", "3d"}, {"block_length_mm", 0}}), std::invalid_argument);
   // The test profile's 5 mm cut does not fit a 6 mm block.
   EXPECT_THROW(resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}, {"block_length_mm", 6}}),

@@ -53,21 +53,10 @@ void plan(const PlanArgs& a) {
     row["position"] = i;
     row["job_id"] = j.id;
     row["label"] = j.label();
-    double cost = 0.0, secs = 0.0;
-    try {
-      if (j.params.at("kind") == "cut") {  // with what the estimate is made of
-        const CutCost c = estimate_cut_cost(cut_job_from(j.params));
-        cost = c.particle_steps;
-        secs = c.seconds;
-        row["est_particles"] = c.particles;
-        row["est_steps"] = c.steps;
-      } else {
-        const JobEstimate e = estimate_job(j.params);
-        cost = e.particle_steps;
-        secs = e.seconds;
-      }
-    } catch (const std::exception& e) {
-      row["plan_note"] = e.what();
+    const double cost = j.estimate.particle_steps, secs = j.estimate.seconds;
+    if (j.cut) {  // with what the estimate is made of
+      row["est_particles"] = j.estimate.particles;
+      row["est_steps"] = j.estimate.steps;
     }
     row["est_particle_steps"] = cost;
     row["est_core_s"] = secs;

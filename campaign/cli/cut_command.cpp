@@ -54,11 +54,9 @@ void run(const CutArgs& a) {
   const OutputFormat f = parse_format(a.format);
   YamlDocument doc;
   const Params given = job_params(a, &doc);
-  Params resolved;
-  CutJob job;
+  ResolvedJob planned;
   try {
-    resolved = resolve_cut_params(given);
-    job = cut_job_from(resolved);
+    planned = resolve_job("cut", given);
   } catch (const std::invalid_argument& e) {
     // "key: why" -> the job file's line for that key when it came from the file.
     const std::string what = e.what();
@@ -66,6 +64,7 @@ void run(const CutArgs& a) {
     const bool from_file = doc.json.is_object() && !a.flags.contains(key) && doc.json.contains(key);
     throw UsageError(from_file ? doc.where("/" + pointer_token(key) + "#key") + ": " + what : what);
   }
+  CutJob job = *planned.cut;
   const bool file = doc.json.is_object();
   const bool snapshots = a.snapshots || (file && doc.json.value("snapshots", false));
   std::string dir = !a.out.empty() ? a.out : (file ? doc.json.value("out", "") : "");
@@ -98,7 +97,7 @@ void run(const CutArgs& a) {
   const CutResult r = run_cut(job);
   if (progress->bar) progress->bar->finish();
   nlohmann::ordered_json j = cut_record(job, r);
-  j["job_id"] = job_id(resolved);
+  j["job_id"] = planned.id;
   if (!a.no_files) {
     j["files"] = write_cut_files(job, r, dir);
     if (snapshots) j["snapshots"] = job.snapshot_dir;

@@ -298,18 +298,7 @@ void prepare(const PrepareArgs& a) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   int failed = 0;
   for (std::size_t i = 0; i < s.jobs.size(); ++i) {
-    std::string key;
-    try {
-      key = job_specimen_key(s.jobs[i].params);
-    } catch (const std::exception& e) {
-      rows.push_back({{"specimen_key", ""},
-                      {"jobs", 1},
-                      {"status", "failed"},
-                      {"wall_s", 0.0},
-                      {"error", fmt::format("job {}: {}", s.jobs[i].id, e.what())}});
-      ++failed;
-      continue;
-    }
+    const std::string& key = s.jobs[i].specimen_key;
     auto [it, fresh] = first_and_count.try_emplace(key, i, 0);
     ++it->second.second;
     if (fresh) keys.push_back(key);
@@ -321,7 +310,7 @@ void prepare(const PrepareArgs& a) {
     row["specimen_key"] = key;
     row["jobs"] = count;
     try {
-      prepare_job_specimen(s.jobs[first].params, threads, cache);
+      prepare_job_specimen(s.jobs[first], threads, cache);
       row["status"] = "ready";
       row["error"] = "";
     } catch (const std::exception& e) {
