@@ -50,7 +50,7 @@ find_package(valijson REQUIRED PATHS ${CMAKE_SOURCE_DIR}/.deps/valijson/usr/shar
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # errno is never read after a math call; without it sqrt is one instruction that the
-# bonded-pair lanes can vectorise (core/engine/simulation.cpp).
+# bonded-pair lanes can vectorise (core/engine/simulation_forces.cpp).
 add_compile_options(-fno-math-errno)
 # No a*b+c fused behind the source's back: where FMA is wanted it is written. (fast is
 # there to build other numerics on purpose, e.g. to measure the regression's round-off
