@@ -49,6 +49,35 @@ std::pair<std::int64_t, std::int64_t> cell_range(double lo, double hi, double or
   return {std::max<std::int64_t>(first, 0), std::min<std::int64_t>(last, n - 1)};
 }
 
+// Buckets `count` items by the bands of kTile rows they cover (CSR, in item order):
+// items[start[b]..start[b + 1]) are band b's. `rows_of` gives an item's first and last row.
+template <class ItemOf, class RowsOf>
+void bucket(std::size_t nbands, std::vector<std::uint32_t>& fill, std::size_t count,
+            ItemOf&& item_of, RowsOf&& rows_of, std::vector<std::uint32_t>& start,
+            std::vector<std::uint32_t>& items) {
+  start.assign(nbands + 1, 0);
+  for (std::size_t k = 0; k < count; ++k) {
+    const auto [j0, j1] = rows_of(item_of(k));
+    if (j0 > j1) continue;
+    for (auto b = static_cast<std::size_t>(j0) / kTile; b <= static_cast<std::size_t>(j1) / kTile;
+         ++b) {
+      ++start[b + 1];
+    }
+  }
+  for (std::size_t b = 0; b < nbands; ++b) start[b + 1] += start[b];
+  items.resize(start[nbands]);
+  fill.assign(start.begin(), start.end() - 1);
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t i = item_of(k);
+    const auto [j0, j1] = rows_of(i);
+    if (j0 > j1) continue;
+    for (auto b = static_cast<std::size_t>(j0) / kTile; b <= static_cast<std::size_t>(j1) / kTile;
+         ++b) {
+      items[fill[b]++] = i;
+    }
+  }
+}
+
 }  // namespace
 
 // --- ShiningLamp ----------------------------------------------------------------------
@@ -98,6 +127,16 @@ Vec3 ShiningLamp::occluder_force() const {
 
 void ShiningLamp::shine(int lamp, const std::vector<Vec3>& x, const std::vector<double>& r,
                         const Occluder& opaque, double h) {
+  const Image im = project(lamp, x, r, h);
+  sort_front_to_back(im, r);
+  bucket_balls_and_cutter(im, lamp, r, opaque);
+  rasterise(im, r);
+  shade_cutter_contact(im, r.size());
+}
+
+// The balls in the lamp's image coordinates, and the pixel grid over their silhouettes.
+ShiningLamp::Image ShiningLamp::project(int lamp, const std::vector<Vec3>& x,
+                                        const std::vector<double>& r, double h) {
   const LampFrame& fr = kFrames[static_cast<std::size_t>(lamp)];
   const std::size_t n = x.size();
   uvw_.resize(n);
@@ -113,24 +152,38 @@ void ShiningLamp::shine(int lamp, const std::vector<Vec3>& x, const std::vector<
     near_max = std::max(near_max, w - r[i]);
   }
   // The grid spans the balls' silhouettes only: light elsewhere reaches no ball.
-  const double u0 = std::floor(umin / h) * h, v0 = std::floor(vmin / h) * h, ih = 1.0 / h;
+  Image im;
+  im.h = h;
+  im.u0 = std::floor(umin / h) * h;
+  im.v0 = std::floor(vmin / h) * h;
+  im.ih = 1.0 / h;
+  const double u0 = im.u0, v0 = im.v0;
   const double nu_d = std::ceil((umax - u0) / h), nv_d = std::ceil((vmax - v0) / h);
   if (!std::isfinite(nu_d) || !std::isfinite(nv_d) || !std::isfinite(near_max - near_min) ||
       nu_d * nv_d > static_cast<double>(kMaxPixelsPerLamp)) {
     throw std::invalid_argument("ShiningLamp: positions non-finite or body too large for the grid");
   }
-  const auto nu = std::max<std::int64_t>(1, static_cast<std::int64_t>(nu_d));
-  const auto nv = std::max<std::int64_t>(1, static_cast<std::int64_t>(nv_d));
-  const auto npix = static_cast<std::size_t>(nu * nv);
+  im.nu = std::max<std::int64_t>(1, static_cast<std::int64_t>(nu_d));
+  im.nv = std::max<std::int64_t>(1, static_cast<std::int64_t>(nv_d));
+  im.npix = static_cast<std::size_t>(im.nu * im.nv);
+  im.nbands = (static_cast<std::size_t>(im.nv) + kTile - 1) / kTile;
+  im.near_min = near_min;
+  im.near_max = near_max;
+  const std::size_t npix = im.npix;
   depth_.assign(npix, kInf);
   owner_.assign(npix, kEmpty);
   cutter_near_.assign(npix, kInf);
   cutter_far_.assign(npix, -kInf);
+  return im;
+}
 
+void ShiningLamp::sort_front_to_back(const Image& im, const std::vector<double>& r) {
   // Front to back (counting sort on the nearest point, bins of 4 pixels): hidden balls
   // then meet tiles already filled nearer and are skipped whole. Only speed depends on
   // this order; the result does not.
-  const double bin = std::max(4.0 * h, (near_max - near_min) / static_cast<double>(4 * n + 16));
+  const std::size_t n = r.size();
+  const double near_min = im.near_min, near_max = im.near_max;
+  const double bin = std::max(4.0 * im.h, (near_max - near_min) / static_cast<double>(4 * n + 16));
   const auto nbins = static_cast<std::size_t>((near_max - near_min) / bin) + 1;
   bin_start_.assign(nbins + 1, 0);
   auto bin_of = [&](std::size_t i) {
@@ -141,35 +194,17 @@ void ShiningLamp::shine(int lamp, const std::vector<Vec3>& x, const std::vector<
   order_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     order_[bin_start_[bin_of(i)]++] = static_cast<std::uint32_t>(i);
+}
 
+void ShiningLamp::bucket_balls_and_cutter(const Image& im, int lamp, const std::vector<double>& r,
+                                          const Occluder& opaque) {
   // Bucket balls and triangles by the bands of rows they cover (CSR, fixed order).
-  const std::size_t nbands = (static_cast<std::size_t>(nv) + kTile - 1) / kTile;
-  auto bucket = [&](std::size_t count, auto&& item_of, auto&& rows_of,
-                    std::vector<std::uint32_t>& start, std::vector<std::uint32_t>& items) {
-    start.assign(nbands + 1, 0);
-    for (std::size_t k = 0; k < count; ++k) {
-      const auto [j0, j1] = rows_of(item_of(k));
-      if (j0 > j1) continue;
-      for (auto b = static_cast<std::size_t>(j0) / kTile; b <= static_cast<std::size_t>(j1) / kTile;
-           ++b) {
-        ++start[b + 1];
-      }
-    }
-    for (std::size_t b = 0; b < nbands; ++b) start[b + 1] += start[b];
-    items.resize(start[nbands]);
-    fill_.assign(start.begin(), start.end() - 1);
-    for (std::size_t k = 0; k < count; ++k) {
-      const std::uint32_t i = item_of(k);
-      const auto [j0, j1] = rows_of(i);
-      if (j0 > j1) continue;
-      for (auto b = static_cast<std::size_t>(j0) / kTile; b <= static_cast<std::size_t>(j1) / kTile;
-           ++b) {
-        items[fill_[b]++] = i;
-      }
-    }
-  };
+  const LampFrame& fr = kFrames[static_cast<std::size_t>(lamp)];
+  const std::size_t n = r.size(), nbands = im.nbands;
+  const double v0 = im.v0, ih = im.ih;
+  const std::int64_t nv = im.nv;
   bucket(
-      n, [&](std::size_t k) { return order_[k]; },
+      nbands, fill_, n, [&](std::size_t k) { return order_[k]; },
       [&](std::uint32_t i) { return cell_range(uvw_[i][1] - r[i], uvw_[i][1] + r[i], v0, ih, nv); },
       band_start_, band_items_);
 
@@ -191,15 +226,20 @@ void ShiningLamp::shine(int lamp, const std::vector<Vec3>& x, const std::vector<
     tris_.push_back(q);
   }
   bucket(
-      tris_.size(), [](std::size_t k) { return static_cast<std::uint32_t>(k); },
+      nbands, fill_, tris_.size(), [](std::size_t k) { return static_cast<std::uint32_t>(k); },
       [&](std::uint32_t t) {
         const ImageTriangle& q = tris_[t];
         return cell_range(std::min({q.v[0], q.v[1], q.v[2]}), std::max({q.v[0], q.v[1], q.v[2]}),
                           v0, ih, nv);
       },
       tri_start_, tri_items_);
+}
 
+void ShiningLamp::rasterise(const Image& im, const std::vector<double>& r) {
   // Conservative farthest depth per tile of kTile x kTile pixels (hierarchical z).
+  const std::size_t nbands = im.nbands;
+  const double u0 = im.u0, v0 = im.v0, h = im.h, ih = im.ih;
+  const std::int64_t nu = im.nu, nv = im.nv;
   const std::size_t tiles_u = (static_cast<std::size_t>(nu) + kTile - 1) / kTile;
   tile_far_.assign(nbands * tiles_u, kInf);
 
@@ -299,14 +339,17 @@ void ShiningLamp::shine(int lamp, const std::vector<Vec3>& x, const std::vector<
       }
     }
   });
+}
 
+void ShiningLamp::shade_cutter_contact(const Image& im, std::size_t n) {
   // The cutter keeps the mud off only where it touches: a ball behind it is dark when
   // its surface lies within the contact gap (a smallest grain diameter: the interstices
   // of a grain layer pressed on the cutter) of where the ray leaves the cutter, and lit
   // through a wider gap (mud fills the clearance under the body and the room under the
   // raked face). The cutter itself is wetted where it is the nearest surface.
+  const std::size_t npix = im.npix;
   occluder_pixels_ = 0;
-  const double gap = 2.0 * h / kDefaultPixelFraction;
+  const double gap = 2.0 * im.h / kDefaultPixelFraction;
   if (!tris_.empty()) {
     for (std::size_t p = 0; p < npix; ++p) {
       if (!(cutter_near_[p] <= depth_[p])) continue;  // no cutter here, or a ball in front

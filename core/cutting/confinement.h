@@ -121,8 +121,26 @@ class ShiningLamp : public Confinement {
   double last_pixel_size() const { return last_pixel_; }
 
  private:
+  // One lamp's z-buffer: which ball (or the cutter) each pixel sees first, and the
+  // pixel count of each ball (count_), in five steps.
   void shine(int lamp, const std::vector<Vec3>& x, const std::vector<double>& r,
              const Occluder& opaque, double h);
+  struct Image {
+    double u0 = 0.0, v0 = 0.0, h = 0.0, ih = 0.0;  // origin, pixel size and its inverse
+    std::int64_t nu = 0, nv = 0;                   // pixels along u and v
+    std::size_t npix = 0, nbands = 0;              // pixels, bands of kTile rows
+    double near_min = 0.0, near_max = 0.0;         // the balls' nearest points' range
+  };
+  Image project(int lamp, const std::vector<Vec3>& x, const std::vector<double>& r, double h);
+  // Balls front to back (counting sort on the nearest point): only speed depends on it.
+  void sort_front_to_back(const Image& im, const std::vector<double>& r);
+  // Balls and cutter triangles bucketed by the bands of rows they cover.
+  void bucket_balls_and_cutter(const Image& im, int lamp, const std::vector<double>& r,
+                               const Occluder& opaque);
+  // The cutter's entry and exit depths, then the nearest ball, per pixel, band by band.
+  void rasterise(const Image& im, const std::vector<double>& r);
+  // The pixels where the cutter keeps the mud off, and each ball's lit pixels.
+  void shade_cutter_contact(const Image& im, std::size_t n);
 
   double pressure_;
   double pixel_size_;

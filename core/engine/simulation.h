@@ -187,6 +187,9 @@ class Simulation {
 
  private:
   void rebuild_lists();
+  void refresh_bond_partners();
+  bool build_grid(NeighbourGrid& grid, double& rmax);
+  void find_ball_pairs(const NeighbourGrid& grid, double rmax);
   void find_wall_contacts(const std::vector<WallBoxes>& active);
   void add_fast_ball_pairs(const NeighbourGrid& grid, double rmax,
                            std::vector<std::vector<ContactPair>>& found,

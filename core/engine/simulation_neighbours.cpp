@@ -118,8 +118,37 @@ struct NeighbourGrid {
 
 template <class Dim>
 void Simulation<Dim>::rebuild_lists() {
-  const std::size_t n = p_.size();
   ++rebuilds_;
+  refresh_bond_partners();
+  NeighbourGrid grid;
+  double rmax = 0.0;
+  if (!build_grid(grid, rmax)) {  // no balls: no lists
+    contacts_.clear();
+    wall_contacts_.clear();
+    wall_contact_start_.assign(1, 0);
+    wall_balls_.clear();
+    build_gather();
+    return;
+  }
+  find_ball_pairs(grid, rmax);
+  const std::vector<WallBoxes> wall_boxes = active_wall_boxes(walls_);
+  find_wall_contacts(wall_boxes);
+
+  x_at_build_ = p_.x;
+  wall_disp_at_build_.clear();
+  for (const Wall& w : walls_.walls()) wall_disp_at_build_.push_back(w.displacement);
+  update_timestep();
+  set_move_allowances(grid, rmax, wall_boxes);
+  select_bond_lanes();
+  build_gather();
+  rebuild_needed_ = false;
+}
+
+// The bond blocks of the lanes, when bonds were added or broke, and each ball's sorted
+// bond partners (a bonded pair is no contact candidate).
+template <class Dim>
+void Simulation<Dim>::refresh_bond_partners() {
+  const std::size_t n = p_.size();
   if (bond_blocks_stale_) {
     lane_bond_.resize(bonds_.size());
     std::iota(lane_bond_.begin(), lane_bond_.end(), 0u);
@@ -144,8 +173,15 @@ void Simulation<Dim>::rebuild_lists() {
                 bond_partners_.begin() + bond_partner_start_[i + 1]);
     bond_partners_dirty_ = false;
   }
+}
 
-  double rmin = std::numeric_limits<double>::max(), rmax = 0.0;
+// The cell grid over the balls that take part (frozen debris does not); false when there
+// are no balls. Sets the skin and gives back the largest radius.
+template <class Dim>
+bool Simulation<Dim>::build_grid(NeighbourGrid& grid, double& rmax) {
+  const std::size_t n = p_.size();
+  double rmin = std::numeric_limits<double>::max();
+  rmax = 0.0;
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max());
   Vec3 hi = -lo;
   for (std::size_t i = 0; i < n; ++i) {
@@ -156,20 +192,12 @@ void Simulation<Dim>::rebuild_lists() {
     hi = hi.cwiseMax(p_.x[i]);
   }
   if (!(lo.x() <= hi.x())) lo = hi = Vec3::Zero();
-  if (n == 0) {
-    contacts_.clear();
-    wall_contacts_.clear();
-    wall_contact_start_.assign(1, 0);
-    wall_balls_.clear();
-    build_gather();
-    return;
-  }
+  if (n == 0) return false;
   skin_ = params_.skin > 0.0 ? params_.skin : 0.25 * rmin;
   // Cells half the largest cut-off, scanned two deep, and only those whose gap to this
   // ball is below its radius + the cell's largest radius + skin: a fine ball among
   // fine ones scans a fraction of what 27 cells sized by the coarse zone cover.
   const double cell = 0.5 * (2.0 * rmax + skin_);
-  NeighbourGrid grid;
   grid.lo = lo;
   int* dims = grid.dims;
   for (int a = 0; a < 3; ++a) {
@@ -218,7 +246,14 @@ void Simulation<Dim>::rebuild_lists() {
     const std::uint32_t j = grid.cell_balls[k];
     grid.balls[k] = {p_.x[j].x(), p_.x[j].y(), p_.x[j].z(), p_.radius[j]};
   }
+  return true;
+}
 
+// The ball-ball candidate pairs within the skin (and a fast ball's reach), laid out in
+// ball order, sorted by partner, with the shear history of the pairs that were there.
+template <class Dim>
+void Simulation<Dim>::find_ball_pairs(const NeighbourGrid& grid, double rmax) {
+  const std::size_t n = p_.size();
   // Scan the neighbour cells of ball i; j > i only, bonded pairs excluded. Raw
   // pointers, so that emitting a pair does not make the compiler reload them.
   const std::uint32_t* cell_balls = grid.cell_balls.data();
@@ -293,18 +328,6 @@ void Simulation<Dim>::rebuild_lists() {
       }
     });
   });
-
-  const std::vector<WallBoxes> wall_boxes = active_wall_boxes(walls_);
-  find_wall_contacts(wall_boxes);
-
-  x_at_build_ = p_.x;
-  wall_disp_at_build_.clear();
-  for (const Wall& w : walls_.walls()) wall_disp_at_build_.push_back(w.displacement);
-  update_timestep();
-  set_move_allowances(grid, rmax, wall_boxes);
-  select_bond_lanes();
-  build_gather();
-  rebuild_needed_ = false;
 }
 
 // A ball that would travel a quarter skin in mover_lookahead_steps steps has its lists
@@ -440,6 +463,9 @@ void Simulation<Dim>::set_move_allowances(const NeighbourGrid& grid, double rmax
 }
 
 template void Simulation<Space3D>::rebuild_lists();
+template void Simulation<Space3D>::refresh_bond_partners();
+template bool Simulation<Space3D>::build_grid(NeighbourGrid& grid, double& rmax);
+template void Simulation<Space3D>::find_ball_pairs(const NeighbourGrid& grid, double rmax);
 template void Simulation<Space3D>::add_fast_ball_pairs(const NeighbourGrid& grid, double rmax,
                                                        std::vector<std::vector<ContactPair>>& found,
                                                        std::vector<std::uint32_t>& count,
@@ -447,6 +473,9 @@ template void Simulation<Space3D>::add_fast_ball_pairs(const NeighbourGrid& grid
 template void Simulation<Space3D>::set_move_allowances(const NeighbourGrid& grid, double rmax,
                                                        const std::vector<WallBoxes>& walls);
 template void Simulation<Plane2D>::rebuild_lists();
+template void Simulation<Plane2D>::refresh_bond_partners();
+template bool Simulation<Plane2D>::build_grid(NeighbourGrid& grid, double& rmax);
+template void Simulation<Plane2D>::find_ball_pairs(const NeighbourGrid& grid, double rmax);
 template void Simulation<Plane2D>::add_fast_ball_pairs(const NeighbourGrid& grid, double rmax,
                                                        std::vector<std::vector<ContactPair>>& found,
                                                        std::vector<std::uint32_t>& count,
