@@ -265,8 +265,7 @@ Params resolve_cut_on(const Params& given, const std::string& materials_dir, Mat
   }
   // Stored only when it is not the study's convention (contact forces only), likewise.
   const std::string cutter_mud = text(given, "cutter_mud", "none");
-  if (cutter_mud != "none" && cutter_mud != "uncovered" && cutter_mud != "pile")
-    bad("cutter_mud", "must be none, uncovered or pile");
+  if (!is_cutter_mud(cutter_mud)) bad("cutter_mud", std::string("must be ") + kCutterMudValues);
   if (cutter_mud != "none") p["cutter_mud"] = cutter_mud;
   const std::string fidelity = text(given, "fidelity", "quick");
   fidelity_profile(fidelity);  // throws for an unknown profile, naming the known ones

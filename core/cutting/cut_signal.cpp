@@ -84,15 +84,7 @@ void check_window(const SteadyWindow& w, std::size_t size, const char* who) {
   }
 }
 
-}  // namespace
-
-SteadyWindow steady_state_window(const std::vector<double>& x, const std::vector<double>& ft,
-                                 double engagement_distance) {
-  return steady_state_window(x, ft, engagement_distance, SteadyWindowOptions{});
-}
-
-SteadyWindow steady_state_window(const std::vector<double>& x, const std::vector<double>& ft,
-                                 double engagement_distance, const SteadyWindowOptions& opt) {
+void check_signal(const std::vector<double>& x, const std::vector<double>& ft) {
   const std::size_t n = x.size();
   if (ft.size() != n) {
     throw std::invalid_argument(
@@ -105,6 +97,90 @@ SteadyWindow steady_state_window(const std::vector<double>& x, const std::vector
           fmt::format("steady_state_window: positions not strictly increasing at sample {}", i));
     }
   }
+}
+
+// The smoothed force over [0, end) centred on its mean, against the position normalised
+// to [0, 1], as suffix sums: well-conditioned least-squares lines of every tail.
+struct CentredSignal {
+  SuffixSums sums;
+  double mean = 0.0;   // of the smoothed force over [0, end)
+  double scale = 0.0;  // its largest magnitude
+};
+
+CentredSignal centred_signal(const std::vector<double>& x, const std::vector<double>& y_raw,
+                             std::size_t end) {
+  const double x0 = x.front(), length = x.back() - x0;
+  CentredSignal c{SuffixSums(end)};
+  for (std::size_t i = 0; i < end; ++i) c.mean += y_raw[i];
+  c.mean /= static_cast<double>(end);
+  SuffixSums& sums = c.sums;
+  for (std::size_t i = end; i-- > 0;) {
+    const double t = (x[i] - x0) / length;
+    const double y = y_raw[i] - c.mean;
+    c.scale = std::max(c.scale, std::abs(y_raw[i]));
+    sums.t[i] = sums.t[i + 1] + t;
+    sums.tt[i] = sums.tt[i + 1] + t * t;
+    sums.y[i] = sums.y[i + 1] + y;
+    sums.ty[i] = sums.ty[i + 1] + t * y;
+    sums.yy[i] = sums.yy[i + 1] + y * y;
+  }
+  return c;
+}
+
+// MSER about the tail's least-squares line over the starts [lo, hi]. The start is the
+// first forward minimum of the MSER curve over a look-ahead (no start up to that later
+// has a lower value), not its global minimum: that would jump past any single large chip
+// later in the cut, since cutting the record just after it also lowers the scatter.
+std::size_t mser_start(const CentredSignal& c, std::size_t lo, std::size_t hi, std::size_t end,
+                       std::size_t lookahead) {
+  std::vector<double> mser(hi - lo + 1);
+  for (std::size_t d = lo; d <= hi; ++d) {
+    const TailFit f = tail_fit(c.sums, d, end);
+    mser[d - lo] = f.residual_ss() / (f.m * f.m);
+  }
+  // Below round-off, values count as equal (a noise-free plateau starts at lo).
+  const double tiny = 1e-13 * c.scale * c.scale / static_cast<double>(end - hi);
+  for (std::size_t d = lo; d <= hi; ++d) {
+    bool minimum = true;
+    for (std::size_t k = d + 1; k <= std::min(hi, d + lookahead); ++k) {
+      if (mser[k - lo] < mser[d - lo] - tiny) {
+        minimum = false;
+        break;
+      }
+    }
+    if (minimum) return d;
+  }
+  return hi;
+}
+
+// The smallest and largest block mean from each start on (block k covers [k, k + block)).
+struct BlockExtremes {
+  std::vector<double> min, max;
+};
+
+BlockExtremes block_extremes(const CentredSignal& c, std::size_t block, std::size_t end) {
+  const std::size_t n_blocks = end - block + 1;
+  BlockExtremes e{std::vector<double>(n_blocks + 1, std::numeric_limits<double>::infinity()),
+                  std::vector<double>(n_blocks + 1, -std::numeric_limits<double>::infinity())};
+  for (std::size_t k = n_blocks; k-- > 0;) {
+    const double b = (c.sums.y[k] - c.sums.y[k + block]) / static_cast<double>(block) + c.mean;
+    e.min[k] = std::min(e.min[k + 1], b);
+    e.max[k] = std::max(e.max[k + 1], b);
+  }
+  return e;
+}
+
+}  // namespace
+
+SteadyWindow steady_state_window(const std::vector<double>& x, const std::vector<double>& ft,
+                                 double engagement_distance) {
+  return steady_state_window(x, ft, engagement_distance, SteadyWindowOptions{});
+}
+
+SteadyWindow steady_state_window(const std::vector<double>& x, const std::vector<double>& ft,
+                                 double engagement_distance, const SteadyWindowOptions& opt) {
+  check_signal(x, ft);
+  const std::size_t n = x.size();
   const std::size_t intervals = n - 1;
   const double x0 = x.front();
   const double length = x.back() - x0;
@@ -141,60 +217,19 @@ SteadyWindow steady_state_window(const std::vector<double>& x, const std::vector
                     mm(engagement_distance), 100 * opt.max_start_fraction));
   }
 
-  // Centred signal and normalised position, for well-conditioned sums.
-  double y_mean = 0.0;
-  for (std::size_t i = 0; i < end; ++i) y_mean += y_raw[i];
-  y_mean /= static_cast<double>(end);
-  double scale = 0.0;
-  SuffixSums sums(end);
-  for (std::size_t i = end; i-- > 0;) {
-    const double t = (x[i] - x0) / length;
-    const double y = y_raw[i] - y_mean;
-    scale = std::max(scale, std::abs(y_raw[i]));
-    sums.t[i] = sums.t[i + 1] + t;
-    sums.tt[i] = sums.tt[i + 1] + t * t;
-    sums.y[i] = sums.y[i + 1] + y;
-    sums.ty[i] = sums.ty[i + 1] + t * y;
-    sums.yy[i] = sums.yy[i + 1] + y * y;
-  }
+  const CentredSignal c = centred_signal(x, y_raw, end);
+  const SuffixSums& sums = c.sums;
+  const double y_mean = c.mean;
 
-  // 3. MSER about the tail's least-squares line. The start is the first forward minimum
-  // of the MSER curve over a look-ahead (default one block: no start up to that later has a
-  // lower value), not its global minimum: that would jump past any single large chip
-  // later in the cut, since cutting the record just after it also lowers the scatter.
+  // 3. MSER about the tail's least-squares line.
   const std::size_t lookahead =
       std::max<std::size_t>(1, samples_of(opt.mser_lookahead_fraction, intervals));
-  std::vector<double> mser(hi - lo + 1);
-  for (std::size_t d = lo; d <= hi; ++d) {
-    const TailFit f = tail_fit(sums, d, end);
-    mser[d - lo] = f.residual_ss() / (f.m * f.m);
-  }
-  // Below round-off, values count as equal (a noise-free plateau starts at lo).
-  const double tiny = 1e-13 * scale * scale / static_cast<double>(end - hi);
-  std::size_t d0 = hi;
-  for (std::size_t d = lo; d <= hi; ++d) {
-    bool minimum = true;
-    for (std::size_t k = d + 1; k <= std::min(hi, d + lookahead); ++k) {
-      if (mser[k - lo] < mser[d - lo] - tiny) {
-        minimum = false;
-        break;
-      }
-    }
-    if (minimum) {
-      d0 = d;
-      break;
-    }
-  }
+  const std::size_t d0 = mser_start(c, lo, hi, end, lookahead);
 
   // 4. First steady start from d0: block-mean band and trend.
-  const std::size_t n_blocks = end - block + 1;  // block k covers [k, k + block)
-  std::vector<double> block_min(n_blocks + 1, std::numeric_limits<double>::infinity());
-  std::vector<double> block_max(n_blocks + 1, -std::numeric_limits<double>::infinity());
-  for (std::size_t k = n_blocks; k-- > 0;) {
-    const double b = (sums.y[k] - sums.y[k + block]) / static_cast<double>(block) + y_mean;
-    block_min[k] = std::min(block_min[k + 1], b);
-    block_max[k] = std::max(block_max[k + 1], b);
-  }
+  const BlockExtremes blocks = block_extremes(c, block, end);
+  const std::vector<double>& block_min = blocks.min;
+  const std::vector<double>& block_max = blocks.max;
   double band_dev = 0.0, trend_dev = 0.0;  // relative, at the last candidate examined
   for (std::size_t s = d0; s <= hi; ++s) {
     const TailFit f = tail_fit(sums, s, end);

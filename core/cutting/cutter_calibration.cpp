@@ -82,8 +82,8 @@ CuttingTarget load_cutting_target(const std::string& name_or_path) {
   }
   if (root["cutter_mud"]) {
     t.cutter_mud = root["cutter_mud"].as<std::string>();
-    if (t.cutter_mud != "none" && t.cutter_mud != "uncovered" && t.cutter_mud != "pile")
-      refuse(path, root["cutter_mud"], "cutter_mud", "must be none, uncovered or pile");
+    if (!is_cutter_mud(t.cutter_mud))
+      refuse(path, root["cutter_mud"], "cutter_mud", std::string("must be ") + kCutterMudValues);
   }
   if (const YAML::Node s = root["seeds"]) {
     if (!s.IsSequence() || s.size() < 2) refuse(path, s, "seeds", "a list of two seeds or more");

@@ -83,6 +83,10 @@ int effective_confinement_interval(const CutJob& job) {
   return job.material.dim == 2 ? 20 : 200;
 }
 
+bool is_cutter_mud(const std::string& name) {
+  return name == "none" || name == "uncovered" || name == "pile";
+}
+
 void validate_job(const CutJob& job) {
   const FidelityProfile& f = fidelity_profile(job.fidelity);
   if (job.passes.empty()) throw std::invalid_argument("a cut needs at least one pass");
@@ -105,8 +109,8 @@ void validate_job(const CutJob& job) {
   if (job.confinement_loads != "touching" && job.confinement_loads != "bonded" &&
       job.confinement_loads != "below-surface" && job.confinement_loads != "compacted")
     throw std::invalid_argument("confinement_loads: touching | bonded | below-surface | compacted");
-  if (job.cutter_mud != "none" && job.cutter_mud != "uncovered" && job.cutter_mud != "pile")
-    throw std::invalid_argument("cutter_mud: none | uncovered | pile");
+  if (!is_cutter_mud(job.cutter_mud))
+    throw std::invalid_argument(std::string("cutter_mud: must be ") + kCutterMudValues);
   if (job.setup == CutSetup::Slab) {
     if (job.material.dim != 3)
       throw std::invalid_argument(

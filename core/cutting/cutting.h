@@ -83,10 +83,14 @@ struct CutJob {
   // - "pile": the mud on the cutter's back behind the debris piled on its face, which
   //   gives back along x the lamp's load on the grains wholly above the initial surface
   //   (the pile's push into the face); nothing shines from below, so z has no share.
-  std::string cutter_mud = "none";
-  std::string snapshot_dir;  // VTK snapshots at the end of each pass when set
+  std::string cutter_mud = "none";  // is_cutter_mud() names the three
+  std::string snapshot_dir;         // VTK snapshots at the end of each pass when set
   std::function<void(int pass, double done, double total)> on_progress;
 };
+
+// Whether `name` is one of CutJob::cutter_mud's values: none, uncovered or pile.
+bool is_cutter_mud(const std::string& name);
+inline constexpr const char* kCutterMudValues = "none, uncovered or pile";
 
 // Refuses a job that cannot make sense, naming the parameter (std::invalid_argument).
 void validate_job(const CutJob& job);

@@ -384,7 +384,113 @@ const char* to_string(NegativeDrawRule r) {
 
 double default_cutter_normal_stiffness(int dim) { return dim == 2 ? 2.0e11 : 1.0e8; }
 
-Material parse_material(const std::string& yaml_text, const std::string& source) {
+namespace {
+
+// The card's sections, each read and checked into the material.
+void read_grain(const Section& root, Material& m) {
+  const Section g = root.sub("grain", {"density_kg_m3", "radius_min_mm", "radius_ratio",
+                                       "contact_modulus_gpa", "kn_ks", "friction"});
+  const Number density = g.number_or("density_kg_m3", kUnit, m.density);
+  g.check("density_kg_m3", density, density.si > 0.0, "must be > 0");
+  const Number rmin = g.number("radius_min_mm", kMm);
+  g.check("radius_min_mm", rmin, rmin.si > 0.0, "must be > 0");
+  const Number ratio = g.number("radius_ratio", kUnit);
+  g.check("radius_ratio", ratio, ratio.si >= 1.0, "must be >= 1 (it is R_max / R_min)");
+  const Number ec = g.number("contact_modulus_gpa", kGpa);
+  g.check("contact_modulus_gpa", ec, ec.si > 0.0, "must be > 0");
+  const Number knks = g.number("kn_ks", kUnit);
+  g.check("kn_ks", knks, knks.si > 0.0, "must be > 0");
+  const Number mu = g.number("friction", kUnit);
+  g.check("friction", mu, mu.si >= 0.0, "must be >= 0");
+  m.density = density.si;
+  m.radius_min = rmin.si;
+  m.radius_max = rmin.si * ratio.si;
+  m.contact_modulus = ec.si;
+  m.contact_kn_ks = knks.si;
+  m.friction = mu.si;
+}
+
+void read_cement(const Section& root, const std::string& source, Material& m) {
+  const Section c =
+      root.sub("cement", {"radius_multiplier", "modulus_gpa", "kn_ks", "tensile_strength_mpa",
+                          "shear_strength_mpa", "negative_draw"});
+  const Number lambda = c.number("radius_multiplier", kUnit);
+  c.check("radius_multiplier", lambda, lambda.si > 0.0 && lambda.si <= 2.0, "must be in (0, 2]");
+  const Number eb = c.number("modulus_gpa", kGpa);
+  c.check("modulus_gpa", eb, eb.si > 0.0, "must be > 0");
+  const Number knks = c.number("kn_ks", kUnit);
+  c.check("kn_ks", knks, knks.si > 0.0, "must be > 0");
+  m.bond_radius_multiplier = lambda.si;
+  m.bond_modulus = eb.si;
+  m.bond_kn_ks = knks.si;
+  m.bond_tensile = read_strength(c, "tensile_strength_mpa");
+  m.bond_shear = read_strength(c, "shear_strength_mpa");
+  const Section::Entry& draw = c.require("negative_draw");
+  const std::string rule = c.text(draw);
+  if (rule == "resample") {
+    m.negative_draw = NegativeDrawRule::Resample;
+  } else if (rule == "clamp") {
+    m.negative_draw = NegativeDrawRule::Clamp;
+  } else {
+    fail(source, Section::mark_of(draw), c.dotted("negative_draw"),
+         fmt::format("must be resample or clamp (got '{}')", rule));
+  }
+}
+
+void read_packing(const Section& root, Material& m) {
+  const Section p = root.sub("packing", {"porosity", "bond_gap_tolerance_mm"});
+  const Number porosity = p.number("porosity", kUnit);
+  p.check("porosity", porosity, porosity.si > 0.0 && porosity.si < 1.0, "must be in (0, 1)");
+  const Number gap = p.number_or("bond_gap_tolerance_mm", kMm, m.bond_gap_tolerance);
+  p.check("bond_gap_tolerance_mm", gap, gap.si >= 0.0, "must be >= 0");
+  m.porosity = porosity.si;
+  m.bond_gap_tolerance = gap.si;
+}
+
+void read_damping(const Section& root, Material& m) {
+  if (root.find("damping") != nullptr) {
+    const Section d = root.sub("damping", {"local", "cutting"});
+    const Number alpha = d.number_or("local", kUnit, m.local_damping);
+    d.check("local", alpha, alpha.si >= 0.0 && alpha.si < 1.0, "must be in [0, 1)");
+    m.local_damping = alpha.si;
+    if (d.find("cutting") != nullptr) {
+      const Number cut = d.number("cutting", kUnit);
+      d.check("cutting", cut, cut.si >= 0.0 && cut.si < 1.0, "must be in [0, 1)");
+      m.cutting_damping = cut.si;
+    }
+  }
+}
+
+void read_cutter_contact(const Section& root, Material& m) {
+  if (root.find("cutter_contact") != nullptr) {
+    const Section w = root.sub("cutter_contact", {"normal_stiffness_n_per_m", "kn_ks", "friction"});
+    const Number kn = w.number_or("normal_stiffness_n_per_m", kUnit, m.cutter_normal_stiffness);
+    w.check("normal_stiffness_n_per_m", kn, kn.si > 0.0, "must be > 0");
+    const Number knks = w.number_or("kn_ks", kUnit, m.cutter_kn_ks);
+    w.check("kn_ks", knks, knks.si > 0.0, "must be > 0");
+    const Number mu = w.number_or("friction", kUnit, m.cutter_friction);
+    w.check("friction", mu, mu.si >= 0.0, "must be >= 0");
+    m.cutter_normal_stiffness = kn.si;
+    m.cutter_kn_ks = knks.si;
+    m.cutter_friction = mu.si;
+  }
+}
+
+void read_provenance(const Section& root, const std::string& source, Material& m) {
+  if (const Section::Entry* prov = root.find("provenance")) {
+    const Section p(source, prov->value, "provenance", prov->key_mark);
+    for (const auto& e : p.entries()) {
+      if (e.value.IsNull()) {
+        m.provenance[e.key] = "";
+      } else {
+        m.provenance[e.key] = p.text(e);
+      }
+    }
+  }
+}
+
+// The card's one YAML document; a syntax error names the file, line and column.
+YAML::Node single_document(const std::string& yaml_text, const std::string& source) {
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(yaml_text);
@@ -401,7 +507,13 @@ Material parse_material(const std::string& yaml_text, const std::string& source)
     throw MaterialError(fmt::format("{}:1:1: a material card holds one YAML document (got {})",
                                     source, docs.size()));
   }
-  const YAML::Node& root_node = docs[0];
+  return docs[0];
+}
+
+}  // namespace
+
+Material parse_material(const std::string& yaml_text, const std::string& source) {
+  const YAML::Node root_node = single_document(yaml_text, source);
 
   try {
     const Section root(
@@ -418,103 +530,12 @@ Material parse_material(const std::string& yaml_text, const std::string& source)
     m.dim = static_cast<int>(dim.si);
     m.cutter_normal_stiffness = default_cutter_normal_stiffness(m.dim);
 
-    {
-      const Section g = root.sub("grain", {"density_kg_m3", "radius_min_mm", "radius_ratio",
-                                           "contact_modulus_gpa", "kn_ks", "friction"});
-      const Number density = g.number_or("density_kg_m3", kUnit, m.density);
-      g.check("density_kg_m3", density, density.si > 0.0, "must be > 0");
-      const Number rmin = g.number("radius_min_mm", kMm);
-      g.check("radius_min_mm", rmin, rmin.si > 0.0, "must be > 0");
-      const Number ratio = g.number("radius_ratio", kUnit);
-      g.check("radius_ratio", ratio, ratio.si >= 1.0, "must be >= 1 (it is R_max / R_min)");
-      const Number ec = g.number("contact_modulus_gpa", kGpa);
-      g.check("contact_modulus_gpa", ec, ec.si > 0.0, "must be > 0");
-      const Number knks = g.number("kn_ks", kUnit);
-      g.check("kn_ks", knks, knks.si > 0.0, "must be > 0");
-      const Number mu = g.number("friction", kUnit);
-      g.check("friction", mu, mu.si >= 0.0, "must be >= 0");
-      m.density = density.si;
-      m.radius_min = rmin.si;
-      m.radius_max = rmin.si * ratio.si;
-      m.contact_modulus = ec.si;
-      m.contact_kn_ks = knks.si;
-      m.friction = mu.si;
-    }
-
-    {
-      const Section c =
-          root.sub("cement", {"radius_multiplier", "modulus_gpa", "kn_ks", "tensile_strength_mpa",
-                              "shear_strength_mpa", "negative_draw"});
-      const Number lambda = c.number("radius_multiplier", kUnit);
-      c.check("radius_multiplier", lambda, lambda.si > 0.0 && lambda.si <= 2.0,
-              "must be in (0, 2]");
-      const Number eb = c.number("modulus_gpa", kGpa);
-      c.check("modulus_gpa", eb, eb.si > 0.0, "must be > 0");
-      const Number knks = c.number("kn_ks", kUnit);
-      c.check("kn_ks", knks, knks.si > 0.0, "must be > 0");
-      m.bond_radius_multiplier = lambda.si;
-      m.bond_modulus = eb.si;
-      m.bond_kn_ks = knks.si;
-      m.bond_tensile = read_strength(c, "tensile_strength_mpa");
-      m.bond_shear = read_strength(c, "shear_strength_mpa");
-      const Section::Entry& draw = c.require("negative_draw");
-      const std::string rule = c.text(draw);
-      if (rule == "resample") {
-        m.negative_draw = NegativeDrawRule::Resample;
-      } else if (rule == "clamp") {
-        m.negative_draw = NegativeDrawRule::Clamp;
-      } else {
-        fail(source, Section::mark_of(draw), c.dotted("negative_draw"),
-             fmt::format("must be resample or clamp (got '{}')", rule));
-      }
-    }
-
-    {
-      const Section p = root.sub("packing", {"porosity", "bond_gap_tolerance_mm"});
-      const Number porosity = p.number("porosity", kUnit);
-      p.check("porosity", porosity, porosity.si > 0.0 && porosity.si < 1.0, "must be in (0, 1)");
-      const Number gap = p.number_or("bond_gap_tolerance_mm", kMm, m.bond_gap_tolerance);
-      p.check("bond_gap_tolerance_mm", gap, gap.si >= 0.0, "must be >= 0");
-      m.porosity = porosity.si;
-      m.bond_gap_tolerance = gap.si;
-    }
-
-    if (root.find("damping") != nullptr) {
-      const Section d = root.sub("damping", {"local", "cutting"});
-      const Number alpha = d.number_or("local", kUnit, m.local_damping);
-      d.check("local", alpha, alpha.si >= 0.0 && alpha.si < 1.0, "must be in [0, 1)");
-      m.local_damping = alpha.si;
-      if (d.find("cutting") != nullptr) {
-        const Number cut = d.number("cutting", kUnit);
-        d.check("cutting", cut, cut.si >= 0.0 && cut.si < 1.0, "must be in [0, 1)");
-        m.cutting_damping = cut.si;
-      }
-    }
-
-    if (root.find("cutter_contact") != nullptr) {
-      const Section w =
-          root.sub("cutter_contact", {"normal_stiffness_n_per_m", "kn_ks", "friction"});
-      const Number kn = w.number_or("normal_stiffness_n_per_m", kUnit, m.cutter_normal_stiffness);
-      w.check("normal_stiffness_n_per_m", kn, kn.si > 0.0, "must be > 0");
-      const Number knks = w.number_or("kn_ks", kUnit, m.cutter_kn_ks);
-      w.check("kn_ks", knks, knks.si > 0.0, "must be > 0");
-      const Number mu = w.number_or("friction", kUnit, m.cutter_friction);
-      w.check("friction", mu, mu.si >= 0.0, "must be >= 0");
-      m.cutter_normal_stiffness = kn.si;
-      m.cutter_kn_ks = knks.si;
-      m.cutter_friction = mu.si;
-    }
-
-    if (const Section::Entry* prov = root.find("provenance")) {
-      const Section p(source, prov->value, "provenance", prov->key_mark);
-      for (const auto& e : p.entries()) {
-        if (e.value.IsNull()) {
-          m.provenance[e.key] = "";
-        } else {
-          m.provenance[e.key] = p.text(e);
-        }
-      }
-    }
+    read_grain(root, m);
+    read_cement(root, source, m);
+    read_packing(root, m);
+    read_damping(root, m);
+    read_cutter_contact(root, m);
+    read_provenance(root, source, m);
     return m;
   } catch (const YAML::Exception& e) {
     // Should not happen after the checks above; still name the file.
