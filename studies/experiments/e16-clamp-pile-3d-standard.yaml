@@ -20,6 +20,6 @@ defaults:
   velocity_m_s: 1
   cutter_mud: pile
 factors:
-  confinement_mpa: [0, 20]    # 40 MPa not yet run (E16 in docs/cutting-experiments.md)
+  confinement_mpa: [0, 20, 40]
   doc_mm: [0.5, 1.5]
 replicates: 3
