@@ -382,19 +382,18 @@ std::string set_args(const SlurmOptions& o) {
 
 }  // namespace
 
-SlurmSubmission submit_study(const Study& study, const std::string& study_file,
-                             const SlurmOptions& o) {
+namespace {
+
+void check_submit_options(const Study& study, const SlurmOptions& o) {
   if (study.jobs.empty()) throw std::invalid_argument(study.name + ": the study has no jobs");
   if (o.exe.empty()) throw std::invalid_argument("submit: no rockcut executable");
   if (o.cpus_per_task < 1) throw std::invalid_argument("--cpus-per-task must be at least 1");
   if (o.shards < 0 || o.jobs_per_task < 0 || o.array_max < 0)
     throw std::invalid_argument("--shards, --jobs-per-task and --array-max must not be negative");
-  SlurmSubmission sub;
-  sub.study = study.name;
-  sub.study_file = fs::absolute(study_file).lexically_normal().string();
-  sub.db = fs::absolute(o.db).lexically_normal().string();
-  sub.folder = slurm_folder(sub.db, study.name);
-  const std::string record_path = sub.folder + "/submission.json";
+}
+
+// The campaign's submission record (submission.json), empty before the first submission.
+nlohmann::ordered_json read_submission_record(const std::string& record_path) {
   nlohmann::ordered_json record;
   if (fs::exists(record_path)) {
     try {
@@ -403,7 +402,12 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file,
       throw std::runtime_error(fmt::format("{}: {}", record_path, e.what()));
     }
   }
+  return record;
+}
 
+// The shard count, and the jobs side by side and threads of a task.
+void choose_shards(const Study& study, const SlurmOptions& o, const nlohmann::ordered_json& record,
+                   const std::string& record_path, SlurmSubmission& sub) {
   // The shard count is the campaign's for good: shard I keeps the jobs it finished.
   const int total = static_cast<int>(study.jobs.size());
   int wanted = 0;
@@ -426,13 +430,11 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file,
   const int per_task = (total + sub.shards - 1) / sub.shards;
   sub.jobs_side_by_side = std::max(1, std::min(o.cpus_per_task, per_task));
   sub.threads_per_job = std::max(1, o.cpus_per_task / sub.jobs_side_by_side);
+}
 
-  if (!o.dry_run && run_command({"sbatch", "--version"}).status == 127)
-    throw std::runtime_error(
-        "sbatch: not found on PATH; `rockcut submit --slurm` runs where Slurm's "
-        "commands are (a login node), or use --dry-run to only write the scripts");
-
-  // An earlier submission still in the queue would write the same shard databases.
+// An earlier submission still in the queue would write the same shard databases.
+void refuse_while_queued(const Study& study, const SlurmOptions& o,
+                         const nlohmann::ordered_json& record, const SlurmSubmission& sub) {
   if (!o.dry_run && record.contains("submissions") && !record["submissions"].empty()) {
     const auto& last = record["submissions"].back();
     std::vector<std::string> ids;
@@ -450,23 +452,15 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file,
                       study.name, list, sub.db));
     }
   }
+}
 
-  sub.tasks = tasks_with_work(states_of(study, sub.db), sub.shards, o.retry_failed);
-  if (!o.dry_run) register_in(study, sub.db);
+struct SlurmScripts {
+  std::string prepare, array, merge;
+};
 
-  fs::create_directories(sub.folder + "/scripts");
-  fs::create_directories(sub.folder + "/logs");
-  fs::create_directories(sub.folder + "/tasks");
-  record["study"] = study.name;
-  record["study_file"] = sub.study_file;
-  record["database"] = sub.db;
-  record["folder"] = sub.folder;
-  record["shards"] = sub.shards;
-  record["cache_dir"] = o.cache_dir;
-  if (!record.contains("submissions")) record["submissions"] = nlohmann::ordered_json::array();
-  if (!o.dry_run) write_text(record_path, record.dump(2) + "\n");  // the merge job reads it
-
-  // The scripts.
+// The three scripts in the campaign folder: specimens, the array of shards, the merge.
+SlurmScripts write_slurm_scripts(const Study& study, const SlurmOptions& o,
+                                 const SlurmSubmission& sub) {
   const std::string exe = shell_quote(o.exe), study_q = shell_quote(sub.study_file);
   const std::string prepare_sh = sub.folder + "/scripts/prepare.sh";
   const std::string array_sh = sub.folder + "/scripts/array.sh";
@@ -511,9 +505,13 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file,
               "--slurm-tasks \"${{2:?array task ids}}\"\n",
               exe, shell_quote(sub.db), shell_quote(sub.folder)),
       true);
-  sub.submitted_at = utc_now();
-  if (sub.tasks.empty()) return sub;  // every job is finished (or failed, without --retry-failed)
+  return {prepare_sh, array_sh, merge_sh};
+}
 
+// sbatch for the specimens (with --prepare), the array and the merge, each depending on
+// the one before; a failure cancels what was submitted.
+void submit_scripts(const Study& study, const SlurmOptions& o, const SlurmScripts& scripts,
+                    SlurmSubmission& sub) {
   auto common = [&](const std::string& name, const std::string& log) {
     std::vector<std::string> a = {"sbatch", "--parsable", "--job-name=" + name,
                                   "--output=" + sub.folder + "/logs/" + log,
@@ -542,7 +540,7 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file,
     if (o.prepare) {
       auto a = common(base + "-prepare", "prepare-%j.out");
       a.push_back(fmt::format("--cpus-per-task={}", o.cpus_per_task));
-      a = finish(a, {prepare_sh});
+      a = finish(a, {scripts.prepare});
       sub.commands.push_back(a);
       if (!o.dry_run) submitted.push_back(sub.prepare_job = sbatch(a));
     }
@@ -554,7 +552,7 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file,
       if (o.prepare)
         a.push_back("--dependency=afterany:" +
                     (o.dry_run ? std::string("PREPARE_JOB") : sub.prepare_job));
-      a = finish(a, {array_sh});
+      a = finish(a, {scripts.array});
       sub.commands.push_back(a);
       if (!o.dry_run) submitted.push_back(sub.array_job = sbatch(a));
     }
@@ -563,7 +561,7 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file,
       auto a = common(base + "-merge", "merge-%j.out");
       a.push_back("--cpus-per-task=1");
       a.push_back("--dependency=afterany:" + array);
-      a = finish(a, {merge_sh, array, format_task_ranges(sub.tasks)});
+      a = finish(a, {scripts.merge, array, format_task_ranges(sub.tasks)});
       sub.commands.push_back(a);
       if (!o.dry_run) submitted.push_back(sub.merge_job = sbatch(a));
     }
@@ -571,8 +569,10 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file,
     cancel_submitted();
     throw;
   }
-  if (o.dry_run) return sub;
+}
 
+// This submission's entry in the record's history.
+nlohmann::ordered_json submission_entry(const SlurmOptions& o, const SlurmSubmission& sub) {
   nlohmann::ordered_json h;
   h["submitted_at"] = sub.submitted_at;
   h["tasks"] = format_task_ranges(sub.tasks);
@@ -583,6 +583,54 @@ SlurmSubmission submit_study(const Study& study, const std::string& study_file,
   nlohmann::ordered_json cmds = nlohmann::ordered_json::array();
   for (const auto& c : sub.commands) cmds.push_back(command_line(c));
   h["commands"] = cmds;
+  return h;
+}
+
+}  // namespace
+
+SlurmSubmission submit_study(const Study& study, const std::string& study_file,
+                             const SlurmOptions& o) {
+  check_submit_options(study, o);
+  SlurmSubmission sub;
+  sub.study = study.name;
+  sub.study_file = fs::absolute(study_file).lexically_normal().string();
+  sub.db = fs::absolute(o.db).lexically_normal().string();
+  sub.folder = slurm_folder(sub.db, study.name);
+  const std::string record_path = sub.folder + "/submission.json";
+  nlohmann::ordered_json record = read_submission_record(record_path);
+
+  choose_shards(study, o, record, record_path, sub);
+
+  if (!o.dry_run && run_command({"sbatch", "--version"}).status == 127)
+    throw std::runtime_error(
+        "sbatch: not found on PATH; `rockcut submit --slurm` runs where Slurm's "
+        "commands are (a login node), or use --dry-run to only write the scripts");
+
+  refuse_while_queued(study, o, record, sub);
+
+  sub.tasks = tasks_with_work(states_of(study, sub.db), sub.shards, o.retry_failed);
+  if (!o.dry_run) register_in(study, sub.db);
+
+  fs::create_directories(sub.folder + "/scripts");
+  fs::create_directories(sub.folder + "/logs");
+  fs::create_directories(sub.folder + "/tasks");
+  record["study"] = study.name;
+  record["study_file"] = sub.study_file;
+  record["database"] = sub.db;
+  record["folder"] = sub.folder;
+  record["shards"] = sub.shards;
+  record["cache_dir"] = o.cache_dir;
+  if (!record.contains("submissions")) record["submissions"] = nlohmann::ordered_json::array();
+  if (!o.dry_run) write_text(record_path, record.dump(2) + "\n");  // the merge job reads it
+
+  const SlurmScripts scripts = write_slurm_scripts(study, o, sub);
+  sub.submitted_at = utc_now();
+  if (sub.tasks.empty()) return sub;  // every job is finished (or failed, without --retry-failed)
+
+  submit_scripts(study, o, scripts, sub);
+  if (o.dry_run) return sub;
+
+  nlohmann::ordered_json h = submission_entry(o, sub);
   record["submissions"].push_back(h);
   write_text(record_path, record.dump(2) + "\n");
   return sub;

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
 
 namespace rockcut::cli {
 
@@ -10,9 +12,15 @@ void add_bench_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 void add_specimen_command(CLI::App& app);
 void add_cut_command(CLI::App& app);
-void add_campaign_commands(CLI::App& app);
-void add_summary_commands(CLI::App& app);
-void add_slurm_commands(CLI::App& app);
+void add_plan_command(CLI::App& app);
+void add_run_command(CLI::App& app);
+void add_status_command(CLI::App& app);
+void add_query_command(CLI::App& app);
+void add_summary_command(CLI::App& app);
+void add_report_command(CLI::App& app);
+void add_merge_command(CLI::App& app);
+void add_submit_command(CLI::App& app);
+void add_prepare_command(CLI::App& app);
 void add_regress_command(CLI::App& app);
 void add_fingerprint_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
@@ -24,3 +32,11 @@ class UsageError : public std::runtime_error {
 };
 
 }  // namespace rockcut::cli
+
+namespace rockcut {
+struct Study;
+namespace cli {
+// A study file with --set overrides; a bad file is a UsageError naming file, line and key.
+Study load_study_file(const std::string& file, const std::vector<std::string>& set);
+}  // namespace cli
+}  // namespace rockcut

@@ -25,9 +25,15 @@ int main(int argc, char** argv) {
   rockcut::cli::add_calibrate_command(app);
   rockcut::cli::add_specimen_command(app);
   rockcut::cli::add_cut_command(app);
-  rockcut::cli::add_campaign_commands(app);
-  rockcut::cli::add_summary_commands(app);
-  rockcut::cli::add_slurm_commands(app);
+  rockcut::cli::add_plan_command(app);
+  rockcut::cli::add_run_command(app);
+  rockcut::cli::add_status_command(app);
+  rockcut::cli::add_query_command(app);
+  rockcut::cli::add_summary_command(app);
+  rockcut::cli::add_report_command(app);
+  rockcut::cli::add_merge_command(app);
+  rockcut::cli::add_submit_command(app);
+  rockcut::cli::add_prepare_command(app);
   rockcut::cli::add_regress_command(app);
   rockcut::cli::add_fingerprint_command(app);
   rockcut::cli::add_compare_command(app);

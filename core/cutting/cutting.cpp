@@ -427,6 +427,25 @@ class CutTest {
   PassResult run_pass(Simulation<Dim>& sim, const Material& m, int k, RockProfile& rock,
                       CutResult& total) {
     const auto t0 = std::chrono::steady_clock::now();
+    PassResult pr;
+    const PassStart start = place_pass(m, k, rock, pr);
+    const int wall = prepare_pass(sim, m, k, start.g, total);
+    const PassRecord rec = cut_pass(sim, m, k, wall, start.g, start.x0, pr);
+    measure_pass(rec, start.engagement, pr);
+    if (!job_.snapshot_dir.empty()) pr.snapshots = write_snapshot(sim, wall, k, "");
+    rock = rock.carved_by(start.g);
+    pr.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return pr;
+  }
+
+  // Where pass k starts (every part below the surface behind the entry face, a grain
+  // clear) and what the rock shows its cutter there: the active surface and its split.
+  struct PassStart {
+    CutterGeometry g;
+    double x0 = 0.0;          // the lowest point's start, from the entry face
+    double engagement = 0.0;  // the travel until the whole cutter is in the rock
+  };
+  PassStart place_pass(const Material& m, int k, const RockProfile& rock, PassResult& pr) const {
     const CutPass& pass = job_.passes[static_cast<std::size_t>(k)];
     const double y_centre = Dim::kDim == 3 ? 0.5 * width_ + pass.y_offset : 0.0;
     // Start with every part below the surface behind the entry face, a grain clear.
@@ -436,7 +455,6 @@ class CutTest {
     const XExtent placed = extent_below_surface(g, height_);
     const double engagement = placed.front - placed.back;
 
-    PassResult pr;
     pr.pass = k + 1;
     pr.doc = pass.doc;
     pr.y_offset = pass.y_offset;
@@ -450,7 +468,13 @@ class CutTest {
                                job_.cutter.back_rake_deg, job_.cutter.side_rake_deg);
     pr.groove_width = groove_width(g, rock);
     pr.mean_doc = mean_doc(g, rock);
+    return {g, x0, engagement};
+  }
 
+  // The pass's cutter in the scene, the last pass's debris cleared, and the block in
+  // equilibrium under the mud (quasi-static damping); returns the cutter's wall.
+  int prepare_pass(Simulation<Dim>& sim, const Material& m, int k, const CutterGeometry& g,
+                   CutResult& total) {
     const int wall = add_cutter_wall(sim.walls(), g, fmt::format("cutter-{}", k + 1),
                                      m.cutter_normal_stiffness, m.cutter_kn_ks, m.cutter_friction);
     if (k > 0) total.debris_cleared += clear_debris(sim, wall);
@@ -459,23 +483,36 @@ class CutTest {
     sim.set_damping(m.local_damping);  // the equilibrium is quasi-static
     total.confinement_steps += equilibrate(sim, wall);
     total.cracks_confinement += sim.cracks().size() - cracks_before_conf;
+    return wall;
+  }
 
+  // The signals of a pass, sample by sample (every sample_distance of travel).
+  struct PassRecord {
+    std::vector<double> xs, ft, fn, fl, ct, cs, steps, rebuilds, dts;
+    // The confinement's load on the debris above the original surface (the pile in front
+    // of the cutter face): how much of Ft is mud pressure passed on by the pile.
+    std::vector<double> pile_fx, pile_fz, pile_balls;
+    std::vector<std::string> names;  // the cutter's faces, and the mud where it is a sensor
+    std::map<std::string, std::vector<double>> face_f[3];
+  };
+
+  // The cutter driven through the block from x0 to the cut's end, sampled; the pass's step,
+  // rebuild and crack counts go to pr.
+  PassRecord cut_pass(Simulation<Dim>& sim, const Material& m, int k, int wall,
+                      const CutterGeometry& g, double x0, PassResult& pr) {
+    PassRecord rec;
+    auto& [xs, ft, fn, fl, ct, cs, steps, rebuilds, dts, pile_fx, pile_fz, pile_balls, names,
+           face_f] = rec;
     sim.set_phase(fmt::format("cutting-{}", k + 1));
     sim.set_damping(m.cutting_damping >= 0.0 ? m.cutting_damping : m.local_damping);
     const std::size_t t_before = sim.cracks_of(BondMode::Tension);
     const std::size_t s_before = sim.cracks_of(BondMode::Shear);
     Wall& cutter = sim.walls().walls()[static_cast<std::size_t>(wall)];
     cutter.velocity = Vec3(job_.velocity, 0, 0);
-    std::vector<std::string> names;
     for (const CutterFace& f : g.faces)
       if (std::find(names.begin(), names.end(), f.name) == names.end()) names.push_back(f.name);
     const bool mud_sensor = confinement_ && job_.cutter_mud != "none";
     if (mud_sensor) names.push_back("mud");  // a sensor of its own
-    std::vector<double> xs, ft, fn, fl, ct, cs, steps, rebuilds, dts;
-    // The confinement's load on the debris above the original surface (the pile in front
-    // of the cutter face): how much of Ft is mud pressure passed on by the pile.
-    std::vector<double> pile_fx, pile_fz, pile_balls;
-    std::map<std::string, std::vector<double>> face_f[3];
     const double travel = cut_length_ - x0;  // lowest point from x0 to cut_length
     double next_sample = 0.0;
     const int every = confinement_interval();
@@ -535,7 +572,13 @@ class CutTest {
     pr.neighbour_rebuilds = sim.rebuilds() - rebuilds0;
     pr.cracks_tension = sim.cracks_of(BondMode::Tension) - t_before;
     pr.cracks_shear = sim.cracks_of(BondMode::Shear) - s_before;
+    return rec;
+  }
 
+  // The metrics over the steady part of the record inside the block, and the signals.
+  void measure_pass(const PassRecord& rec, double engagement, PassResult& pr) const {
+    const auto& [xs, ft, fn, fl, ct, cs, steps, rebuilds, dts, pile_fx, pile_fz, pile_balls, names,
+                 face_f] = rec;
     // Metrics over the steady part of the record inside the block.
     std::vector<double> cracks(ct.size());
     for (std::size_t i = 0; i < ct.size(); ++i) cracks[i] = ct[i] + cs[i];
@@ -582,17 +625,13 @@ class CutTest {
                           {"pile_confinement_fz", "N", pile_fz},
                           {"pile_balls", "-", pile_balls}};
     for (const std::string& n : names) {
-      pr.signals.columns.push_back({"fx_" + n, "N", face_f[0][n]});
-      pr.signals.columns.push_back({"fy_" + n, "N", face_f[1][n]});
-      pr.signals.columns.push_back({"fz_" + n, "N", face_f[2][n]});
+      pr.signals.columns.push_back({"fx_" + n, "N", face_f[0].at(n)});
+      pr.signals.columns.push_back({"fy_" + n, "N", face_f[1].at(n)});
+      pr.signals.columns.push_back({"fz_" + n, "N", face_f[2].at(n)});
     }
     pr.signals.attributes["force_convention"] =
         "ft = -(force on cutter).x, fn = (force on cutter).z, fl = (force on cutter).y";
     pr.signals.attributes["per_unit"] = Dim::kDim == 2 ? "1 m of thickness" : "cutter";
-    if (!job_.snapshot_dir.empty()) pr.snapshots = write_snapshot(sim, wall, k, "");
-    rock = rock.carved_by(g);
-    pr.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return pr;
   }
 
   // The end of pass k (1-based in the names) for ParaView; returns what -> file.

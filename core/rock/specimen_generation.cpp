@@ -196,40 +196,18 @@ double total_ball_volume(const Simulation<Dim>& sim) {
   return v;
 }
 
+// Balls start at this fraction of their radii and grow into place.
+constexpr double kStartFraction = 0.55;
+
+// Balls placed at kStartFraction of their radii, zone by zone: radii drawn until the
+// zone's solid volume is reached, then scaled exactly onto it. Returns the full radii.
 template <class Dim>
-Specimen generate(const Material& m, const SpecimenSpec& spec, int threads,
-                  GenerationReport* report) {
-  const auto t0 = std::chrono::steady_clock::now();
-  if (spec.dim != Dim::kDim || m.dim != Dim::kDim)
-    throw std::invalid_argument("specimen, material and engine dimensions differ");
-  Vec3 lo = spec.box_lo, hi = spec.box_hi;
-  if constexpr (Dim::kDim == 2) {
-    lo.y() = -0.5 * Plane2D::kThickness;
-    hi.y() = 0.5 * Plane2D::kThickness;
-  }
-  const double box_volume = Dim::box_volume(lo, hi);
-  if (!(box_volume > 0.0)) throw std::invalid_argument("specimen box has no volume");
-  std::vector<SizeZone> zones = spec.zones;
-  if (zones.empty()) zones.push_back({lo.z(), hi.z(), 1.0});
-
-  constexpr double kStartFraction = 0.55;
-  Rng rng(spec.seed);
-  SimulationParams params = simulation_params(m);
-  params.contact_modulus = kPackingModulus;
-  params.threads = threads;
-  params.friction = 0.0;  // frictionless packing reaches the target density
-  // A settling packing has no grains thrown about worth reaching for, and without it the
-  // packings (and the cards calibrated on them) are those of kPackingVersion.
-  params.mover_lookahead_steps = 0.0;
-  params.local_damping = 0.7;
-  params.domain_lo = lo;
-  params.domain_hi = hi;
-  Simulation<Dim> sim(params);
-
+std::vector<double> place_balls(Simulation<Dim>& sim, const Material& m,
+                                const std::vector<SizeZone>& zones, const Vec3& lo, const Vec3& hi,
+                                Rng& rng) {
   double rmax_all = 0.0;
   for (const SizeZone& z : zones) rmax_all = std::max(rmax_all, m.radius_max * z.radius_multiplier);
   SequentialPlacement<Dim> placement(lo, hi, 2.0 * rmax_all * kStartFraction * 1.05);
-  // Radii drawn until the zone's solid volume is reached, then scaled exactly onto it.
   std::vector<double> final_radius;
   for (std::size_t zi = 0; zi < zones.size(); ++zi) {
     const SizeZone& z = zones[zi];
@@ -254,9 +232,13 @@ Specimen generate(const Material& m, const SpecimenSpec& spec, int threads,
       final_radius.push_back(r);
     }
   }
-  const double ball_kn = Dim::ball_normal_stiffness(kPackingModulus, m.radius_max);
-  add_box_walls(sim, lo, hi, 10.0 * ball_kn);
+  return final_radius;
+}
 
+// The balls grown to their full radii in kStages stages, settling after each; returns the
+// steps.
+template <class Dim>
+std::int64_t grow_balls(Simulation<Dim>& sim, const std::vector<double>& final_radius) {
   sim.set_phase("generation");
   std::int64_t steps = 0;
   constexpr int kStages = 10;
@@ -267,21 +249,25 @@ Specimen generate(const Material& m, const SpecimenSpec& spec, int threads,
     steps += settle(sim, 1e-2, 200, 600);
   }
   steps += settle(sim, 5e-3, 500, 20000);
-  const double porosity_after_growth = 1.0 - total_ball_volume(sim) / box_volume;
+  return steps;
+}
 
-  // Seating: scale all radii until the mean stress is the small isotropic stress
-  // wanted before bonding (overlaps locked in by bonds would pre-stress the rock).
+// Seating: all radii scaled until the mean stress is the small isotropic stress wanted
+// before bonding (overlaps locked in by bonds would pre-stress the rock). Returns the mean
+// stress reached and adds the steps.
+template <class Dim>
+double seat_balls(Simulation<Dim>& sim, double box_volume, double seating_stress,
+                  std::int64_t& steps) {
   double sigma = mean_stress(sim, box_volume);
   spdlog::debug("after growth ({} steps): mean stress {:.4g} Pa, unbalanced {:.3g}", steps, sigma,
                 sim.unbalanced_force_ratio());
   // Secant steps on the radius scale (sigma grows monotonically with it); a fixed
   // small step while there is no slope to use (a loose packing carries no stress).
   double scale = 1.0, prev_scale = 1.0, prev_sigma = sigma;
-  for (int it = 0; it < 60 && std::abs(sigma - spec.seating_stress) > 0.2 * spec.seating_stress;
-       ++it) {
+  for (int it = 0; it < 60 && std::abs(sigma - seating_stress) > 0.2 * seating_stress; ++it) {
     const double slope = scale != prev_scale ? (sigma - prev_sigma) / (scale - prev_scale) : 0.0;
-    double change = slope > 0.0 ? (spec.seating_stress - sigma) / slope / scale
-                                : (sigma < spec.seating_stress ? 2e-3 : -2e-3);
+    double change = slope > 0.0 ? (seating_stress - sigma) / slope / scale
+                                : (sigma < seating_stress ? 2e-3 : -2e-3);
     change = std::clamp(change, -0.01, 0.005);
     prev_scale = scale;
     prev_sigma = sigma;
@@ -292,8 +278,13 @@ Specimen generate(const Material& m, const SpecimenSpec& spec, int threads,
     spdlog::debug("seating iteration {}: radii x{:.6f}, mean stress {:.4g} Pa, porosity {:.4f}", it,
                   1.0 + change, sigma, 1.0 - total_ball_volume(sim) / box_volume);
   }
+  return sigma;
+}
 
-  // Floaters: too few contacts to carry load; removing one may orphan another.
+// Floaters: too few contacts to carry load; removing one may orphan another. Returns how
+// many were removed.
+template <class Dim>
+std::size_t remove_floaters(Simulation<Dim>& sim, const Material& m) {
   const int min_contacts = Dim::kDim == 3 ? 3 : 2;
   std::size_t floaters = 0;
   for (int pass = 0; pass < 10; ++pass) {
@@ -313,9 +304,14 @@ Specimen generate(const Material& m, const SpecimenSpec& spec, int threads,
   }
   sim.request_rebuild();
   sim.run(1);
+  return floaters;
+}
 
-  // Bonds on every pair closer than the gap tolerance, in (i, j) order so the
-  // strength draws are reproducible.
+// The specimen of the settled balls, bonds on every pair closer than the gap tolerance in
+// (i, j) order so the strength draws are reproducible.
+template <class Dim>
+Specimen bonded_specimen(const Simulation<Dim>& sim, const Material& m, const SpecimenSpec& spec,
+                         const Vec3& lo, const Vec3& hi, double box_volume) {
   Specimen out;
   out.dim = Dim::kDim;
   out.box_lo = lo;
@@ -342,6 +338,49 @@ Specimen generate(const Material& m, const SpecimenSpec& spec, int threads,
   for (double r : out.radius) vol += Dim::ball_volume(r);
   out.porosity = 1.0 - vol / box_volume;
   out.key = hash_key(spec.fingerprint(m));
+  return out;
+}
+
+template <class Dim>
+Specimen generate(const Material& m, const SpecimenSpec& spec, int threads,
+                  GenerationReport* report) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (spec.dim != Dim::kDim || m.dim != Dim::kDim)
+    throw std::invalid_argument("specimen, material and engine dimensions differ");
+  Vec3 lo = spec.box_lo, hi = spec.box_hi;
+  if constexpr (Dim::kDim == 2) {
+    lo.y() = -0.5 * Plane2D::kThickness;
+    hi.y() = 0.5 * Plane2D::kThickness;
+  }
+  const double box_volume = Dim::box_volume(lo, hi);
+  if (!(box_volume > 0.0)) throw std::invalid_argument("specimen box has no volume");
+  std::vector<SizeZone> zones = spec.zones;
+  if (zones.empty()) zones.push_back({lo.z(), hi.z(), 1.0});
+
+  Rng rng(spec.seed);
+  SimulationParams params = simulation_params(m);
+  params.contact_modulus = kPackingModulus;
+  params.threads = threads;
+  params.friction = 0.0;  // frictionless packing reaches the target density
+  // A settling packing has no grains thrown about worth reaching for, and without it the
+  // packings (and the cards calibrated on them) are those of kPackingVersion.
+  params.mover_lookahead_steps = 0.0;
+  params.local_damping = 0.7;
+  params.domain_lo = lo;
+  params.domain_hi = hi;
+  Simulation<Dim> sim(params);
+
+  const std::vector<double> final_radius = place_balls(sim, m, zones, lo, hi, rng);
+  const double ball_kn = Dim::ball_normal_stiffness(kPackingModulus, m.radius_max);
+  add_box_walls(sim, lo, hi, 10.0 * ball_kn);
+
+  std::int64_t steps = grow_balls(sim, final_radius);
+  const double porosity_after_growth = 1.0 - total_ball_volume(sim) / box_volume;
+
+  const double sigma = seat_balls(sim, box_volume, spec.seating_stress, steps);
+
+  const std::size_t floaters = remove_floaters(sim, m);
+  Specimen out = bonded_specimen(sim, m, spec, lo, hi, box_volume);
   if (report) {
     report->balls = out.size();
     report->floaters_removed = floaters;

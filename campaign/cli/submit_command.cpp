@@ -1,7 +1,5 @@
-// `rockcut submit STUDY --slurm`, `rockcut merge SHARDS... --into DB` and
-// `rockcut prepare STUDY`: a study on a Slurm cluster (campaign/slurm.h), shard
-// databases merged into the campaign database (campaign/merge.h), and the specimens a
-// study needs built into the shared cache before its jobs start.
+// rockcut submit STUDY --slurm: a study on a Slurm cluster (campaign/slurm.h), as an
+// array of shards, with the specimens built first and a merge job last.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -30,99 +28,6 @@ namespace rockcut::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-Study load(const std::string& file, const std::vector<std::string>& set) {
-  try {
-    return load_study(file, "", set);
-  } catch (const InputError& e) {
-    throw UsageError(e.what());
-  }
-}
-
-// ---------------------------------------------------------------- merge
-
-struct MergeArgs {
-  std::vector<std::string> shards;
-  std::string into;
-  std::string slurm_dir, slurm_array, slurm_tasks;
-  std::string format = "table";
-};
-
-// shard-<I>.db in a campaign folder, by I.
-std::vector<std::string> shards_in(const std::string& dir) {
-  static const std::regex re(R"(shard-(\d+)\.db)");
-  std::vector<std::pair<long, std::string>> found;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    std::smatch m;
-    const std::string name = e.path().filename().string();
-    if (e.is_regular_file() && std::regex_match(name, m, re))
-      found.emplace_back(std::stol(m[1].str()), e.path().string());
-  }
-  std::sort(found.begin(), found.end());
-  std::vector<std::string> out;
-  for (const auto& [i, p] : found) out.push_back(p);
-  return out;
-}
-
-void merge(const MergeArgs& a) {
-  const OutputFormat f = parse_format(a.format);
-  if (!a.slurm_array.empty() && a.slurm_dir.empty())
-    throw UsageError("--slurm-array needs --slurm-dir");
-  std::vector<std::string> shards = a.shards;
-  if (shards.empty()) {
-    if (a.slurm_dir.empty()) throw UsageError("merge: name the shard databases (or a --slurm-dir)");
-    if (!fs::is_directory(a.slurm_dir)) throw UsageError(a.slurm_dir + ": no such folder");
-    shards = shards_in(a.slurm_dir);
-  }
-  MergeSummary m;
-  try {
-    m = merge_databases(shards, a.into);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
-  nlohmann::ordered_json j;
-  j["database"] = a.into;
-  j["shards"] = m.shards;
-  j["campaigns_added"] = m.campaigns_added;
-  j["campaigns_updated"] = m.campaigns_updated;
-  j["jobs_added"] = m.jobs_added;
-  j["jobs_replaced"] = m.jobs_replaced;
-  j["jobs_kept"] = m.jobs_kept;
-  j["results_copied"] = m.results_copied;
-  j["links_changed"] = m.links_changed;
-  j["changed"] = m.changed();
-  nlohmann::ordered_json tasks;
-  if (!a.slurm_array.empty()) {
-    std::vector<int> ids;
-    try {
-      ids = parse_task_ranges(a.slurm_tasks);
-    } catch (const std::exception&) {
-      throw UsageError("--slurm-tasks takes task ids such as 0-3,7, not '" + a.slurm_tasks + "'");
-    }
-    tasks = record_array_tasks(fs::absolute(a.slurm_dir).string(), a.into, a.slurm_array, ids);
-    std::map<std::string, int> outcomes;
-    for (const auto& t : tasks["tasks"]) ++outcomes[t["outcome"].get<std::string>()];
-    std::string s;
-    for (const auto& [k, n] : outcomes) s += fmt::format("{}{} {}", s.empty() ? "" : ", ", n, k);
-    j["array_job"] = a.slurm_array;
-    j["array_tasks"] = s;
-    j["jobs_marked_failed"] = tasks["jobs_marked_failed"];
-  }
-  // Counts after the merge (and after marking the jobs of dead tasks).
-  std::map<std::string, long long> counts;
-  constexpr const char* kStates[] = {"done", "running", "interrupted", "pending", "failed"};
-  for (const auto& s : database_status(a.into))
-    for (const char* k : kStates) counts[k] += s[k].get<long long>();
-  for (const char* k : kStates) j[k] = counts[k];
-  if (f == OutputFormat::Json && !tasks.is_null()) j["tasks"] = tasks["tasks"];
-  print_records(j, f);
-  if (f != OutputFormat::Json && !tasks.is_null() && !tasks["tasks"].empty()) {
-    fmt::print("\n");
-    print_records(tasks["tasks"], f);
-  }
-}
-
-// ---------------------------------------------------------------- submit
 
 struct SubmitArgs {
   std::string study;
@@ -166,7 +71,7 @@ void submit(const SubmitArgs& a) {
   if (!a.slurm) throw UsageError("submit: name the scheduler: --slurm (the only one so far)");
   if (a.shards > 0 && a.jobs_per_task > 0)
     throw UsageError("--shards and --jobs-per-task: give one of them");
-  const Study s = load(a.study, a.set);
+  const Study s = load_study_file(a.study, a.set);
   SlurmOptions o;
   o.db = a.db.empty() ? default_database(s) : a.db;
   std::error_code ec;
@@ -275,79 +180,9 @@ void submit(const SubmitArgs& a) {
   }
 }
 
-// ---------------------------------------------------------------- prepare
-
-struct PrepareArgs {
-  std::string study;
-  std::vector<std::string> set;
-  int threads = 0;
-  std::string cache_dir;
-  std::string format = "table";
-};
-
-void prepare(const PrepareArgs& a) {
-  const OutputFormat f = parse_format(a.format);
-  const Study s = load(a.study, a.set);
-  const int threads = a.threads > 0
-                          ? a.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const std::string cache = a.cache_dir.empty() ? default_specimen_cache_dir() : a.cache_dir;
-  // Distinct specimens in design order, with the jobs that share each.
-  std::vector<std::string> keys;
-  std::map<std::string, std::pair<std::size_t, int>> first_and_count;
-  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  int failed = 0;
-  for (std::size_t i = 0; i < s.jobs.size(); ++i) {
-    const std::string& key = s.jobs[i].specimen_key;
-    auto [it, fresh] = first_and_count.try_emplace(key, i, 0);
-    ++it->second.second;
-    if (fresh) keys.push_back(key);
-  }
-  for (const auto& key : keys) {
-    const auto [first, count] = first_and_count.at(key);
-    const auto t0 = std::chrono::steady_clock::now();
-    nlohmann::ordered_json row;
-    row["specimen_key"] = key;
-    row["jobs"] = count;
-    try {
-      prepare_job_specimen(s.jobs[first], threads, cache);
-      row["status"] = "ready";
-      row["error"] = "";
-    } catch (const std::exception& e) {
-      row["status"] = "failed";
-      row["error"] = e.what();
-      ++failed;
-    }
-    row["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    rows.push_back(row);
-  }
-  print_records(rows, f);
-  if (failed > 0) {
-    std::fflush(stdout);
-    std::exit(4);
-  }
-}
-
 }  // namespace
 
-void add_slurm_commands(CLI::App& app) {
-  auto m = std::make_shared<MergeArgs>();
-  CLI::App* merge_cmd = app.add_subcommand("merge",
-                                           "merge shard databases into a campaign database "
-                                           "(idempotent; finished jobs are never replaced)");
-  merge_cmd->add_option("shards", m->shards,
-                        "shard databases (default: the shard-*.db of --slurm-dir)");
-  merge_cmd->add_option("--into", m->into, "the campaign database (created if missing)")
-      ->required();
-  merge_cmd->add_option("--slurm-dir", m->slurm_dir, "campaign folder of `rockcut submit --slurm`");
-  merge_cmd->add_option(
-      "--slurm-array", m->slurm_array,
-      "array job id: record how its tasks ended; the jobs of dead tasks become failed");
-  merge_cmd->add_option("--slurm-tasks", m->slurm_tasks,
-                        "the array's task ids, e.g. 0-23 (default: from submission.json)");
-  merge_cmd->add_option("--format", m->format, "table | json | csv")->capture_default_str();
-  merge_cmd->callback([m] { merge(*m); });
-
+void add_submit_command(CLI::App& app) {
   auto s = std::make_shared<SubmitArgs>();
   CLI::App* submit_cmd = app.add_subcommand(
       "submit",
@@ -387,20 +222,6 @@ void add_slurm_commands(CLI::App& app) {
                          "seconds --wait waits at most (0 = no limit)");
   submit_cmd->add_option("--format", s->format, "table | json | csv")->capture_default_str();
   submit_cmd->callback([s] { submit(*s); });
-
-  auto p = std::make_shared<PrepareArgs>();
-  CLI::App* prepare_cmd = app.add_subcommand(
-      "prepare", "build the specimens a study's jobs need into the specimen cache");
-  prepare_cmd->add_option("study", p->study, "study file (YAML)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  prepare_cmd->add_option("--set", p->set,
-                          "KEY=VALUE: override a default of the study (repeatable)");
-  prepare_cmd->add_option("--threads", p->threads, "threads per specimen (default: all cores)");
-  prepare_cmd->add_option("--cache-dir", p->cache_dir,
-                          "specimen cache (default $ROCKCUT_CACHE_DIR or results/specimens)");
-  prepare_cmd->add_option("--format", p->format, "table | json | csv")->capture_default_str();
-  prepare_cmd->callback([p] { prepare(*p); });
 }
 
 }  // namespace rockcut::cli

@@ -1,0 +1,78 @@
+// rockcut plan: a study's jobs and what each will cost, before anything runs.
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "campaign/cli/commands.h"
+#include "campaign/output.h"
+#include "campaign/study.h"
+
+namespace rockcut::cli {
+
+namespace {
+
+struct PlanArgs {
+  std::string study;
+  std::vector<std::string> set;
+  std::string format = "table";
+};
+
+void plan(const PlanArgs& a) {
+  const OutputFormat f = parse_format(a.format);
+  const Study s = load_study_file(a.study, a.set);
+  nlohmann::ordered_json jobs = nlohmann::ordered_json::array();
+  double total_cost = 0.0, total_s = 0.0;
+  for (std::size_t i = 0; i < s.jobs.size(); ++i) {
+    const JobSpec& j = s.jobs[i];
+    nlohmann::ordered_json row;
+    row["position"] = i;
+    row["job_id"] = j.id;
+    row["label"] = j.label();
+    const double cost = j.estimate.particle_steps, secs = j.estimate.seconds;
+    if (j.cut) {  // with what the estimate is made of
+      row["est_particles"] = j.estimate.particles;
+      row["est_steps"] = j.estimate.steps;
+    }
+    row["est_particle_steps"] = cost;
+    row["est_core_s"] = secs;
+    total_cost += cost;
+    total_s += secs;
+    if (f == OutputFormat::Json) row["params"] = j.params;
+    jobs.push_back(row);
+  }
+  if (f == OutputFormat::Json) {
+    nlohmann::ordered_json out;
+    out["study"] = s.name;
+    out["kind"] = s.kind;
+    out["file"] = s.file;
+    out["factors"] = s.factor_names;
+    out["count"] = s.jobs.size();
+    out["est_particle_steps"] = total_cost;
+    out["est_core_s"] = total_s;
+    out["jobs"] = jobs;
+    print_records(out, f);
+    return;
+  }
+  print_records(jobs, f);
+  if (f == OutputFormat::Table)
+    fmt::print(
+        "\n{}: {} jobs, about {:.3g} particle-steps, ~{:.0f} core-seconds ({:.1f} min on 2 "
+        "cores)\n",
+        s.name, s.jobs.size(), total_cost, total_s, total_s / 120.0);
+}
+
+}  // namespace
+
+void add_plan_command(CLI::App& app) {
+  auto p = std::make_shared<PlanArgs>();
+  CLI::App* plan_cmd =
+      app.add_subcommand("plan", "expand a study into its jobs, with their estimated cost");
+  plan_cmd->add_option("study", p->study, "study file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  plan_cmd->add_option("--set", p->set, "KEY=VALUE: override a default of the study (repeatable)");
+  plan_cmd->add_option("--format", p->format, "table | json | csv")->capture_default_str();
+  plan_cmd->callback([p] { plan(*p); });
+}
+
+}  // namespace rockcut::cli
