@@ -43,7 +43,9 @@ const std::vector<std::string>& cut_parameter_keys() {
                                                 "block_width_mm",
                                                 "block_length_mm",
                                                 "setup",
-                                                "cutter_mud"};
+                                                "cutter_mud",
+                                                "precision_pct",
+                                                "min_steady_mm"};
   return keys;
 }
 
@@ -209,6 +211,9 @@ CutJob cut_job_on(const Params& p, const Material& m) {
     job.block_length = p.at("block_length_mm").get<double>() * 1e-3;
   if (p.contains("setup")) job.setup = cut_setup(p.at("setup").get<std::string>());
   if (p.contains("cutter_mud")) job.cutter_mud = p.at("cutter_mud").get<std::string>();
+  if (p.contains("precision_pct")) job.precision.pct = p.at("precision_pct").get<double>();
+  if (p.contains("min_steady_mm"))
+    job.precision.min_steady_travel = p.at("min_steady_mm").get<double>() * 1e-3;
   job.seed = p.at("seed").get<std::uint64_t>();
   return job;
 }
@@ -267,6 +272,17 @@ Params resolve_cut_on(const Params& given, const std::string& materials_dir, Mat
   const std::string cutter_mud = text(given, "cutter_mud", "none");
   if (!is_cutter_mud(cutter_mud)) bad("cutter_mud", std::string("must be ") + kCutterMudValues);
   if (cutter_mud != "none") p["cutter_mud"] = cutter_mud;
+  // The early stop on precision: off unless asked for (docs/cutting.md, "The early stop",
+  // says why), stored only when on, so the jobs that cut whole blocks keep their identities;
+  // its minimum travel only when given.
+  const double precision = number(given, "precision_pct", 0.0);
+  if (!(precision >= 0.0)) bad("precision_pct", "must be 0 (cut the whole block) or positive");
+  if (precision > 0.0) p["precision_pct"] = precision;
+  if (given.contains("min_steady_mm")) {
+    const double travel = number(given, "min_steady_mm", 0.0);
+    if (!(travel > 0.0)) bad("min_steady_mm", "the steady travel before a stop must be positive");
+    if (precision > 0.0) p["min_steady_mm"] = travel;
+  }
   const std::string fidelity = text(given, "fidelity", "quick");
   fidelity_profile(fidelity);  // throws for an unknown profile, naming the known ones
   p["fidelity"] = fidelity;

@@ -57,6 +57,10 @@ nlohmann::ordered_json pass_json(const PassResult& p, int dim) {
                       : q.drifting()                      ? "drifting"
                                                           : "steady";
   j["precision_batches"] = {{"batches", q.batches}, {"samples_per_batch", q.batch_size}};
+  // Where the pass stopped and why: "precision" (the target reached) or "end of block".
+  j["stopped_by"] = p.stopped_by;
+  j["cut_to_mm"] = p.cut_to * 1e3;
+  if (!p.stop_note.empty()) j["stop_note"] = p.stop_note;
   if (dim == 2) {
     j["ft_mean_n_per_cm"] = p.metrics.ft_mean / 100.0;
     j["fn_mean_n_per_cm"] = p.metrics.fn_mean / 100.0;
@@ -65,6 +69,7 @@ nlohmann::ordered_json pass_json(const PassResult& p, int dim) {
   j["cracks_shear"] = p.cracks_shear;
   j["cracks_penetration"] = p.cracks_penetration;
   j["cracks_per_mm"] = p.cracks_per_mm;
+  j["engagement_mm"] = p.engagement * 1e3;
   j["steady_window_mm"] = {p.window.x_begin * 1e3, p.window.x_end * 1e3};
   j["steady_window_found"] = p.window.found;
   j["steady_window_method"] = p.window.method;
@@ -93,6 +98,8 @@ nlohmann::ordered_json cut_record(const CutJob& job, const CutResult& r) {
   j["confinement_loads"] = job.confinement_loads;
   if (job.confinement_loads == "compacted") j["debris_contact_gap"] = job.debris_contact_gap;
   j["cutter_mud"] = job.cutter_mud;
+  j["precision_target_pct"] = job.precision.pct;
+  if (job.precision.pct > 0.0) j["min_steady_mm"] = job.precision.min_steady_travel * 1e3;
   j["cutting_damping"] = job.material.cutting_damping >= 0.0 ? job.material.cutting_damping
                                                              : job.material.local_damping;
   // The first pass's results at the top level; every pass under "passes".

@@ -17,6 +17,10 @@ set_tests_properties(InstallTree.RunsAStudyFromAnotherDirectory PROPERTIES TIMEO
 add_test(NAME ReportHtml.OnePageEveryPlotInlineAndRendered
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_html.sh $<TARGET_FILE:rockcut>)
 set_tests_properties(ReportHtml.OnePageEveryPlotInlineAndRendered PROPERTIES TIMEOUT 300)
+# `rockcut replay-stop` on a whole cut's signals stops where the same cut with the target stopped.
+add_test(NAME ReplayStop.TheOfflineStopIsTheCutsOwn
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay_stop.sh $<TARGET_FILE:rockcut>)
+set_tests_properties(ReplayStop.TheOfflineStopIsTheCutsOwn PROPERTIES TIMEOUT 300)
 # Every VTK file `rockcut cut --snapshots` writes, read by VTK's own reader (skipped without python3-vtk9).
 add_test(NAME Snapshots.EveryFileReadsInVtkWithTheCutsCounts
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/snapshots_vtk.sh $<TARGET_FILE:rockcut>)

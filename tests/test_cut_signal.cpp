@@ -440,5 +440,113 @@ TEST(CutSignalPrecision, DriftTestSeparatesARampFromNoise) {
   EXPECT_GT(static_cast<double>(detected) / kWindows, 0.95);
 }
 
+// Replays the early stop sample by sample over a whole record, as a cut checks it:
+// the first sample at which precision_stop says stop (x.size() when none).
+std::size_t first_stop(const std::vector<double>& x, const std::vector<double>& ft,
+                       const std::vector<double>& fn, double engagement,
+                       const PrecisionTarget& target, std::size_t every = 1) {
+  for (std::size_t n = every; n <= x.size(); n += every) {
+    if (n < 10) continue;
+    const auto head = [n](const std::vector<double>& v) {
+      return std::vector<double>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n));
+    };
+    if (precision_stop(head(x), head(ft), head(fn), engagement, target).stop) return n;
+  }
+  return x.size();
+}
+
+TEST(CutSignalStop, NoTargetNeverStops) {
+  const std::vector<double> x = positions(20 * kMm, 0.1 * kMm);
+  const std::vector<double> ft = chipping_signal(x, Chipping{}, 1), fn(x.size(), 800.0);
+  const StopCheck c = precision_stop(x, ft, fn, 3 * kMm, PrecisionTarget{});
+  EXPECT_FALSE(c.stop);
+  EXPECT_EQ(c.why, "no precision target");
+}
+
+// A chipping cut stops at the first sample where its steady window spans the minimum
+// travel and pins E and M down to the target; there its window and precision are what a
+// fresh steady_state_window and window_precision of that record give, and one sample
+// earlier it would not have stopped. A tighter target stops later.
+TEST(CutSignalStop, AChippingCutStopsWhenItsWindowIsLongAndPreciseEnough) {
+  const std::vector<double> x = positions(30 * kMm, 0.1 * kMm);
+  const std::vector<double> ft = chipping_signal(x, Chipping{}, 3);
+  std::vector<double> fn(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) fn[i] = 0.8 * ft[i] + 20.0;
+  const PrecisionTarget target{4.0, 5 * kMm};
+  const std::size_t n = first_stop(x, ft, fn, 3 * kMm, target);
+  ASSERT_LT(n, x.size()) << "a steady chipping cut never reached +-4 %";
+  const auto head = [](const std::vector<double>& v, std::size_t m) {
+    return std::vector<double>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m));
+  };
+  const StopCheck c = precision_stop(head(x, n), head(ft, n), head(fn, n), 3 * kMm, target);
+  ASSERT_TRUE(c.stop);
+  EXPECT_EQ(c.why, "precision reached");
+  const SteadyWindow w = steady_state_window(head(x, n), head(ft, n), 3 * kMm);
+  EXPECT_EQ(c.window.begin, w.begin);
+  EXPECT_EQ(c.window.end, w.end);
+  EXPECT_GE(c.window.x_end - c.window.x_begin, 5 * kMm);
+  const WindowPrecision p = window_precision(head(ft, n), head(fn, n), w);
+  EXPECT_EQ(c.precision.e_pct, p.e_pct);
+  EXPECT_LE(p.e_pct, 4.0);
+  EXPECT_LE(p.m_pct, 4.0);
+  EXPECT_FALSE(
+      precision_stop(head(x, n - 1), head(ft, n - 1), head(fn, n - 1), 3 * kMm, target).stop);
+  // The stopped mean is the plateau's, within its own interval.
+  EXPECT_NEAR(stats(ft, w.begin, w.end).mean, 1000.0, 1000.0 * p.e_pct / 100.0);
+  const std::size_t later = first_stop(x, ft, fn, 3 * kMm, PrecisionTarget{1.5, 5 * kMm});
+  EXPECT_GT(later, n);
+}
+
+// A force that keeps rising never stops, however small its batch scatter: a precise
+// answer to the wrong question (docs/cutting-experiments.md, E5) is not a result.
+TEST(CutSignalStop, ARisingForceNeverStops) {
+  const std::vector<double> x = positions(20 * kMm, 0.1 * kMm);
+  std::vector<double> ft(x.size()), fn(x.size(), 500.0);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 10.0);
+  for (std::size_t i = 0; i < x.size(); ++i) ft[i] = 800.0 + 30.0 * x[i] / kMm + noise(rng);
+  EXPECT_EQ(first_stop(x, ft, fn, 2 * kMm, PrecisionTarget{5.0, 5 * kMm}), x.size());
+  const StopCheck c = precision_stop(x, ft, fn, 2 * kMm, PrecisionTarget{5.0, 5 * kMm});
+  EXPECT_FALSE(c.stop);
+  EXPECT_FALSE(c.why.empty());
+}
+
+// Stopping on the interval's own width biases the answer toward runs whose scatter
+// happened to be low. Checked once a millimetre (10 samples), as a cut checks, over 120
+// correlated records (AR(1), phi 0.5, after a transient), the stopped mean still lies
+// within its stopped 95 % interval of the true mean in about 95 % of them (bound 0.85 for
+// 120 records). At phi 0.8 it is 80 % (92 % over the whole record): docs/cutting.md.
+TEST(CutSignalStop, TheStoppedIntervalStillCoversTheMean) {
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  constexpr double kMean = 1000.0, kPhi = 0.5;
+  const std::vector<double> x = positions(25 * kMm, 0.1 * kMm);
+  const PrecisionTarget target{3.0, 5 * kMm};
+  const std::size_t every = stop_check_every(0.1 * kMm, target);
+  ASSERT_EQ(every, 10u);
+  int stopped = 0, covered = 0;
+  constexpr int kRecords = 120;
+  for (int r = 0; r < kRecords; ++r) {
+    std::vector<double> ft(x.size()), fn(x.size(), 700.0);
+    double e = noise(rng) / std::sqrt(1.0 - kPhi * kPhi);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double ramp = x[i] < 2 * kMm ? x[i] / (2 * kMm) : 1.0;
+      ft[i] = kMean * ramp + 60.0 * e;
+      e = kPhi * e + noise(rng);
+    }
+    const std::size_t n = first_stop(x, ft, fn, 2 * kMm, target, every);
+    if (n == x.size()) continue;
+    ++stopped;
+    const std::vector<double> hx(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n));
+    const std::vector<double> hf(ft.begin(), ft.begin() + static_cast<std::ptrdiff_t>(n));
+    const std::vector<double> hn(fn.begin(), fn.begin() + static_cast<std::ptrdiff_t>(n));
+    const StopCheck c = precision_stop(hx, hf, hn, 2 * kMm, target);
+    const double mean = stats(hf, c.window.begin, c.window.end).mean;
+    if (std::abs(mean - kMean) <= c.precision.ft_half) ++covered;
+  }
+  ASSERT_GT(stopped, kRecords / 2);
+  EXPECT_GT(static_cast<double>(covered) / stopped, 0.85);
+}
+
 }  // namespace
 }  // namespace rockcut

@@ -205,6 +205,40 @@ TEST(Cutting, PileMudOnTheCutterGivesBackThePilesPushAndChangesNothingElse) {
   EXPECT_LT(balanced.passes.at(0).metrics.ft_mean, contact.passes.at(0).metrics.ft_mean);
 }
 
+// The early stop on precision: a loose target stops the tiny cut before the end of its
+// block, at the first sample whose record (read as the metrics read it: inside the block,
+// 2D-smoothed) passes precision_stop (tests/test_cut_signal.cpp replays that); the forces
+// up to there are the whole cut's, and the same stop comes on 1 and 2 threads.
+TEST(Cutting, APassStopsWhenItsAnswerIsKnownTheSameOnAnyThreadCount) {
+  CutJob job = tiny_2d_job();  // a longer cut under pressure, which finds a steady stretch
+  job.confinement = 10e6;
+  job.block_length = 40e-3;
+  job.cut_length = 25e-3;
+  const CutResult whole_cut = run_cut(job);
+  const PassResult& whole = whole_cut.passes.at(0);
+  EXPECT_EQ(whole.stopped_by, "end of block");
+  job.precision = PrecisionTarget{30.0, 2e-3};
+  job.threads = 1;
+  const CutResult one = run_cut(job);
+  job.threads = 2;
+  const CutResult two = run_cut(job);
+  const PassResult& p = one.passes.at(0);
+  ASSERT_EQ(p.stopped_by, "precision") << p.stop_note;
+  EXPECT_EQ(p.stop_note, "precision reached");
+  EXPECT_LT(p.cut_to, whole.cut_to - 1e-3);
+  EXPECT_LE(p.metrics.precision.e_pct, 30.0);
+  EXPECT_LE(p.metrics.precision.m_pct, 30.0);
+  EXPECT_GE(p.window.x_end - p.window.x_begin, 2e-3);
+  EXPECT_LT(p.steps, whole.steps);
+  const std::vector<double>& ft = p.signals.col("ft").values;
+  const std::vector<double>& ft_whole = whole.signals.col("ft").values;
+  ASSERT_LT(ft.size(), ft_whole.size());
+  for (std::size_t i = 0; i < ft.size(); ++i) ASSERT_EQ(ft[i], ft_whole[i]) << "sample " << i;
+  EXPECT_EQ(two.passes.at(0).stopped_by, "precision");
+  EXPECT_EQ(two.passes.at(0).signals.col("ft").values, ft);
+  EXPECT_EQ(two.passes.at(0).metrics.e, p.metrics.e);
+}
+
 TEST(Cutting, RefusesJobsThatMakeNoSense) {
   CutJob job = tiny_2d_job();
   job.passes = {CutPass{5e-3, 0.0}};  // test block is 8 mm high

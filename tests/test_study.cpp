@@ -243,6 +243,38 @@ TEST(JobIdentity, TheMudOnTheCutterIsStoredOnlyOffTheStudysConvention) {
   expect_refused_naming({{"dim", "3d"}, {"cutter_mud", "everywhere"}}, "cutter_mud");
 }
 
+// The early stop is off unless a job asks for it: its target is stored only when on (the
+// jobs that cut whole blocks keep their identities), its minimum travel only when given
+// with a target, and both reach the job that runs; resolving the stored parameters again
+// gives them back.
+TEST(JobIdentity, ThePrecisionStopIsStoredOnlyWhenOn) {
+  const Params plain = resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}});
+  EXPECT_FALSE(plain.contains("precision_pct"));
+  EXPECT_FALSE(plain.contains("min_steady_mm"));
+  EXPECT_EQ(resolve_job("cut", plain).cut->precision.pct, 0.0);
+  const Params off =
+      resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}, {"precision_pct", 0}});
+  EXPECT_EQ(job_id(off), job_id(plain));
+  // With the stop off, a minimum travel changes nothing and is not stored.
+  const Params off_travel = resolve_cut_params(
+      {{"dim", "3d"}, {"fidelity", "test"}, {"precision_pct", 0}, {"min_steady_mm", 3}});
+  EXPECT_EQ(job_id(off_travel), job_id(plain));
+  const Params on = resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}, {"precision_pct", 5}});
+  EXPECT_EQ(on.at("precision_pct").get<double>(), 5.0);
+  EXPECT_NE(job_id(on), job_id(plain));
+  EXPECT_EQ(resolve_job("cut", on).cut->precision.min_steady_travel,
+            PrecisionTarget{}.min_steady_travel);
+  const Params tight = resolve_cut_params(
+      {{"dim", "3d"}, {"fidelity", "test"}, {"precision_pct", 2}, {"min_steady_mm", 3}});
+  EXPECT_EQ(tight.at("min_steady_mm").get<double>(), 3.0);
+  EXPECT_EQ(job_id(resolve_cut_params(tight)), job_id(tight));
+  const CutJob job = *resolve_job("cut", tight).cut;
+  EXPECT_NEAR(job.precision.min_steady_travel, 3e-3, 1e-15);
+  EXPECT_EQ(job.precision.pct, 2.0);
+  expect_refused_naming({{"dim", "3d"}, {"precision_pct", -1}}, "precision_pct");
+  expect_refused_naming({{"dim", "3d"}, {"min_steady_mm", 0}}, "min_steady_mm");
+}
+
 // A block length is stored only when given (the profile's block keeps its identities),
 // reaches the block the job cuts, and must leave room for the cut.
 TEST(JobIdentity, ABlockLengthIsStoredOnlyWhenGiven) {

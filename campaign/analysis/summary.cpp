@@ -119,6 +119,8 @@ const std::map<std::string, FactorWords> kFactorWords = {
     {"block_length_mm", {"block", "block length", "mm"}},
     {"pass_count", {"passes", "", ""}},
     {"cutter_mud", {"mud on the cutter:", "mud on the cutter", ""}},
+    {"precision_pct", {"stop at +-", "precision target", "%"}},
+    {"min_steady_mm", {"steady", "steady travel before a stop", "mm"}},
 };
 
 std::string axis_words(const std::string& key) {

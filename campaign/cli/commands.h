@@ -24,6 +24,7 @@ void add_prepare_command(CLI::App& app);
 void add_regress_command(CLI::App& app);
 void add_fingerprint_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
+void add_replay_stop_command(CLI::App& app);
 
 // Bad input (a file, a key, a value): exit status 2, nothing run.
 class UsageError : public std::runtime_error {

@@ -148,6 +148,11 @@ void add_cut_command(CLI::App& app) {
                           "what of the mud's pressure on the cutter counts in its forces: none "
                           "(contact forces, default) | uncovered (every face the lamp sees "
                           "uncovered) | pile (the cutter's back behind the debris pile)");
+  param_flag<double>(c, a, "precision-pct",
+                     "stop each pass once the 95 % half-widths of E and M are below this % "
+                     "(default 0: cut to the end of the block)");
+  param_flag<double>(c, a, "min-steady-mm",
+                     "steady travel a pass cuts before it may stop on precision (default 5)");
   c->add_option("--threads", a->threads, "threads (default: all cores)");
   c->add_option("--confinement-interval", a->confinement_interval,
                 "steps between two evaluations of the confinement (default 200 in 3D, 20 in 2D; "

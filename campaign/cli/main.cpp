@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   rockcut::cli::add_regress_command(app);
   rockcut::cli::add_fingerprint_command(app);
   rockcut::cli::add_compare_command(app);
+  rockcut::cli::add_replay_stop_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

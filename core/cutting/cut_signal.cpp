@@ -27,6 +27,10 @@ std::vector<double> moving_average(const std::vector<double>& v, std::size_t n) 
   return out;
 }
 
+std::vector<double> smoothed_2d_force(const std::vector<double>& v, double sample_distance) {
+  return moving_average(v, 2 * static_cast<std::size_t>(0.25e-3 / sample_distance) + 1);
+}
+
 namespace {
 
 std::size_t samples_of(double fraction, std::size_t intervals) {
@@ -424,6 +428,49 @@ WindowPrecision window_precision(const std::vector<double>& ft, const std::vecto
     p.m_pct = 100.0 * m_half / std::abs(m);
   }
   return p;
+}
+
+std::size_t stop_check_every(double sample_distance, const PrecisionTarget& target) {
+  return static_cast<std::size_t>(
+      std::max<long long>(1, std::llround(target.check_travel / sample_distance)));
+}
+
+StopCheck precision_stop(const std::vector<double>& x, const std::vector<double>& ft,
+                         const std::vector<double>& fn, double engagement_distance,
+                         const PrecisionTarget& target) {
+  StopCheck c;
+  if (!(target.pct > 0.0)) {
+    c.why = "no precision target";
+    return c;
+  }
+  if (x.size() < 10) {
+    c.why = "record too short";
+    return c;
+  }
+  c.window = steady_state_window(x, ft, engagement_distance);
+  if (!c.window.found) {
+    c.why = "no steady window yet";
+    return c;
+  }
+  const double travel = c.window.x_end - c.window.x_begin;
+  if (travel < target.min_steady_travel) {
+    c.why =
+        fmt::format("steady window {:.2f} mm of {:g} mm", mm(travel), mm(target.min_steady_travel));
+    return c;
+  }
+  c.precision = window_precision(ft, fn, c.window);
+  const WindowPrecision& p = c.precision;
+  if (p.batches == 0) {
+    c.why = "window too short to batch";
+  } else if (p.drifting()) {
+    c.why = fmt::format("Ft drifting by {:.0f} % over the window", p.ft_drift_pct);
+  } else if (!(p.e_pct <= target.pct && p.m_pct <= target.pct)) {
+    c.why = fmt::format("E +-{:.1f} %, M +-{:.1f} % (target {:g} %)", p.e_pct, p.m_pct, target.pct);
+  } else {
+    c.stop = true;
+    c.why = "precision reached";
+  }
+  return c;
 }
 
 bool WindowPrecision::drifting(double practical_pct) const {

@@ -22,6 +22,11 @@ namespace rockcut {
 // sum, so no drift). Throws std::invalid_argument for an even `n` or n = 0.
 std::vector<double> moving_average(const std::vector<double>& v, std::size_t n);
 
+// The forces a 2D cut's metrics read: recorded forces per metre of thickness fluctuate
+// grain by grain, so the brief smooths them over 0.5 mm of travel (moving_average over
+// 2 x floor(0.25 mm / sample_distance) + 1 samples). 3D forces are read as recorded.
+std::vector<double> smoothed_2d_force(const std::vector<double>& v, double sample_distance);
+
 struct SteadyWindow {
   std::size_t begin = 0, end = 0;  // sample range [begin, end)
   double x_begin = 0, x_end = 0;   // x[begin], x[end - 1]
@@ -142,6 +147,41 @@ struct WindowPrecision {
 WindowPrecision window_precision(const std::vector<double>& ft, const std::vector<double>& fn,
                                  const SteadyWindow& w, std::size_t batches = 10,
                                  double level = 0.95);
+
+// When a cut may stop before the end of its block: its answer is known well enough.
+struct PrecisionTarget {
+  // The 95 % half-width of E and of M, in % of each, below which the cut stops; 0 never.
+  double pct = 0.0;
+  // The steady window must span this much travel (m) first. Batch means need batches
+  // longer than the force's correlation (a chip, a crushing event): 5 mm gives 10
+  // batches of 0.5 mm, more than a chip's length at the DOCs cut here (0.5-1.5 mm).
+  double min_steady_travel = 5e-3;
+  // The check runs once per this much travel, not at every sample: each look is a chance
+  // to stop on a batch scatter that happens to be low, which narrows the stopped interval
+  // below its nominal 95 % (docs/cutting.md, "The early stop").
+  double check_travel = 1e-3;
+};
+
+// Samples between two checks of a record sampled every `sample_distance` (at least 1): a
+// cut checks when its sample count is a multiple of it.
+std::size_t stop_check_every(double sample_distance, const PrecisionTarget& target);
+
+struct StopCheck {
+  bool stop = false;
+  SteadyWindow window;
+  WindowPrecision precision;
+  std::string why;  // the condition not met yet, or "precision reached"
+};
+
+// Whether a cut whose record so far is (x, ft, fn) may stop: a steady window was found
+// (steady_state_window with its defaults, as the cut's metrics take it), it spans at least
+// `min_steady_travel`, its Ft is not drifting (WindowPrecision::drifting), and the batch
+// means' 95 % half-widths of E and M are both at most `pct` %. The check reads only the
+// signals, so a cut stops at the same sample on any thread count. Signals as for
+// steady_state_window (2D: already smoothed); `x` in metres.
+StopCheck precision_stop(const std::vector<double>& x, const std::vector<double>& ft,
+                         const std::vector<double>& fn, double engagement_distance,
+                         const PrecisionTarget& target);
 
 // E = Ft/Ac, S = Fn/Ac, M = Ft/Fn, from the window means; in Pa for forces in N and Ac
 // in m^2 (2D: forces per 1 m thickness with Ac = d x 1 m).

@@ -109,6 +109,10 @@ void validate_job(const CutJob& job) {
   if (job.confinement_loads != "touching" && job.confinement_loads != "bonded" &&
       job.confinement_loads != "below-surface" && job.confinement_loads != "compacted")
     throw std::invalid_argument("confinement_loads: touching | bonded | below-surface | compacted");
+  if (!(job.precision.pct >= 0.0) || !std::isfinite(job.precision.pct))
+    throw std::invalid_argument("precision_pct: the target must be 0 (off) or positive");
+  if (!(job.precision.min_steady_travel > 0.0) || !std::isfinite(job.precision.min_steady_travel))
+    throw std::invalid_argument("min_steady_mm: the steady travel before a stop must be positive");
   if (!is_cutter_mud(job.cutter_mud))
     throw std::invalid_argument(std::string("cutter_mud: must be ") + kCutterMudValues);
   if (job.setup == CutSetup::Slab) {
@@ -430,7 +434,7 @@ class CutTest {
     PassResult pr;
     const PassStart start = place_pass(m, k, rock, pr);
     const int wall = prepare_pass(sim, m, k, start.g, total);
-    const PassRecord rec = cut_pass(sim, m, k, wall, start.g, start.x0, pr);
+    const PassRecord rec = cut_pass(sim, m, k, wall, start, pr);
     measure_pass(rec, start.engagement, pr);
     if (!job_.snapshot_dir.empty()) pr.snapshots = write_snapshot(sim, wall, k, "");
     rock = rock.carved_by(start.g);
@@ -456,6 +460,7 @@ class CutTest {
     const double engagement = placed.front - placed.back;
 
     pr.pass = k + 1;
+    pr.engagement = engagement;
     pr.doc = pass.doc;
     pr.y_offset = pass.y_offset;
     const ActiveSurface as = active_surface(g, rock);
@@ -499,7 +504,9 @@ class CutTest {
   // The cutter driven through the block from x0 to the cut's end, sampled; the pass's step,
   // rebuild and crack counts go to pr.
   PassRecord cut_pass(Simulation<Dim>& sim, const Material& m, int k, int wall,
-                      const CutterGeometry& g, double x0, PassResult& pr) {
+                      const PassStart& start, PassResult& pr) {
+    const CutterGeometry& g = start.g;
+    const double x0 = start.x0;
     PassRecord rec;
     auto& [xs, ft, fn, fl, ct, cs, steps, rebuilds, dts, pile_fx, pile_fz, pile_balls, names,
            face_f] = rec;
@@ -563,9 +570,11 @@ class CutTest {
           for (int a = 0; a < 3; ++a) face_f[a][n].push_back(v[a]);
         }
         if (job_.on_progress) job_.on_progress(k + 1, moved, travel);
+        if (precision_reached(rec, start.engagement, pr)) break;
       }
       if (moved >= travel) break;
     }
+    pr.cut_to = xs.empty() ? 0.0 : xs.back();
     cutter.velocity.setZero();
     cutter.active = false;  // the next pass brings its own cutter
     pr.steps = sim.steps() - steps0;
@@ -575,28 +584,46 @@ class CutTest {
     return rec;
   }
 
+  // The forces the metrics read (smoothed_2d_force in 2D, as recorded in 3D).
+  std::vector<double> metric_signal(const std::vector<double>& v) const {
+    return Dim::kDim == 3 ? v : smoothed_2d_force(v, f_.sample_distance);
+  }
+
+  // The samples inside the block (from the entry face on): those the window is taken from.
+  static std::size_t first_in_block(const std::vector<double>& xs) {
+    return static_cast<std::size_t>(std::lower_bound(xs.begin(), xs.end(), 0.0) - xs.begin());
+  }
+  static std::vector<double> from(const std::vector<double>& v, std::size_t first) {
+    return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(first), v.end());
+  }
+
+  // Whether the pass may stop at the sample just recorded: the record so far, read as
+  // measure_pass will read it, pins E and M down to the job's target. Checked once a
+  // millimetre (stop_check_every), from where a window of the minimum travel can exist.
+  bool precision_reached(const PassRecord& rec, double engagement, PassResult& pr) const {
+    const PrecisionTarget& target = job_.precision;
+    if (!(target.pct > 0.0) || rec.xs.back() < engagement + target.min_steady_travel ||
+        rec.xs.size() % stop_check_every(f_.sample_distance, target) != 0)
+      return false;
+    const std::size_t first = first_in_block(rec.xs);
+    const StopCheck c = precision_stop(from(rec.xs, first), from(metric_signal(rec.ft), first),
+                                       from(metric_signal(rec.fn), first), engagement, target);
+    pr.stop_note = c.why;
+    if (c.stop) pr.stopped_by = "precision";
+    return c.stop;
+  }
+
   // The metrics over the steady part of the record inside the block, and the signals.
   void measure_pass(const PassRecord& rec, double engagement, PassResult& pr) const {
     const auto& [xs, ft, fn, fl, ct, cs, steps, rebuilds, dts, pile_fx, pile_fz, pile_balls, names,
                  face_f] = rec;
-    // Metrics over the steady part of the record inside the block.
     std::vector<double> cracks(ct.size());
     for (std::size_t i = 0; i < ct.size(); ++i) cracks[i] = ct[i] + cs[i];
-    std::vector<double> fts = ft, fns = fn, fls = fl;
-    if (Dim::kDim == 2) {
-      // 2D forces fluctuate grain by grain; the brief smooths them (window 0.5 mm).
-      const std::size_t n = 2 * static_cast<std::size_t>(0.25e-3 / f_.sample_distance) + 1;
-      fts = moving_average(ft, n);
-      fns = moving_average(fn, n);
-      fls = moving_average(fl, n);
-    }
-    std::vector<double> xin;
-    std::size_t first = 0;
-    while (first < xs.size() && xs[first] < 0.0) ++first;
-    auto tail = [first](const std::vector<double>& v) {
-      return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(first), v.end());
-    };
-    xin = tail(xs);
+    const std::vector<double> fts = metric_signal(ft), fns = metric_signal(fn),
+                              fls = metric_signal(fl);
+    const std::size_t first = first_in_block(xs);
+    auto tail = [first](const std::vector<double>& v) { return from(v, first); };
+    const std::vector<double> xin = tail(xs);
     if (xin.size() >= 10) {
       pr.window = steady_state_window(xin, tail(fts), engagement);
       pr.metrics = cut_metrics(xin, tail(fts), tail(fns), tail(fls), tail(cracks), pr.window,

@@ -84,7 +84,10 @@ struct CutJob {
   //   gives back along x the lamp's load on the grains wholly above the initial surface
   //   (the pile's push into the face); nothing shines from below, so z has no share.
   std::string cutter_mud = "none";  // is_cutter_mud() names the three
-  std::string snapshot_dir;         // VTK snapshots at the end of each pass when set
+  // Stop each pass once its steady window pins E and M down to the target (precision_stop,
+  // core/cutting/cut_signal.h); pct 0 cuts to the end of the block.
+  PrecisionTarget precision;
+  std::string snapshot_dir;  // VTK snapshots at the end of each pass when set
   std::function<void(int pass, double done, double total)> on_progress;
 };
 
@@ -104,6 +107,12 @@ struct PassResult {
   AcSplit ac_bookkeeping;  // the study's flat face/chamfer bookkeeping (circular)
   double mean_doc = 0.0, groove_width = 0.0;
   SteadyWindow window;
+  // "precision" (the target was reached: precision_stop) or "end of block"; the travel
+  // cut, from the entry face; the last check's verdict (why it did not stop sooner).
+  std::string stopped_by = "end of block";
+  double cut_to = 0.0;      // m
+  double engagement = 0.0;  // m of travel until the whole cutter is in the rock
+  std::string stop_note;
   CutMetrics metrics{};                              // E and S on the geometric Ac
   double e_nominal = 0.0, s_nominal = 0.0;           // on ac_nominal
   std::size_t cracks_tension = 0, cracks_shear = 0;  // during this pass
