@@ -36,7 +36,8 @@ std::string job_id(const Params& resolved);
 // seconds on one thread of this class of machine.
 struct JobEstimate {
   double particle_steps = 0.0, seconds = 0.0;
-  std::size_t particles = 0;  // a cut's block and steps, what the estimate is made of
+  double seconds_earliest = 0.0;  // with a cut's early stop on, the least it may take
+  std::size_t particles = 0;      // a cut's block and steps, what the estimate is made of
   std::int64_t steps = 0;
 };
 

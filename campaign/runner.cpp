@@ -310,12 +310,19 @@ RunSummary run_study(const Study& study, const std::string& db_path, const RunOp
         "{}: {} job(s) planned, {} done before, {} to run ({} side by side, {} thread(s) each)",
         study.name, sum.planned, sum.already_done, n, sum.jobs, sum.threads_per_job);
     // `rockcut plan`'s model, before the first job has finished (one core per job).
-    double core_s = 0.0;
-    for (std::size_t i : todo) core_s += seconds[i];
+    double core_s = 0.0, earliest = 0.0;
+    for (std::size_t i : todo) {
+      core_s += seconds[i];
+      earliest += study.jobs[i].estimate.seconds_earliest;
+    }
     if (n > 0)
       spdlog::info(
-          "{}: expected ~{:.0f} core-seconds, ETA ~{:.0f} s ({} side by side; rockcut plan)",
-          study.name, core_s, core_s / sum.jobs, sum.jobs);
+          "{}: expected ~{:.0f} core-seconds, ETA ~{:.0f} s ({} side by side; rockcut plan){}",
+          study.name, core_s, core_s / sum.jobs, sum.jobs,
+          earliest < core_s ? fmt::format(", as little as ~{:.0f} s if the early stop stops "
+                                          "every pass at its first look",
+                                          earliest / sum.jobs)
+                            : std::string());
   }
   const std::string resume =
       opt.resume_command.empty() ? "rockcut run " + study.file : opt.resume_command;

@@ -147,6 +147,28 @@ TEST(Cutting, TimeEstimateCostsTheMudAndTheBlock) {
   EXPECT_GT(big.seconds / big.particle_steps, wet.seconds / wet.particle_steps);
 }
 
+// With the early stop on, the plan says the least a cut may take: every pass stopping
+// once a window of the minimum steady travel fits, after the 2 r_max run-in. The block's
+// end stays the estimate; without the stop the two are the same.
+TEST(Cutting, TimeEstimateSaysTheLeastAnEarlyStopMayTake) {
+  CutJob job = tiny_2d_job();
+  job.material = load_material("vosges-3d");
+  job.cutter.shape = "circular";
+  job.fidelity = "quick";
+  const CutCost off = estimate_cut_cost(job);
+  EXPECT_EQ(off.seconds_earliest, off.seconds);
+  job.precision.pct = 5.0;
+  job.precision.min_steady_travel = 2e-3;
+  const CutCost on = estimate_cut_cost(job);
+  EXPECT_EQ(on.seconds, off.seconds);
+  const CutBlock b = plan_cut_block(job);
+  const double run_in = 2.0 * b.material.radius_max;
+  ASSERT_GT(b.cut_length, 2e-3);
+  EXPECT_NEAR(on.seconds_earliest / on.seconds, (2e-3 + run_in) / (b.cut_length + run_in), 1e-12);
+  job.precision.min_steady_travel = 1.0;  // longer than the cut: no saving to promise
+  EXPECT_DOUBLE_EQ(estimate_cut_cost(job).seconds_earliest, on.seconds);
+}
+
 // The step count, and so `rockcut plan` and the Slurm shards, rests on the step estimate
 // (measured: 0.77 and 0.81 of the real step on these coarse blocks, 1.03 on the 3D
 // thesis block of 29,805 balls).

@@ -21,7 +21,7 @@ void plan(const PlanArgs& a) {
   const OutputFormat f = parse_format(a.format);
   const Study s = load_study_file(a.study, a.set);
   nlohmann::ordered_json jobs = nlohmann::ordered_json::array();
-  double total_cost = 0.0, total_s = 0.0;
+  double total_cost = 0.0, total_s = 0.0, total_earliest = 0.0;
   for (std::size_t i = 0; i < s.jobs.size(); ++i) {
     const JobSpec& j = s.jobs[i];
     nlohmann::ordered_json row;
@@ -35,8 +35,12 @@ void plan(const PlanArgs& a) {
     }
     row["est_particle_steps"] = cost;
     row["est_core_s"] = secs;
+    // With the early stop on: the least the job may take, if it stops at its first look.
+    if (j.estimate.seconds_earliest < secs)
+      row["est_core_s_earliest"] = j.estimate.seconds_earliest;
     total_cost += cost;
     total_s += secs;
+    total_earliest += j.estimate.seconds_earliest;
     if (f == OutputFormat::Json) row["params"] = j.params;
     jobs.push_back(row);
   }
@@ -49,16 +53,22 @@ void plan(const PlanArgs& a) {
     out["count"] = s.jobs.size();
     out["est_particle_steps"] = total_cost;
     out["est_core_s"] = total_s;
+    if (total_earliest < total_s) out["est_core_s_earliest"] = total_earliest;
     out["jobs"] = jobs;
     print_records(out, f);
     return;
   }
   print_records(jobs, f);
-  if (f == OutputFormat::Table)
+  if (f != OutputFormat::Table) return;
+  fmt::print(
+      "\n{}: {} jobs, about {:.3g} particle-steps, ~{:.0f} core-seconds ({:.1f} min on 2 "
+      "cores)\n",
+      s.name, s.jobs.size(), total_cost, total_s, total_s / 120.0);
+  if (total_earliest < total_s)
     fmt::print(
-        "\n{}: {} jobs, about {:.3g} particle-steps, ~{:.0f} core-seconds ({:.1f} min on 2 "
-        "cores)\n",
-        s.name, s.jobs.size(), total_cost, total_s, total_s / 120.0);
+        "  with the early stop on precision: as little as ~{:.0f} core-seconds if every pass "
+        "stops at its first look; the figure above counts every pass to its block's end\n",
+        total_earliest);
 }
 
 }  // namespace

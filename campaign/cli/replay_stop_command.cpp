@@ -26,30 +26,18 @@ struct ReplayArgs {
   std::string format = "table";
 };
 
-std::vector<double> head(const std::vector<double>& v, std::size_t from, std::size_t n) {
-  return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(from),
-                             v.begin() + static_cast<std::ptrdiff_t>(n));
-}
-
-// The record's first n samples read as a cut reads them: 2D smoothed, inside the block.
+// The recorded pass, read for the stop as the cut read it (PassReading).
 struct Record {
   std::vector<double> x, ft, fn, steps;
-  bool smooth = false;
-  double sample = 0.0;
-  struct Read {
-    std::vector<double> x, ft, fn;
-  };
-  Read read(std::size_t n) const {
-    const auto first = static_cast<std::size_t>(
-        std::lower_bound(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n), 0.0) - x.begin());
-    std::vector<double> f = head(ft, 0, n), g = head(fn, 0, n);
-    if (smooth) f = smoothed_2d_force(f, sample), g = smoothed_2d_force(g, sample);
-    return {head(x, first, n), head(f, first, n), head(g, first, n)};
+  PassReading reading;
+  BlockRecord read(std::size_t n) const {
+    return block_record(x, ft, fn, n, reading.smoothed ? reading.sample_distance : 0.0);
   }
 };
 
-nlohmann::ordered_json answer(const Record& r, std::size_t n, const StopCheck& c) {
-  const Record::Read in = r.read(n);
+// The pass's answer had it stopped after sample n, with the look `c` taken there.
+nlohmann::ordered_json answer(const Record& r, const BlockRecord& in, std::size_t n,
+                              const StopCheck& c) {
   const SignalStats t = stats(in.ft, c.window.begin, c.window.end);
   const SignalStats u = stats(in.fn, c.window.begin, c.window.end);
   return {{"cut_to_mm", r.x[n - 1] * 1e3},
@@ -83,25 +71,22 @@ void run(const ReplayArgs& a) {
   }
   for (double& v : r.x) v *= 1e-3;  // mm -> m
   if (r.x.size() < 12) throw UsageError(a.signals + ": fewer than 12 samples");
-  r.smooth = a.dim == "2d";
-  r.sample = (r.x.back() - r.x.front()) / static_cast<double>(r.x.size() - 1);
-  const double engagement = a.engagement_mm * 1e-3;
+  r.reading.smoothed = a.dim == "2d";
+  r.reading.sample_distance = (r.x.back() - r.x.front()) / static_cast<double>(r.x.size() - 1);
+  r.reading.engagement = a.engagement_mm * 1e-3;
   const std::size_t size = r.x.size();
-  if (r.read(size).x.size() < 10)
-    throw UsageError(a.signals + ": fewer than 10 samples in the block");
+  const BlockRecord all = r.read(size);
+  if (all.x.size() < 10) throw UsageError(a.signals + ": fewer than 10 samples in the block");
   // The whole record as the cut reported it: its window and that window's precision.
   StopCheck whole;
-  {
-    const Record::Read in = r.read(size);
-    whole.window = steady_state_window(in.x, in.ft, engagement);
-    whole.precision = window_precision(in.ft, in.fn, whole.window);
-  }
+  whole.window = steady_state_window(all.x, all.ft, r.reading.engagement);
+  whole.precision = window_precision(all.ft, all.fn, whole.window);
   nlohmann::ordered_json out;
   out["signals"] = a.signals;
   out["dim"] = a.dim;
   out["engagement_mm"] = a.engagement_mm;
   out["min_steady_mm"] = a.min_steady_mm;
-  out["whole"] = answer(r, size, whole);
+  out["whole"] = answer(r, all, size, whole);
   out["whole"].erase("verdict");
   nlohmann::ordered_json targets = nlohmann::ordered_json::array();
   for (double pct : a.precision_pct) {
@@ -109,12 +94,10 @@ void run(const ReplayArgs& a) {
     std::size_t n = size;
     StopCheck c;
     c.why = "the record ends before the engagement and the minimum steady travel";
-    const std::size_t every = stop_check_every(r.sample, target);
-    for (std::size_t k = every; k <= size; k += every) {
-      if (r.x[k - 1] < engagement + target.min_steady_travel) continue;
-      const Record::Read in = r.read(k);
-      if (in.x.size() < 10) continue;
-      c = precision_stop(in.x, in.ft, in.fn, engagement, target);
+    for (std::size_t k = 1; k <= size; ++k) {
+      const std::optional<StopCheck> look = precision_look(r.x, r.ft, r.fn, k, r.reading, target);
+      if (!look) continue;
+      c = *look;
       if (c.stop) {
         n = k;
         break;
@@ -125,7 +108,7 @@ void run(const ReplayArgs& a) {
                              {"stopped_by", c.stop ? "precision" : "end of block"}};
     // Not stopped: the whole record's answer, with the last check's verdict.
     if (!c.stop) c.window = whole.window, c.precision = whole.precision;
-    j.update(answer(r, n, c));
+    j.update(answer(r, n == size ? all : r.read(n), n, c));
     const double ft_whole = out["whole"]["ft_mean_n"].get<double>();
     j["ft_vs_whole_pct"] = 100.0 * (j["ft_mean_n"].get<double>() / ft_whole - 1.0);
     j["steps_saved_pct"] = 100.0 * (1.0 - r.steps[n - 1] / r.steps[size - 1]);

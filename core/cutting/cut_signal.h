@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -182,6 +183,31 @@ struct StopCheck {
 StopCheck precision_stop(const std::vector<double>& x, const std::vector<double>& ft,
                          const std::vector<double>& fn, double engagement_distance,
                          const PrecisionTarget& target);
+
+// A pass's first n samples as its metrics read them: from the block's entry face on
+// (x >= 0, x in metres), the forces smoothed by smoothed_2d_force where `smoothing_sample`
+// (the sample distance) is > 0, as in 2D; as recorded where it is 0, as in 3D.
+struct BlockRecord {
+  std::vector<double> x, ft, fn;
+};
+BlockRecord block_record(const std::vector<double>& x, const std::vector<double>& ft,
+                         const std::vector<double>& fn, std::size_t n, double smoothing_sample);
+
+// How a pass's record is read for the early stop.
+struct PassReading {
+  double sample_distance = 0.0;  // m between two samples
+  bool smoothed = false;         // 2D: forces through smoothed_2d_force
+  double engagement = 0.0;       // m of travel until the whole cutter is in the rock
+};
+
+// The early stop's look after a pass's first n samples (x, ft, fn as recorded), the one
+// rule a cut applies while it runs and `rockcut replay-stop` replays: a look is taken
+// only with a target, at every stop_check_every-th sample, once the travel has passed the
+// engagement plus the minimum steady travel; it is precision_stop on block_record. Empty
+// where no look is taken.
+std::optional<StopCheck> precision_look(const std::vector<double>& x, const std::vector<double>& ft,
+                                        const std::vector<double>& fn, std::size_t n,
+                                        const PassReading& reading, const PrecisionTarget& target);
 
 // E = Ft/Ac, S = Fn/Ac, M = Ft/Fn, from the window means; in Pa for forces in N and Ac
 // in m^2 (2D: forces per 1 m thickness with Ac = d x 1 m).

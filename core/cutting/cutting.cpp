@@ -255,8 +255,11 @@ CutCost estimate_cut_cost(const CutJob& job) {
       k3 ? m.bond_modulus * std::numbers::pi * lambda * lambda * lo / 2.0 : m.bond_modulus * lambda;
   const double coordination = k3 ? 6.5 : 4.0;
   c.dt = 0.8 * std::sqrt(mass / (coordination * (kn + kn_bond)));
-  double travel = 0.0;
-  for (std::size_t k = 0; k < job.passes.size(); ++k) travel += b.cut_length + 2.0 * hi;
+  double travel = 0.0, earliest = 0.0;
+  for (std::size_t k = 0; k < job.passes.size(); ++k) {
+    travel += b.cut_length + 2.0 * hi;
+    earliest += std::min(b.cut_length, job.precision.min_steady_travel) + 2.0 * hi;
+  }
   // The equilibrium under pressure is a few thousand steps: within the 5 % margin.
   c.steps = static_cast<std::int64_t>(travel / job.velocity / c.dt * 1.05);
   c.particle_steps = static_cast<double>(c.particles) * static_cast<double>(c.steps);
@@ -269,6 +272,8 @@ CutCost estimate_cut_cost(const CutJob& job) {
   } else {
     c.seconds = c.particle_steps * kParticleStepSeconds2d;
   }
+  c.seconds_earliest =
+      job.precision.pct > 0.0 && travel > 0.0 ? c.seconds * earliest / travel : c.seconds;
   return c;
 }
 
@@ -598,19 +603,16 @@ class CutTest {
   }
 
   // Whether the pass may stop at the sample just recorded: the record so far, read as
-  // measure_pass will read it, pins E and M down to the job's target. Checked once a
-  // millimetre (stop_check_every), from where a window of the minimum travel can exist.
+  // measure_pass will read it, pins E and M down to the job's target (precision_look:
+  // once a millimetre, from where a window of the minimum travel can exist).
   bool precision_reached(const PassRecord& rec, double engagement, PassResult& pr) const {
-    const PrecisionTarget& target = job_.precision;
-    if (!(target.pct > 0.0) || rec.xs.back() < engagement + target.min_steady_travel ||
-        rec.xs.size() % stop_check_every(f_.sample_distance, target) != 0)
-      return false;
-    const std::size_t first = first_in_block(rec.xs);
-    const StopCheck c = precision_stop(from(rec.xs, first), from(metric_signal(rec.ft), first),
-                                       from(metric_signal(rec.fn), first), engagement, target);
-    pr.stop_note = c.why;
-    if (c.stop) pr.stopped_by = "precision";
-    return c.stop;
+    const std::optional<StopCheck> c =
+        precision_look(rec.xs, rec.ft, rec.fn, rec.xs.size(),
+                       {f_.sample_distance, Dim::kDim == 2, engagement}, job_.precision);
+    if (!c) return false;
+    pr.stop_note = c->why;
+    if (c->stop) pr.stopped_by = "precision";
+    return c->stop;
   }
 
   // The metrics over the steady part of the record inside the block, and the signals.

@@ -172,6 +172,12 @@ struct CutCost {
   // fitted on the protocol-1 studies at the quick and standard profiles (docs/cutting.md,
   // "What a study costs").
   double seconds = 0.0;
+  // With the early stop on (job.precision), the seconds if every pass stopped at the
+  // first look it may stop at: once its steady window could span the minimum steady
+  // travel. Where a pass really stops between that and the block's end depends on its
+  // scatter, which no plan knows; `seconds` counts the whole block. Without the stop,
+  // equal to `seconds`.
+  double seconds_earliest = 0.0;
 };
 CutCost estimate_cut_cost(const CutJob& job);
 
