@@ -337,12 +337,6 @@ Params resolve_lab_params(const Params& given, const std::string& materials_dir)
   return resolve_lab_on(given, materials_dir, m);
 }
 
-Params resolve_params(const std::string& kind, const Params& given,
-                      const std::string& materials_dir) {
-  Material m;
-  return resolve_on(kind, given, materials_dir, m);
-}
-
 std::string job_id(const Params& resolved) {
   return hash_key(resolved.dump() + "|physics " + kPhysicsVersion);
 }

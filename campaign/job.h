@@ -21,8 +21,6 @@ using Params = nlohmann::ordered_json;
 // in a fixed key order. Throws std::invalid_argument naming the parameter.
 Params resolve_cut_params(const Params& given, const std::string& materials_dir = "");
 Params resolve_lab_params(const Params& given, const std::string& materials_dir = "");
-Params resolve_params(const std::string& kind, const Params& given,
-                      const std::string& materials_dir = "");
 
 // The parameters a resolved cut job is stored and grouped by (the database's job
 // columns, the summaries' groups), in display order; and those only a lab job has.
@@ -59,7 +57,8 @@ struct ResolvedJob {
   JobEstimate estimate;
 };
 
-// resolve_params, then everything else the job's value holds. Throws like resolve_params.
+// resolve_cut_params or resolve_lab_params by kind, then everything else the job's value
+// holds. Throws like them.
 ResolvedJob resolve_job(const std::string& kind, const Params& given,
                         const std::string& materials_dir = "");
 
