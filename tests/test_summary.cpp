@@ -224,6 +224,33 @@ TEST(Summary, BlockWidthThatFollowsTheDocDoesNotSplitGroups) {
   EXPECT_NEAR(out["groups"][0]["e_opt_mpa"].get<double>(), 60.0, 1e-9);
 }
 
+// A factor of names on the x axis (the fidelity profiles against each other): its values
+// in the study's order, and what follows from it (each profile's cut length) is no group.
+TEST(Summary, AFactorOfNamesIsAnAxisAndWhatFollowsItNoGroup) {
+  Records rows = Records::array();
+  for (int seed : {1, 2, 3})
+    for (const auto& [fidelity, cut] : {std::pair{"quick", 10.0}, std::pair{"standard", 20.0}}) {
+      Records r = row(20, 1.0, "sharp", 0, (cut == 10.0 ? 300.0 : 400.0) + seed, 50, 1.0);
+      r["fidelity"] = fidelity;
+      r["cut_length_mm"] = cut;
+      r["seed"] = seed;
+      rows.push_back(r);
+    }
+  SummaryOptions o;
+  o.x = "fidelity";
+  const Records out = summarize_factor(rows, o);
+  ASSERT_EQ(out["table"].size(), 2u);
+  EXPECT_EQ(out["table"][0]["fidelity"], "quick");
+  EXPECT_EQ(out["table"][1]["fidelity"], "standard");
+  EXPECT_EQ(out["table"][0]["group"], "all");
+  EXPECT_EQ(out["table"][0]["replicates"], 3);
+  EXPECT_DOUBLE_EQ(out["table"][0]["e_mpa"].get<double>(), 302.0);
+  EXPECT_DOUBLE_EQ(out["table"][1]["e_mpa"].get<double>(), 402.0);
+  // A factor that varies on its own at each x stays a group.
+  for (auto& r : rows) r["back_rake_deg"] = 15.0 + 10.0 * (r["seed"].get<int>() % 2);
+  EXPECT_EQ(summarize_factor(rows, o)["table"].size(), 4u);
+}
+
 TEST(Summary, FactorSummaryFacetsByAnotherFactor) {
   Records rows = Records::array();
   for (double p : {0.0, 20.0})

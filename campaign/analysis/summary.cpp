@@ -704,6 +704,45 @@ Records summarize_eopt_model(const Records& rows, const Records& lab, const Summ
 
 namespace {
 
+// A factor of names (fidelity, cutter, edge...) on the x axis: its values at positions 1,
+// 2, ... in the order the rows first have them (the study's order), with their names as
+// tics. Empty where every value is a number.
+std::vector<std::pair<double, std::string>> named_positions(const Records& rows,
+                                                            const std::string& x) {
+  std::vector<std::pair<double, std::string>> out;
+  bool named = false;
+  for (const auto& r : rows) named = named || (r.contains(x) && r.at(x).is_string());
+  if (!named) return out;
+  for (const auto& r : rows) {
+    const std::string v = label_text(r.contains(x) ? r.at(x) : Records());
+    if (std::none_of(out.begin(), out.end(), [&](const auto& p) { return p.second == v; }))
+      out.emplace_back(static_cast<double>(out.size() + 1), v);
+  }
+  return out;
+}
+
+// The parameters that follow the x factor in these rows: one value at each value of x
+// (a fidelity profile's cut length, say). They would split every x value into a group
+// of its own, so they are not groups.
+std::vector<std::string> following(const Records& rows, const std::string& x) {
+  std::vector<std::string> out;
+  for (const auto& k : cut_parameter_keys()) {
+    if (k == x) continue;
+    std::map<std::string, std::string> at;
+    std::set<std::string> values;
+    bool follows = true;
+    for (const auto& r : rows) {
+      const std::string xv = r.contains(x) ? r.at(x).dump() : "null";
+      const std::string kv = r.contains(k) ? r.at(k).dump() : "null";
+      values.insert(kv);
+      const auto [it, fresh] = at.emplace(xv, kv);
+      if (!fresh && it->second != kv) follows = false;
+    }
+    if (follows && values.size() > 1) out.push_back(k);
+  }
+  return out;
+}
+
 // Rows split by the values of the `by` factors, in order of first appearance.
 std::vector<std::pair<std::string, Records>> facets(const Records& rows,
                                                     const std::vector<std::string>& by) {
@@ -752,6 +791,17 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
     pm.y_label = "aggressiveness M (-)";
     std::vector<std::string> free = o.by;
     free.push_back(o.x);
+    for (const std::string& k : following(facet_rows, o.x))
+      if (std::find(free.begin(), free.end(), k) == free.end()) free.push_back(k);
+    const std::vector<std::pair<double, std::string>> names = named_positions(rows, o.x);
+    pe.x_tics = pm.x_tics = names;
+    auto x_of = [&](const Records& r) {
+      if (names.empty()) return number_field(r, o.x);
+      const std::string v = label_text(r.contains(o.x) ? r.at(o.x) : Records());
+      for (const auto& [at, name] : names)
+        if (name == v) return at;
+      return kNaN;
+    };
     int n = 0;
     const std::vector<RowGroup> groups = group_rows(facet_rows, free);
     // At most kSeriesPerPanel groups a panel: more go to the facet's next panel.
@@ -759,7 +809,7 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
     const std::string facet_title = pe.title;
     for (const RowGroup& g : groups) {
       std::map<double, std::vector<const Records*>> by_x;
-      for (const Records* r : g.rows) by_x[number_field(*r, o.x)].push_back(r);
+      for (const Records* r : g.rows) by_x[x_of(*r)].push_back(r);
       if (n > 0 && n % static_cast<int>(kSeriesPerPanel) == 0) {
         e_panels.push_back(std::move(pe));
         m_panels.push_back(std::move(pm));
@@ -781,7 +831,9 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
         Records j;
         if (!o.by.empty()) j["facet"] = facet;
         j["group"] = g.label;
-        j[o.x] = x;
+        j[o.x] = names.empty() || !std::isfinite(x)
+                     ? Records(x)
+                     : Records(names[static_cast<std::size_t>(x) - 1].second);
         j["replicates"] = rs.size();
         // The mean over replicates (seeds) with its 95 % Student t interval.
         const MeanInterval e = mean_interval(rs, "e_mpa"), s = mean_interval(rs, "s_mpa"),

@@ -590,6 +590,17 @@ bool write_panels(const Table& t, const std::vector<PlotSpec>& panels,
         const PlotSpec& spec = panels[p];
         line(spec.title.empty() ? "unset title" : "set title " + gp_quote(spec.title));
         line("set xlabel " + gp_quote(spec.x_label));
+        if (spec.x_tics.empty()) {
+          line("set xtics autofreq");
+          line("set autoscale x");
+        } else {
+          std::string tics;
+          for (const auto& [x, name] : spec.x_tics)
+            tics += fmt::format("{}{} {}", tics.empty() ? "" : ", ", gp_quote(name), x);
+          line("set xtics (" + tics + ")");
+          line(fmt::format("set xrange [{}:{}]", spec.x_tics.front().first - 0.5,
+                           spec.x_tics.back().first + 0.5));
+        }
         line("set ylabel " + gp_quote(spec.y_label));
         line("set grid");
         // The legend beside the data, never over it; under it in a grid of small panels.

@@ -85,6 +85,8 @@ struct PlotSpec {
   std::string y2_label;  // right-hand axis, used when series_y2 is not empty
   std::vector<PlotSeries> series_y2;
   std::map<std::string, PlotInterval> intervals;  // y column -> its error bars
+  // Named x positions (a categorical axis: x 1, 2, ... labelled); empty: numbers.
+  std::vector<std::pair<double, std::string>> x_tics;
 };
 
 // Renders with gnuplot, looked up on PATH: ".png" gives pngcairo at 1000x700, ".svg" gives
