@@ -1,6 +1,7 @@
 // Conservation laws and numerical health of the undamped engine (brief section 2):
 // energy, linear and angular momentum, timestep stability, thread-count determinism.
 #include <gtest/gtest.h>
+#include <oneapi/tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -330,6 +331,19 @@ TEST(Conservation, BitIdenticalOnOneAndTwoThreads3D) {
 
 TEST(Conservation, BitIdenticalOnOneAndTwoThreads2D) {
   check_thread_determinism<Plane2D>(jittered_lattice(2, 32, 32, 22));
+}
+
+// Work a caller adds between steps (the confinement's lamp, a tbb::parallel_for) runs on
+// the simulation's threads inside in_arena, not on every core: `--threads 1` is one.
+TEST(Simulation, WorkRunInItsArenaKeepsToItsThreads) {
+  for (int threads : {1, 2}) {
+    SimulationParams p = undamped_params(0.8);
+    p.threads = threads;
+    Simulation<Space3D> sim(p);
+    int seen = 0;
+    sim.in_arena([&] { seen = tbb::this_task_arena::max_concurrency(); });
+    EXPECT_EQ(seen, threads);
+  }
 }
 
 }  // namespace

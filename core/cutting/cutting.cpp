@@ -385,6 +385,9 @@ class CutTest {
 
   void apply_confinement(Simulation<Dim>& sim, int cutter_wall) {
     if (!confinement_) return;
+    sim.in_arena([&] { load_confinement(sim, cutter_wall); });  // on the job's threads
+  }
+  void load_confinement(Simulation<Dim>& sim, int cutter_wall) {
     ParticleArrays& p = sim.particles();
     // "compacted": loose debris (fewer touching neighbours than a grain needs to be held
     // in a packing, 4 in 3D, 3 in 2D) lets the mud through and is neither loaded nor

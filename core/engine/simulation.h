@@ -15,6 +15,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/engine/bond_lanes.h"
@@ -159,6 +160,12 @@ class Simulation {
   std::int64_t steps() const { return steps_; }
   std::int64_t rebuilds() const { return rebuilds_; }
   int threads() const { return threads_; }
+  // Runs f on this simulation's threads: parallel work a caller adds between steps (the
+  // confinement's lamp) would otherwise run on every core, whatever `threads` says.
+  template <class F>
+  void in_arena(F&& f) {
+    arena_->execute(std::forward<F>(f));
+  }
   std::size_t escaped() const { return escaped_; }
   // Takes a ball out of the simulation where it is (debris in the way of a new cutter).
   void freeze_ball(std::size_t i);
