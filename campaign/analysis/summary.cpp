@@ -780,6 +780,15 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
   // columns in one table (named by facet and group).
   std::vector<Column> cols;
   std::vector<PlotSpec> e_panels, m_panels;
+  // A factor of names sits at the same positions in every facet.
+  const std::vector<std::pair<double, std::string>> names = named_positions(rows, o.x);
+  auto x_of = [&](const Records& r) {
+    if (names.empty()) return number_field(r, o.x);
+    const std::string v = label_text(r.contains(o.x) ? r.at(o.x) : Records());
+    for (const auto& [at, name] : names)
+      if (name == v) return at;
+    return kNaN;
+  };
   int facet_no = 0;
   for (const auto& [facet, facet_rows] : facets(rows, o.by)) {
     ++facet_no;
@@ -793,15 +802,7 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
     free.push_back(o.x);
     for (const std::string& k : following(facet_rows, o.x))
       if (std::find(free.begin(), free.end(), k) == free.end()) free.push_back(k);
-    const std::vector<std::pair<double, std::string>> names = named_positions(rows, o.x);
     pe.x_tics = pm.x_tics = names;
-    auto x_of = [&](const Records& r) {
-      if (names.empty()) return number_field(r, o.x);
-      const std::string v = label_text(r.contains(o.x) ? r.at(o.x) : Records());
-      for (const auto& [at, name] : names)
-        if (name == v) return at;
-      return kNaN;
-    };
     int n = 0;
     const std::vector<RowGroup> groups = group_rows(facet_rows, free);
     // At most kSeriesPerPanel groups a panel: more go to the facet's next panel.

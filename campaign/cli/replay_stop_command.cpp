@@ -30,9 +30,7 @@ struct ReplayArgs {
 struct Record {
   std::vector<double> x, ft, fn, steps;
   PassReading reading;
-  BlockRecord read(std::size_t n) const {
-    return block_record(x, ft, fn, n, reading.smoothed ? reading.sample_distance : 0.0);
-  }
+  BlockRecord read(std::size_t n) const { return block_record(x, ft, fn, n, reading); }
 };
 
 // The pass's answer had it stopped after sample n, with the look `c` taken there.

@@ -474,13 +474,13 @@ StopCheck precision_stop(const std::vector<double>& x, const std::vector<double>
 }
 
 BlockRecord block_record(const std::vector<double>& x, const std::vector<double>& ft,
-                         const std::vector<double>& fn, std::size_t n, double smoothing_sample) {
+                         const std::vector<double>& fn, std::size_t n, const PassReading& reading) {
   n = std::min({n, x.size(), ft.size(), fn.size()});
   const auto end = static_cast<std::ptrdiff_t>(n);
   const auto first = std::lower_bound(x.begin(), x.begin() + end, 0.0) - x.begin();
   auto read = [&](const std::vector<double>& v) {
     std::vector<double> head(v.begin(), v.begin() + end);
-    if (smoothing_sample > 0.0) head = smoothed_2d_force(head, smoothing_sample);
+    if (reading.smoothed) head = smoothed_2d_force(head, reading.sample_distance);
     return std::vector<double>(head.begin() + first, head.end());
   };
   return {std::vector<double>(x.begin() + first, x.begin() + end), read(ft), read(fn)};
@@ -493,8 +493,7 @@ std::optional<StopCheck> precision_look(const std::vector<double>& x, const std:
       n % stop_check_every(reading.sample_distance, target) != 0 ||
       x[n - 1] < reading.engagement + target.min_steady_travel)
     return std::nullopt;
-  const BlockRecord in =
-      block_record(x, ft, fn, n, reading.smoothed ? reading.sample_distance : 0.0);
+  const BlockRecord in = block_record(x, ft, fn, n, reading);
   return precision_stop(in.x, in.ft, in.fn, reading.engagement, target);
 }
 

@@ -184,21 +184,21 @@ StopCheck precision_stop(const std::vector<double>& x, const std::vector<double>
                          const std::vector<double>& fn, double engagement_distance,
                          const PrecisionTarget& target);
 
-// A pass's first n samples as its metrics read them: from the block's entry face on
-// (x >= 0, x in metres), the forces smoothed by smoothed_2d_force where `smoothing_sample`
-// (the sample distance) is > 0, as in 2D; as recorded where it is 0, as in 3D.
-struct BlockRecord {
-  std::vector<double> x, ft, fn;
-};
-BlockRecord block_record(const std::vector<double>& x, const std::vector<double>& ft,
-                         const std::vector<double>& fn, std::size_t n, double smoothing_sample);
-
 // How a pass's record is read for the early stop.
 struct PassReading {
   double sample_distance = 0.0;  // m between two samples
   bool smoothed = false;         // 2D: forces through smoothed_2d_force
   double engagement = 0.0;       // m of travel until the whole cutter is in the rock
 };
+
+// A pass's first n samples as its metrics read them: from the block's entry face on
+// (x >= 0, x in metres), the forces smoothed by smoothed_2d_force where the reading says
+// so (2D), as recorded otherwise (3D).
+struct BlockRecord {
+  std::vector<double> x, ft, fn;
+};
+BlockRecord block_record(const std::vector<double>& x, const std::vector<double>& ft,
+                         const std::vector<double>& fn, std::size_t n, const PassReading& reading);
 
 // The early stop's look after a pass's first n samples (x, ft, fn as recorded), the one
 // rule a cut applies while it runs and `rockcut replay-stop` replays: a look is taken
