@@ -224,6 +224,36 @@ INSTANTIATE_TEST_SUITE_P(Generation, Generation, ::testing::Values(2, 3),
 // last try fell, overlapping its neighbours, and the growth then blew up (the quick 3D
 // block of a 60 deg side-rake cut, seed 2: a ball at 523 m/s in step 7). It keeps
 // trying now, and the packing grows and settles.
+// The card's seating stress: the radii are scaled until the packing carries it, so a
+// higher one is a denser packing (the overlaps the bonds then lock in), and another
+// specimen in the cache.
+TEST(GenerationSeating, AHigherSeatingStressPacksDenser) {
+  const Generated& loose = generated(3, 1, 1);
+  EXPECT_NEAR(loose.report.seating_stress, kDefaultSeatingStress, 0.2 * kDefaultSeatingStress);
+  Material dense = card(3);
+  dense.seating_stress = 30.0e6;
+  GenerationReport report;
+  const Specimen s = generate_specimen(dense, box_spec(3, 1), 1, &report);
+  EXPECT_NEAR(report.seating_stress, 30.0e6, 0.2 * 30.0e6);
+  EXPECT_LT(s.porosity, loose.specimen.porosity - 0.005);
+  EXPECT_GE(s.porosity, dense.porosity - 1e-9);  // still no denser than the growth target
+  EXPECT_NE(box_spec(3, 1).fingerprint(dense), box_spec(3, 1).fingerprint(card(3)));
+  // The mean overlap of touching pairs grows with the stress they carry.
+  auto mean_overlap = [](const Specimen& x) {
+    double sum = 0.0;
+    int n = 0;
+    for (const BondRecord& b : x.bonds) {
+      const double g = gap(x, b.i, b.j);
+      if (g < 0.0) {
+        sum -= g;
+        ++n;
+      }
+    }
+    return n > 0 ? sum / n : 0.0;
+  };
+  EXPECT_GT(mean_overlap(s), 5.0 * mean_overlap(loose.specimen));
+}
+
 TEST(GenerationPlacement, ALateLargeBallIsNotPutDownOverlapping) {
   CutJob job;
   job.material = load_material("vosges-3d");

@@ -96,6 +96,7 @@ void expect_same(const Material& a, const Material& b) {
   EXPECT_EQ(a.negative_draw, b.negative_draw);
   EXPECT_EQ(a.porosity, b.porosity);
   EXPECT_EQ(a.bond_gap_tolerance, b.bond_gap_tolerance);
+  EXPECT_EQ(a.seating_stress, b.seating_stress);
   EXPECT_EQ(a.local_damping, b.local_damping);
   EXPECT_EQ(a.cutting_damping, b.cutting_damping);
   EXPECT_EQ(a.cutter_normal_stiffness, b.cutter_normal_stiffness);
@@ -285,6 +286,7 @@ TEST(Material, ArbitraryDoublesRoundTripExactly) {
   m.negative_draw = NegativeDrawRule::Clamp;
   m.porosity = 0.1 + 0.2;
   m.bond_gap_tolerance = 0.0;
+  m.seating_stress = 1.0e7 / 3.0;
   m.local_damping = 0.0;
   m.cutter_normal_stiffness = 1.0e-3;  // tiny, to hit the scientific notation path
   m.cutter_kn_ks = 1.0e20;
@@ -428,6 +430,24 @@ TEST(Material, CuttingDampingIsOptionalAndOnlyThenInTheFingerprint) {
   EXPECT_EQ(material_fingerprint(plain).find("cutting_damping"), std::string::npos);
   EXPECT_NE(material_fingerprint(cut), material_fingerprint(plain));
   EXPECT_EQ(parse_material(material_to_yaml(cut), "written.yaml").cutting_damping, 0.3);
+}
+
+// The packing's seating stress: absent, the default, and neither the written card nor
+// the fingerprint (so no job identity) mentions it.
+TEST(Material, SeatingStressIsOptionalAndOnlyThenInTheFingerprint) {
+  const Material plain = parse_material(kCard, "card.yaml");
+  EXPECT_EQ(plain.seating_stress, kDefaultSeatingStress);
+  EXPECT_EQ(material_fingerprint(plain).find("seating_stress"), std::string::npos);
+  EXPECT_EQ(material_to_yaml(plain).find("seating_stress"), std::string::npos);
+  const Material dense = parse_material(
+      replaced(kCard, "porosity: 0.2", "porosity: 0.2\n  seating_stress_mpa: 30"), "card.yaml");
+  EXPECT_EQ(dense.seating_stress, 30.0e6);
+  EXPECT_NE(material_fingerprint(dense), material_fingerprint(plain));
+  EXPECT_EQ(parse_material(material_to_yaml(dense), "written.yaml").seating_stress, 30.0e6);
+  const std::string zero =
+      replaced(kCard, "porosity: 0.2", "porosity: 0.2\n  seating_stress_mpa: 0");
+  expect_refused(zero, line_of(zero, "seating_stress_mpa: 0"), "packing.seating_stress_mpa",
+                 "must be > 0");
 }
 
 TEST(Material, AcceptsEdgeValues) {

@@ -33,7 +33,6 @@ struct SpecimenSpec {
   Vec3 box_hi = Vec3::Zero();
   std::vector<SizeZone> zones;  // empty = one zone, the material's sizes
   std::uint64_t seed = 1;
-  double seating_stress = 1.0e6;  // Pa, isotropic stress before bonding
   // Stable text of everything above plus the material; hashed into the cache key.
   std::string fingerprint(const Material& m) const;
 };

@@ -438,13 +438,17 @@ void read_cement(const Section& root, const std::string& source, Material& m) {
 }
 
 void read_packing(const Section& root, Material& m) {
-  const Section p = root.sub("packing", {"porosity", "bond_gap_tolerance_mm"});
+  const Section p =
+      root.sub("packing", {"porosity", "bond_gap_tolerance_mm", "seating_stress_mpa"});
   const Number porosity = p.number("porosity", kUnit);
   p.check("porosity", porosity, porosity.si > 0.0 && porosity.si < 1.0, "must be in (0, 1)");
   const Number gap = p.number_or("bond_gap_tolerance_mm", kMm, m.bond_gap_tolerance);
   p.check("bond_gap_tolerance_mm", gap, gap.si >= 0.0, "must be >= 0");
+  const Number seat = p.number_or("seating_stress_mpa", kMpa, m.seating_stress);
+  p.check("seating_stress_mpa", seat, seat.si > 0.0, "must be > 0");
   m.porosity = porosity.si;
   m.bond_gap_tolerance = gap.si;
+  m.seating_stress = seat.si;
 }
 
 void read_damping(const Section& root, Material& m) {
@@ -593,6 +597,8 @@ std::string material_to_yaml(const Material& m) {
   y += "packing:\n";
   y += fmt::format("  porosity: {}\n", num(m.porosity, kUnit));
   y += fmt::format("  bond_gap_tolerance_mm: {}\n", num(m.bond_gap_tolerance, kMm));
+  if (m.seating_stress != kDefaultSeatingStress)
+    y += fmt::format("  seating_stress_mpa: {}\n", num(m.seating_stress, kMpa));
   y += "damping:\n";
   y += fmt::format("  local: {}\n", num(m.local_damping, kUnit));
   if (m.cutting_damping >= 0.0) y += fmt::format("  cutting: {}\n", num(m.cutting_damping, kUnit));
@@ -623,7 +629,10 @@ std::string material_fingerprint(const Material& m) {
              to_string(m.negative_draw), m.porosity, m.bond_gap_tolerance, m.local_damping,
              m.cutter_normal_stiffness, m.cutter_kn_ks, m.cutter_friction) +
          // Only when set, so that the cards without it keep their job identities.
-         (m.cutting_damping >= 0.0 ? fmt::format(" cutting_damping={}", m.cutting_damping) : "");
+         (m.cutting_damping >= 0.0 ? fmt::format(" cutting_damping={}", m.cutting_damping) : "") +
+         (m.seating_stress != kDefaultSeatingStress
+              ? fmt::format(" seating_stress={}", m.seating_stress)
+              : "");
 }
 
 SimulationParams simulation_params(const Material& m) {

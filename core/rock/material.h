@@ -17,6 +17,10 @@ struct StrengthDistribution {
   double std = 0.0;   // Pa
 };
 
+// The packing's seating stress unless a card sets one (Pa): a small stress, so that the
+// bonds lock in little (PFC's material genesis, brief section 3).
+inline constexpr double kDefaultSeatingStress = 1.0e6;
+
 struct Material {
   std::string name;
   int dim = 3;  // 2 (disks, plane strain, thickness 1 m) or 3 (spheres)
@@ -40,7 +44,10 @@ struct Material {
   // Packing
   double porosity = 0.20;              // target of radius expansion
   double bond_gap_tolerance = 1.0e-6;  // m: pairs closer than this are bonded
-  double local_damping = 0.7;          // alpha, every phase unless set below
+  // Isotropic stress the packing is brought to before bonding (Pa, at the packing's own
+  // contact modulus): higher means denser, with the overlaps locked in by the bonds.
+  double seating_stress = kDefaultSeatingStress;
+  double local_damping = 0.7;  // alpha, every phase unless set below
   // Local damping of the cutting phase (a dynamic cut, not a quasi-static test); < 0:
   // local_damping. PFC's 0.7 is a quasi-static choice (docs/cutting-experiments.md).
   double cutting_damping = -1.0;

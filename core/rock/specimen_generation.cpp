@@ -28,8 +28,8 @@ std::string SpecimenSpec::fingerprint(const Material& m) const {
       "packing-v3 physics={} dim={} lo={},{},{} hi={},{},{} seed={} seat={} rmin={} rmax={} "
       "porosity={} gap={} density={} packing_modulus={} numerics={}",
       kPackingVersion, dim, box_lo.x(), box_lo.y(), box_lo.z(), box_hi.x(), box_hi.y(), box_hi.z(),
-      seed, seating_stress, m.radius_min, m.radius_max, m.porosity, m.bond_gap_tolerance, m.density,
-      kPackingModulus, kNumerics);
+      seed, m.seating_stress, m.radius_min, m.radius_max, m.porosity, m.bond_gap_tolerance,
+      m.density, kPackingModulus, kNumerics);
   for (const SizeZone& z : zones)
     s += fmt::format(" zone={},{},{}", z.z_min, z.z_max, z.radius_multiplier);
   return s;
@@ -377,7 +377,7 @@ Specimen generate(const Material& m, const SpecimenSpec& spec, int threads,
   std::int64_t steps = grow_balls(sim, final_radius);
   const double porosity_after_growth = 1.0 - total_ball_volume(sim) / box_volume;
 
-  const double sigma = seat_balls(sim, box_volume, spec.seating_stress, steps);
+  const double sigma = seat_balls(sim, box_volume, m.seating_stress, steps);
 
   const std::size_t floaters = remove_floaters(sim, m);
   Specimen out = bonded_specimen(sim, m, spec, lo, hi, box_volume);
