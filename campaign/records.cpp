@@ -77,6 +77,16 @@ nlohmann::ordered_json pass_json(const PassResult& p, int dim) {
   j["steps"] = p.steps;
   j["neighbour_rebuilds"] = p.neighbour_rebuilds;
   j["wall_s"] = p.wall_s;
+  if (!p.thread_timing.empty()) {
+    j["thread_timing"] = nlohmann::ordered_json::array();
+    for (const ThreadTiming& t : p.thread_timing)
+      j["thread_timing"].push_back(
+          {{"threads", t.threads},
+           {"steps", t.steps},
+           {"wall_s", t.wall_s},
+           {"ms_per_step", t.steps > 0 ? finite_or_null(1e3 * t.wall_s / t.steps)
+                                       : nlohmann::ordered_json(nullptr)}});
+  }
   return j;
 }
 

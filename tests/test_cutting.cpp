@@ -261,6 +261,37 @@ TEST(Cutting, APassStopsWhenItsAnswerIsKnownTheSameOnAnyThreadCount) {
   EXPECT_EQ(two.passes.at(0).metrics.e, p.metrics.e);
 }
 
+// A timing run: the cutting phase switches thread counts every kThreadSwitchSteps steps
+// (the lamp's arena with them) and times each, and no number of the cut moves.
+TEST(Cutting, AlternatingThreadCountsTimesEachAndChangesNoNumber) {
+  CutJob job = tiny_2d_job();
+  job.confinement = 10e6;  // the lamp runs between the steps, on the cut's threads
+  job.threads = 1;
+  const CutResult plain = run_cut(job);
+  job.alternate_threads = {1, 2};
+  const CutResult alternated = run_cut(job);
+  const PassResult& a = alternated.passes.at(0);
+  const PassResult& p = plain.passes.at(0);
+  EXPECT_TRUE(p.thread_timing.empty());
+  EXPECT_EQ(a.signals.col("ft").values, p.signals.col("ft").values);
+  EXPECT_EQ(a.signals.col("fn").values, p.signals.col("fn").values);
+  EXPECT_EQ(a.metrics.e, p.metrics.e);
+  ASSERT_GT(p.steps, 2 * kThreadSwitchSteps);  // each count has a turn at least
+  ASSERT_EQ(a.thread_timing.size(), 2u);
+  EXPECT_EQ(a.thread_timing[0].threads, 1);
+  EXPECT_EQ(a.thread_timing[1].threads, 2);
+  // Turns of kThreadSwitchSteps from the pass's first step: the first count's share is
+  // ceil(turns / 2) of them, the last one cut short.
+  const std::int64_t turns = (a.steps + kThreadSwitchSteps - 1) / kThreadSwitchSteps;
+  const std::int64_t second = (turns / 2) * kThreadSwitchSteps -
+                              (turns % 2 == 0 ? turns * kThreadSwitchSteps - a.steps : 0);
+  EXPECT_EQ(a.thread_timing[1].steps, second);
+  EXPECT_EQ(a.thread_timing[0].steps + a.thread_timing[1].steps, a.steps);
+  for (const ThreadTiming& t : a.thread_timing) EXPECT_GT(t.wall_s, 0.0);
+  job.alternate_threads = {1, 0};
+  EXPECT_THROW(validate_job(job), std::invalid_argument);
+}
+
 TEST(Cutting, RefusesJobsThatMakeNoSense) {
   CutJob job = tiny_2d_job();
   job.passes = {CutPass{5e-3, 0.0}};  // test block is 8 mm high

@@ -141,6 +141,28 @@ TEST(Calibration, MultipliersScaleModuliStrengthsAndShear) {
   EXPECT_DOUBLE_EQ(s.friction, m.friction);
 }
 
+// A specimen whose UCS test has no elastic stretch (a packing seated far above the rock's
+// strength bursts against the platens) stops the calibration with a reason, before the
+// proportional step scales the card by E_target / 0.
+TEST(Calibration, AStartCardWithNoElasticResponseIsRefusedByName) {
+  Material m = load_material("pfc-vosges-2d");
+  m.seating_stress = 300e6;
+  CalibrationOptions o;
+  o.lab = tiny_2d(temp_cache("burst"));
+  o.max_evaluations = 3;
+  const LabResult ucs = run_lab_test(m, o.lab);
+  ASSERT_EQ(ucs.young_modulus, 0.0)
+      << "the burst did not happen: peak at strain " << ucs.strain_at_peak;
+  try {
+    calibrate(m, load_target("lab-vosges"), o);
+    FAIL() << "calibrated a card with no elastic response";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'pfc-vosges-2d' gives no elastic response"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Calibration, ShippedTargetIsTheLabData) {
   const CalibrationTarget t = load_target("lab-vosges");
   EXPECT_DOUBLE_EQ(t.ucs, 71e6);

@@ -22,6 +22,7 @@ struct CutArgs {
   std::string job_file;
   Params flags = Params::object();  // only the parameters given on the command line
   int threads = 0;
+  std::vector<int> alternate_threads;
   int confinement_interval = 0;
   std::string confinement_loads = "touching";
   double debris_contact_gap = 0.0;
@@ -73,6 +74,7 @@ void run(const CutArgs& a) {
                                       job.cutter.shape, job.cutter.edge, job.passes[0].doc * 1e3,
                                       job.confinement * 1e-6, job.fidelity, job.seed);
   job.threads = a.threads;
+  job.alternate_threads = a.alternate_threads;
   job.confinement_interval = a.confinement_interval;
   job.confinement_loads = a.confinement_loads;
   job.debris_contact_gap = a.debris_contact_gap;
@@ -154,6 +156,10 @@ void add_cut_command(CLI::App& app) {
   param_flag<double>(c, a, "min-steady-mm",
                      "steady travel a pass cuts before it may stop on precision (default 5)");
   c->add_option("--threads", a->threads, "threads (default: all cores)");
+  c->add_option("--alternate-threads", a->alternate_threads,
+                "a timing run: the cutting phase switches between these thread counts every "
+                "1000 steps and times each (thread_timing in the record), e.g. 1,2")
+      ->delimiter(',');
   c->add_option("--confinement-interval", a->confinement_interval,
                 "steps between two evaluations of the confinement (default 200 in 3D, 20 in 2D; "
                 "a numerical experiment, docs/cutting-experiments.md)");

@@ -115,6 +115,8 @@ void validate_job(const CutJob& job) {
     throw std::invalid_argument("min_steady_mm: the steady travel before a stop must be positive");
   if (!is_cutter_mud(job.cutter_mud))
     throw std::invalid_argument(std::string("cutter_mud: must be ") + kCutterMudValues);
+  for (int n : job.alternate_threads)
+    if (n < 1) throw std::invalid_argument("alternate threads: every count must be 1 or more");
   if (job.setup == CutSetup::Slab) {
     if (job.material.dim != 3)
       throw std::invalid_argument(
@@ -499,6 +501,50 @@ class CutTest {
     return wall;
   }
 
+  // CutJob::alternate_threads: the thread count switched every kThreadSwitchSteps steps
+  // of the pass, each count's steps and wall time summed into pr.thread_timing.
+  class ThreadAlternation {
+   public:
+    ThreadAlternation(Simulation<Dim>& sim, const CutJob& job, PassResult& pr)
+        : sim_(sim), job_(job), pr_(pr) {
+      for (int n : job.alternate_threads) {
+        auto same = [n](const ThreadTiming& t) { return t.threads == n; };
+        if (std::none_of(pr.thread_timing.begin(), pr.thread_timing.end(), same))
+          pr.thread_timing.push_back({n, 0, 0.0});
+      }
+    }
+    void at(std::int64_t step) {
+      if (job_.alternate_threads.empty() || step % kThreadSwitchSteps != 0) return;
+      if (step > 0) close(step);
+      const std::size_t turn =
+          static_cast<std::size_t>(step / kThreadSwitchSteps) % job_.alternate_threads.size();
+      sim_.set_threads(job_.alternate_threads[turn]);
+      start_ = Clock::now();
+      start_step_ = step;
+    }
+    // Closes the last turn and gives the job's own thread count back.
+    void finish(std::int64_t steps) {
+      if (job_.alternate_threads.empty()) return;
+      close(steps);
+      sim_.set_threads(job_.threads);
+    }
+
+   private:
+    using Clock = std::chrono::steady_clock;
+    void close(std::int64_t step) {
+      for (ThreadTiming& t : pr_.thread_timing)
+        if (t.threads == sim_.threads()) {
+          t.steps += step - start_step_;
+          t.wall_s += std::chrono::duration<double>(Clock::now() - start_).count();
+        }
+    }
+    Simulation<Dim>& sim_;
+    const CutJob& job_;
+    PassResult& pr_;
+    Clock::time_point start_{};
+    std::int64_t start_step_ = 0;
+  };
+
   // The signals of a pass, sample by sample (every sample_distance of travel).
   struct PassRecord {
     std::vector<double> xs, ft, fn, fl, ct, cs, steps, rebuilds, dts;
@@ -532,7 +578,9 @@ class CutTest {
     double next_sample = 0.0;
     const int every = confinement_interval();
     const std::int64_t steps0 = sim.steps(), rebuilds0 = sim.rebuilds();
+    ThreadAlternation alternation(sim, job_, pr);
     for (std::int64_t s = 0;; ++s) {
+      alternation.at(s);
       if (confinement_ && s % every == 0) apply_confinement(sim, wall);
       sim.step();
       const double moved = sim.walls().walls()[static_cast<std::size_t>(wall)].displacement.x();
@@ -582,6 +630,7 @@ class CutTest {
       }
       if (moved >= travel) break;
     }
+    alternation.finish(sim.steps() - steps0);
     pr.cut_to = xs.empty() ? 0.0 : xs.back();
     cutter.velocity.setZero();
     cutter.active = false;  // the next pass brings its own cutter

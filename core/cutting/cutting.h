@@ -56,6 +56,11 @@ struct CutJob {
   CutSetup setup = CutSetup::Block;
   std::uint64_t seed = 1;
   int threads = 0;
+  // A timing run, not a physics option: the cutting phase switches between these thread
+  // counts every kThreadSwitchSteps steps and times each (PassResult::thread_timing), so
+  // that a machine whose speed drifts within minutes slows every count alike. Empty:
+  // `threads` throughout.
+  std::vector<int> alternate_threads;
   std::string cache_dir;  // specimens; empty = default
   // Steps between re-evaluations of the pressure; 0 = the dimension's default. A load
   // left in place too long on a grain that has lost its support launches it: in 2D the
@@ -98,6 +103,16 @@ inline constexpr const char* kCutterMudValues = "none, uncovered or pile";
 // Refuses a job that cannot make sense, naming the parameter (std::invalid_argument).
 void validate_job(const CutJob& job);
 
+inline constexpr std::int64_t kThreadSwitchSteps = 1000;
+
+// The cutting steps a pass ran on one thread count, and their wall time (only with
+// CutJob::alternate_threads).
+struct ThreadTiming {
+  int threads = 0;
+  std::int64_t steps = 0;
+  double wall_s = 0.0;
+};
+
 struct PassResult {
   int pass = 0;
   double doc = 0.0, y_offset = 0.0;
@@ -122,6 +137,7 @@ struct PassResult {
   std::int64_t steps = 0;
   std::int64_t neighbour_rebuilds = 0;  // what a debris cloud costs: see the signals' column
   double wall_s = 0.0;
+  std::vector<ThreadTiming> thread_timing;  // in the order of CutJob::alternate_threads
 };
 
 struct CutResult {

@@ -24,7 +24,15 @@ namespace rockcut {
 
 template <class Dim>
 Simulation<Dim>::Simulation(const SimulationParams& p) : params_(p) {
-  threads_ = p.threads > 0 ? p.threads : tbb::info::default_concurrency();
+  set_threads(p.threads);
+}
+
+template <class Dim>
+void Simulation<Dim>::set_threads(int n) {
+  const int wanted = n > 0 ? n : tbb::info::default_concurrency();
+  if (arena_ && wanted == threads_) return;
+  threads_ = wanted;
+  params_.threads = n;
   arena_ = std::make_unique<tbb::task_arena>(threads_);
 }
 

@@ -160,6 +160,8 @@ class Simulation {
   std::int64_t steps() const { return steps_; }
   std::int64_t rebuilds() const { return rebuilds_; }
   int threads() const { return threads_; }
+  // Runs the next steps on n threads (0 = all cores); the numbers do not depend on it.
+  void set_threads(int n);
   // Runs f on this simulation's threads: parallel work a caller adds between steps (the
   // confinement's lamp) would otherwise run on every core, whatever `threads` says.
   template <class F>

@@ -127,6 +127,14 @@ class Calibrator {
     lab_specimen(start_, o_.lab);
     // Start: the card as given, then the proportional scaling of E and UCS.
     const CalibrationEvaluation e0 = evaluate(1.0, 1.0, 1.0);
+    // The proportional step divides by both: without them it would scale the card by inf.
+    if (!(e0.young_modulus > 0.0) || !(e0.ucs > 0.0))
+      throw std::runtime_error(fmt::format(
+          "calibration: the start card '{}' gives no elastic response in its UCS test (UCS "
+          "{:.3g} MPa, Young's modulus {:.3g} GPa: no loading stretch between 25 and 50 % of "
+          "the peak), so there is nothing to scale it by. A packing seated near the rock's "
+          "strength (packing.seating_stress_mpa) pushes the platens apart at the first step",
+          start_.name, e0.ucs * 1e-6, e0.young_modulus * 1e-9));
     if (!good(e0, o_.goal)) {
       const double a1 = t_.young_modulus / e0.young_modulus, b1 = t_.ucs / e0.ucs;
       const CalibrationEvaluation e1 = evaluate(a1, b1, 1.0);
