@@ -1,7 +1,7 @@
 # rockcut material card: engineering units (mm, GPa, MPa); loaded by core/material.cpp.
-# docs/cutting-experiments.md, E18: pfc-vosges-3d seated at 100 MPa before bonding (a denser
-# packing), with the shipped card's cutter friction; the start card of a lab calibration.
-name: pfc-vosges-3d-seat100
+# docs/cutting-experiments.md, E18: pfc-vosges-3d with pairs up to 0.02 mm apart bonded (more
+# bonds a ball, no stress locked in), with the shipped card's cutter friction; a start card.
+name: pfc-vosges-3d-gap0.02
 dim: 3
 grain:
   density_kg_m3: 2650
@@ -19,8 +19,7 @@ cement:
   negative_draw: resample      # the study is silent on negative draws
 packing:
   porosity: 0.2
-  bond_gap_tolerance_mm: 0.001
-  seating_stress_mpa: 100        # E18: a denser packing, the overlaps locked in
+  bond_gap_tolerance_mm: 0.02       # E18: more bonds a ball, nothing locked in
 damping:
   local: 0.7
 cutter_contact:                # not given by the study: sets the face friction angle
