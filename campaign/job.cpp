@@ -364,14 +364,18 @@ ResolvedJob resolve_job(const std::string& kind, const Params& given,
     j.cut = cut_job_on(j.params, m);
     j.specimen_key = cut_specimen_key(*j.cut);
     const CutCost c = estimate_cut_cost(*j.cut);
-    j.estimate = {c.particle_steps, c.seconds, c.seconds_earliest, c.particles, c.steps};
+    j.estimate = {
+        c.particle_steps, c.seconds, c.seconds_earliest,
+        c.particles,      c.steps,   estimate_generation_seconds(static_cast<double>(c.particles))};
   } else {
     j.lab = LabJob{m, lab_options_from(j.params)};
     j.specimen_key = lab_specimen_key(m, j.lab->options);
     // Lab tests: ~5 M particle-steps/s per thread in 3D, ~8 M in 2D (the 2-core dev box).
     const double cost = estimate_lab_particle_steps(m, j.lab->options);
     const double seconds = cost / (m.dim == 3 ? 5e6 : 8e6);
-    j.estimate = {cost, seconds, seconds, 0, 0};
+    j.estimate = {cost,    seconds,
+                  seconds, 0,
+                  0,       estimate_generation_seconds(estimate_lab_particles(m, j.lab->options))};
   }
   return j;
 }

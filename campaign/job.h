@@ -37,6 +37,9 @@ struct JobEstimate {
   double seconds_earliest = 0.0;  // with a cut's early stop on, the least it may take
   std::size_t particles = 0;      // a cut's block and steps, what the estimate is made of
   std::int64_t steps = 0;
+  // One core's seconds to build the job's specimen, where it is not cached yet (jobs with
+  // the same specimen key share it; specimens_to_build counts each once).
+  double specimen_seconds = 0.0;
 };
 
 // What a lab job runs: the card and the test.

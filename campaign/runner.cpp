@@ -315,10 +315,18 @@ RunSummary run_study(const Study& study, const std::string& db_path, const RunOp
       core_s += seconds[i];
       earliest += study.jobs[i].estimate.seconds_earliest;
     }
+    // The specimens still to build run in the same slots, before their jobs.
+    const SpecimenBuild build = specimens_to_build(study.jobs, todo, opt.cache_dir);
+    core_s += build.seconds;
+    earliest += build.seconds;
     if (n > 0)
       spdlog::info(
-          "{}: expected ~{:.0f} core-seconds, ETA ~{:.0f} s ({} side by side; rockcut plan){}",
-          study.name, core_s, core_s / sum.jobs, sum.jobs,
+          "{}: expected ~{:.0f} core-seconds{}, ETA ~{:.0f} s ({} side by side; rockcut plan){}",
+          study.name, core_s,
+          build.count > 0 ? fmt::format(" ({} specimen(s) to build first, ~{:.0f} of them)",
+                                        build.count, build.seconds)
+                          : std::string(),
+          core_s / sum.jobs, sum.jobs,
           earliest < core_s ? fmt::format(", as little as ~{:.0f} s if the early stop stops "
                                           "every pass at its first look",
                                           earliest / sum.jobs)

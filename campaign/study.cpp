@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "core/cutting/cutter.h"
+#include "core/rock/specimen_generation.h"
 
 namespace rockcut {
 
@@ -312,6 +313,22 @@ Study load_study(const std::string& path, const std::string& materials_dir,
   std::stringstream ss;
   ss << in.rdbuf();
   return parse_study(ss.str(), path, materials_dir, set);
+}
+
+SpecimenBuild specimens_to_build(const std::vector<JobSpec>& jobs,
+                                 const std::vector<std::size_t>& positions,
+                                 const std::string& cache_dir) {
+  const std::string dir = cache_dir.empty() ? default_specimen_cache_dir() : cache_dir;
+  SpecimenBuild b;
+  std::set<std::string> seen;
+  for (std::size_t i : positions) {
+    const JobSpec& j = jobs.at(i);
+    if (j.specimen_key.empty() || !seen.insert(j.specimen_key).second) continue;
+    if (specimen_in_cache(dir, j.specimen_key)) continue;
+    ++b.count;
+    b.seconds += j.estimate.specimen_seconds;
+  }
+  return b;
 }
 
 }  // namespace rockcut

@@ -38,6 +38,16 @@ Study load_study(const std::string& path, const std::string& materials_dir = "",
 Study parse_study(const std::string& yaml_text, const std::string& file,
                   const std::string& materials_dir = "", const std::vector<std::string>& set = {});
 
+// The specimens that the jobs at `positions` need and `cache_dir` (empty: the default)
+// does not hold yet: how many, and one core's seconds to build them, each key once.
+struct SpecimenBuild {
+  std::size_t count = 0;
+  double seconds = 0.0;
+};
+SpecimenBuild specimens_to_build(const std::vector<JobSpec>& jobs,
+                                 const std::vector<std::size_t>& positions,
+                                 const std::string& cache_dir = "");
+
 // Schema errors of a document (file:line:col: key: message), empty when valid.
 std::vector<std::string> schema_errors(const YamlDocument& doc);
 

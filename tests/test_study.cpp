@@ -2,12 +2,15 @@
 // exclude, extra points, replicates, named cutters), job identity.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <set>
 #include <string>
 
 #include "campaign/job.h"
 #include "campaign/study.h"
 #include "core/cutting/cutting.h"
+#include "core/rock/specimen_generation.h"
 
 namespace rockcut {
 namespace {
@@ -144,6 +147,42 @@ factors:
   EXPECT_DOUBLE_EQ(s.jobs[2].params["sigma3_mpa"].get<double>(), 20.0);
   // No rate given: the platens close at the default speed, 0.3 m/s / 6 mm in 2D.
   EXPECT_DOUBLE_EQ(s.jobs[0].params["strain_rate_per_s"].get<double>(), 0.3 / 6e-3);
+}
+
+// The plan counts the specimens a study still has to build, each key once, at one core's
+// estimate a ball of the placed packing; a cached one costs nothing.
+TEST(StudyExpansion, SpecimensToBuildCountEachUncachedKeyOnce) {
+  // 24 jobs on two specimens: the test profile's 2D block is one per seed.
+  const Study s = parse(std::string(kStudy) + "replicates: 2\n");
+  std::set<std::string> keys;
+  for (const JobSpec& j : s.jobs) keys.insert(j.specimen_key);
+  ASSERT_GE(keys.size(), 2u);
+  ASSERT_LT(keys.size(), s.jobs.size());
+  std::vector<std::size_t> all(s.jobs.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  const auto dir = std::filesystem::temp_directory_path() / "rockcut-study-specimens";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  double by_hand = 0.0;
+  std::set<std::string> seen;
+  for (const JobSpec& j : s.jobs) {
+    EXPECT_DOUBLE_EQ(j.estimate.specimen_seconds,
+                     estimate_generation_seconds(static_cast<double>(j.estimate.particles)));
+    if (seen.insert(j.specimen_key).second) by_hand += j.estimate.specimen_seconds;
+  }
+  const SpecimenBuild none = specimens_to_build(s.jobs, all, dir.string());
+  EXPECT_EQ(none.count, keys.size());
+  EXPECT_DOUBLE_EQ(none.seconds, by_hand);
+  EXPECT_GT(none.seconds, 0.0);
+  // One of them in the cache: the others are still to build.
+  const JobSpec& first = s.jobs.front();
+  std::ofstream(dir / (first.specimen_key + ".h5")) << "x";
+  const SpecimenBuild rest = specimens_to_build(s.jobs, all, dir.string());
+  EXPECT_EQ(rest.count, keys.size() - 1);
+  EXPECT_DOUBLE_EQ(rest.seconds, by_hand - first.estimate.specimen_seconds);
+  // Only the jobs asked about count.
+  EXPECT_EQ(specimens_to_build(s.jobs, {0}, dir.string()).count, 0u);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(StudySchema, UnknownFactorNamedWithLineAndColumn) {

@@ -44,6 +44,9 @@ void plan(const PlanArgs& a) {
     if (f == OutputFormat::Json) row["params"] = j.params;
     jobs.push_back(row);
   }
+  std::vector<std::size_t> all(s.jobs.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  const SpecimenBuild build = specimens_to_build(s.jobs, all);
   if (f == OutputFormat::Json) {
     nlohmann::ordered_json out;
     out["study"] = s.name;
@@ -54,6 +57,9 @@ void plan(const PlanArgs& a) {
     out["est_particle_steps"] = total_cost;
     out["est_core_s"] = total_s;
     if (total_earliest < total_s) out["est_core_s_earliest"] = total_earliest;
+    // Not in est_core_s: a second run of the study finds them cached.
+    out["specimens_to_build"] = build.count;
+    out["est_core_s_specimens"] = build.seconds;
     out["jobs"] = jobs;
     print_records(out, f);
     return;
@@ -64,6 +70,11 @@ void plan(const PlanArgs& a) {
       "\n{}: {} jobs, about {:.3g} particle-steps, ~{:.0f} core-seconds ({:.1f} min on 2 "
       "cores)\n",
       s.name, s.jobs.size(), total_cost, total_s, total_s / 120.0);
+  if (build.count > 0)
+    fmt::print(
+        "  and {} specimen(s) not cached yet, ~{:.0f} core-seconds to build them first "
+        "({:.1f} min on 2 cores in all)\n",
+        build.count, build.seconds, (total_s + build.seconds) / 120.0);
   if (total_earliest < total_s)
     fmt::print(
         "  with the early stop on precision: as little as ~{:.0f} core-seconds if every pass "

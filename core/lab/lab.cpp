@@ -305,15 +305,24 @@ std::string lab_specimen_key(const Material& m, const LabOptions& o) {
   return hash_key(lab_specimen_spec(m, o).fingerprint(m));
 }
 
-double estimate_lab_particle_steps(const Material& m, const LabOptions& o) {
+double estimate_lab_particles(const Material& m, const LabOptions& o) {
   const double size = o.size > 0.0 ? o.size : default_lab_size(m.dim);
-  const double rate = o.strain_rate > 0.0 ? o.strain_rate : default_strain_rate(m.dim, size);
   const double lo = m.radius_min, hi = m.radius_max;
   const bool k3 = m.dim == 3;
+  // The mean ball volume (area) of the uniform radius distribution, the box filled to the
+  // growth's target: the balls placed, before the floaters go.
   const double grain =
       k3 ? std::numbers::pi / 3.0 * (std::pow(hi, 4) - std::pow(lo, 4)) / (hi - lo)
          : std::numbers::pi / 3.0 * (std::pow(hi, 3) - std::pow(lo, 3)) / (hi - lo);
-  const double particles = (k3 ? size * size * size : size * size) * (1.0 - m.porosity) / grain;
+  return (k3 ? size * size * size : size * size) * (1.0 - m.porosity) / grain;
+}
+
+double estimate_lab_particle_steps(const Material& m, const LabOptions& o) {
+  const double size = o.size > 0.0 ? o.size : default_lab_size(m.dim);
+  const double rate = o.strain_rate > 0.0 ? o.strain_rate : default_strain_rate(m.dim, size);
+  const double lo = m.radius_min;
+  const bool k3 = m.dim == 3;
+  const double particles = estimate_lab_particles(m, o);
   const double mass =
       m.density * (k3 ? 4.0 / 3.0 * std::numbers::pi * lo * lo * lo : std::numbers::pi * lo * lo);
   const double dt =

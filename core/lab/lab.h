@@ -69,7 +69,9 @@ LabResult run_lab_test(const Material& m, const LabOptions& o);
 struct Specimen;
 Specimen lab_specimen(const Material& m, const LabOptions& o, bool* was_cached = nullptr);
 std::string lab_specimen_key(const Material& m, const LabOptions& o);
-// Rough cost of a test in particle-steps (for scheduling and planning).
+// Rough cost of a test in particle-steps (for scheduling and planning), and the balls of
+// its specimen that it is made of.
 double estimate_lab_particle_steps(const Material& m, const LabOptions& o);
+double estimate_lab_particles(const Material& m, const LabOptions& o);
 
 }  // namespace rockcut

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 
 #include "core/base/data_paths.h"
 #include "core/base/random.h"
@@ -409,6 +410,22 @@ Specimen generate_specimen(const Material& m, const SpecimenSpec& spec, int thre
 std::string default_specimen_cache_dir() {
   if (const char* env = std::getenv("ROCKCUT_CACHE_DIR"); env && *env) return env;
   return results_dir() + "/specimens";
+}
+
+// One core's seconds to build a specimen of N placed balls (the growth's count, before
+// the floaters go): 28 s at 4,000, growing as N^1.5 (a bigger packing takes more steps to
+// settle, each dearer). Two points, AMD EPYC, 2026-12-21: E18's 12 standard-profile blocks
+// (~3,100 and ~5,100 balls; the study's slot time less its jobs' own, 335 core-s) and the
+// thesis block (34,006 balls; 408 s on 2 threads, taken as 1.7 cores' worth).
+constexpr double kGenerationSecondsAt4000 = 28.0;
+
+bool specimen_in_cache(const std::string& cache_dir, const std::string& key) {
+  std::error_code ec;
+  return std::filesystem::exists(std::filesystem::path(cache_dir) / (key + ".h5"), ec);
+}
+
+double estimate_generation_seconds(double particles) {
+  return kGenerationSecondsAt4000 * std::pow(std::max(particles, 0.0) / 4000.0, 1.5);
 }
 
 Specimen cached_or_generated(const Material& m, const SpecimenSpec& spec, int threads,

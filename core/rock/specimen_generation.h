@@ -48,4 +48,12 @@ Specimen cached_or_generated(const Material& m, const SpecimenSpec& spec, int th
 // Default specimen cache: $ROCKCUT_CACHE_DIR, else <source>/results/specimens.
 std::string default_specimen_cache_dir();
 
+// Whether cached_or_generated would load the specimen of this key rather than build it.
+bool specimen_in_cache(const std::string& cache_dir, const std::string& key);
+
+// One core's seconds to pack and bond a specimen of about `particles` balls (growth,
+// seating, floaters, bonds): a fit on measured generations (docs/cutting.md, "What a
+// study costs"), for planning.
+double estimate_generation_seconds(double particles);
+
 }  // namespace rockcut
