@@ -421,7 +421,7 @@ constexpr double kGenerationSecondsAt4000 = 28.0;
 
 bool specimen_in_cache(const std::string& cache_dir, const std::string& key) {
   std::error_code ec;
-  return std::filesystem::exists(std::filesystem::path(cache_dir) / (key + ".h5"), ec);
+  return std::filesystem::exists(specimen_cache_path(cache_dir, key), ec);
 }
 
 double estimate_generation_seconds(double particles) {

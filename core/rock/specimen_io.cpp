@@ -319,13 +319,17 @@ std::string hash_key(const std::string& text) {
   return h.hex();
 }
 
+std::string specimen_cache_path(const std::string& cache_dir, const std::string& key) {
+  return (fs::path(cache_dir) / (key + ".h5")).string();
+}
+
 Specimen cached_specimen(const std::string& cache_dir, const std::string& key,
                          const std::function<Specimen()>& build) {
   if (key.empty() || key == "." || key == ".." || key.find('/') != std::string::npos) {
     throw std::invalid_argument(fmt::format("cached_specimen: bad key '{}'", key));
   }
   fs::create_directories(cache_dir);
-  const std::string path = (fs::path(cache_dir) / (key + ".h5")).string();
+  const std::string path = specimen_cache_path(cache_dir, key);
   bool unreadable = false;
   if (fs::exists(path)) {
     try {

@@ -37,6 +37,9 @@ Specimen load_specimen(const std::string& path);
 // Not cryptographic; it only has to tell specimen specs apart.
 std::string hash_key(const std::string& text);
 
+// Where the cache keeps the specimen of `key`: <cache_dir>/<key>.h5.
+std::string specimen_cache_path(const std::string& cache_dir, const std::string& key);
+
 // Returns the specimen stored as cache_dir/<key>.h5, calling build() and storing its result
 // only when that file does not exist yet, or cannot be loaded (truncated, corrupt: it is
 // replaced, with a warning; only a failing build() throws). cache_dir is created if needed.
