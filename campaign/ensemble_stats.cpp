@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <boost/math/distributions/fisher_f.hpp>
+#include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <numeric>
@@ -132,6 +133,36 @@ double t_interval_half_width(const SampleSummary& s, double level) {
   if (s.n < 2) return NAN;
   const boost::math::students_t t(static_cast<double>(s.n - 1));
   return boost::math::quantile(t, 0.5 + level / 2.0) * s.sd / std::sqrt(static_cast<double>(s.n));
+}
+
+std::size_t replicates_for_half_width(double sd, double half_width, double level) {
+  if (!(sd >= 0.0) || !std::isfinite(sd) || !(half_width > 0.0) || !std::isfinite(half_width) ||
+      !(level > 0.0 && level < 1.0))
+    throw std::invalid_argument(
+        "replicates_for_half_width: needs sd >= 0, half_width > 0 and 0 < level < 1");
+  // The normal quantile gives a lower bound (t > z at every df); the t's excess over it
+  // shrinks like 1/n, so a few steps up from there find the answer.
+  const double z =
+      boost::math::quantile(boost::math::normal_distribution<double>(), 0.5 + level / 2.0);
+  const double lower = std::ceil(std::pow(z * sd / half_width, 2));
+  std::size_t n = lower > 1e12 ? static_cast<std::size_t>(1e12)
+                               : std::max<std::size_t>(2, static_cast<std::size_t>(lower));
+  while (boost::math::quantile(boost::math::students_t(static_cast<double>(n - 1)),
+                               0.5 + level / 2.0) *
+             sd / std::sqrt(static_cast<double>(n)) >
+         half_width)
+    ++n;
+  return n;
+}
+
+PrecisionPlan precision_plan(const SampleSummary& s, double target_pct, double level) {
+  PrecisionPlan p;
+  if (s.n < 2 || !(std::abs(s.mean) > 0.0)) return p;
+  p.half_width_pct = 100.0 * t_interval_half_width(s, level) / std::abs(s.mean);
+  if (target_pct > 0.0)
+    p.replicates_needed =
+        replicates_for_half_width(s.sd, target_pct / 100.0 * std::abs(s.mean), level);
+  return p;
 }
 
 }  // namespace rockcut

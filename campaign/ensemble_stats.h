@@ -5,6 +5,7 @@
 // distributions are Boost.Math's.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -55,5 +56,21 @@ double minimum_detectable_shift(double sd_diff, std::size_t n, double alpha, dou
 
 // Two-sided Student t interval half-width of a mean: t_{1-(1-level)/2, n-1} sd / sqrt(n).
 double t_interval_half_width(const SampleSummary& s, double level = 0.95);
+
+// The replicates a mean needs for its two-sided Student t interval at `level` to be no
+// wider than +-half_width when its values spread by sd: the smallest n >= 2 with
+// t_{1-(1-level)/2, n-1} sd / sqrt(n) <= half_width. sd is a pilot's sample estimate taken
+// as the truth; from 3 replicates it is known only to within a factor of about two, so the
+// answer is a plan to revise once the next replicates are in, not a guarantee.
+std::size_t replicates_for_half_width(double sd, double half_width, double level = 0.95);
+
+// What a sample says of its own precision and of the replicates a target needs: the
+// interval's half-width as a percentage of |mean|, and the replicates for +-target_pct of
+// |mean| at the same spread. NaN / 0 where they are not defined (n < 2, a zero mean).
+struct PrecisionPlan {
+  double half_width_pct = NAN;
+  std::size_t replicates_needed = 0;
+};
+PrecisionPlan precision_plan(const SampleSummary& s, double target_pct, double level = 0.95);
 
 }  // namespace rockcut

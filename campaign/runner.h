@@ -35,6 +35,10 @@ struct RunSummary {
   double wall_s = 0.0;
   int stopped_by = 0;           // the signal that stopped the run, or 0
   std::size_t interrupted = 0;  // running jobs it put back to pending
+  // Replicates chosen from the scatter (campaign/replicates.h): the rounds run, and the
+  // points that reached their max short of the precision.
+  int rounds = 1;
+  std::size_t points_at_max = 0;
 };
 
 // How long running jobs get to notice a stop signal before the runner puts them back to

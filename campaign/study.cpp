@@ -79,13 +79,15 @@ class Expander {
     cutters_ = s_.value("cutters", Params::object());
     check_cutter_names();
     const std::vector<Unit> units = build_units(st);
-    const int replicates = s_.value("replicates", 1);
+    st.replicates = replicate_rule(st.kind);
+    const int replicates = st.replicates.max;
     if (replicates > 1 && s_.value("factors", Params::object()).contains("seed"))
       fail("/replicates", "give replicates or a seed factor, not both");
     const std::uint64_t seed0 = defaults_.value("seed", 1ULL);
     const Params excludes = s_.value("exclude", Params::array());
     std::set<std::string> seen;
     auto add = [&](Params point, Params levels, const std::string& origin) {
+      std::vector<JobSpec> point_jobs;
       for (int r = 0; r < replicates; ++r) {
         Params pt = point, lv = levels;
         if (replicates > 1)
@@ -99,8 +101,16 @@ class Expander {
                fmt::format("job {} ({}): {}", st.jobs.size() + 1, levels_label(lv), e.what()));
         }
         job.levels = lv;
-        if (seen.insert(job.id).second) st.jobs.push_back(std::move(job));
+        if (seen.insert(job.id).second) point_jobs.push_back(std::move(job));
       }
+      if (!st.replicates.adaptive()) {
+        for (JobSpec& j : point_jobs) st.jobs.push_back(std::move(j));
+        return;
+      }
+      if (point_jobs.empty()) return;  // the same point twice
+      const std::size_t first = std::min(point_jobs.size(), std::size_t(st.replicates.min));
+      st.jobs.insert(st.jobs.end(), point_jobs.begin(), point_jobs.begin() + first);
+      st.point_replicates.push_back(std::move(point_jobs));
     };
     // Full factorial: the first factor varies slowest.
     std::vector<std::size_t> at(units.size(), 0);
@@ -135,6 +145,27 @@ class Expander {
   }
 
  private:
+  // `replicates: N`, or `{min, max, precision_pct}` (the schema has checked the types).
+  ReplicateRule replicate_rule(const std::string& kind) const {
+    ReplicateRule r;
+    if (!s_.contains("replicates")) return r;
+    const Params& v = s_["replicates"];
+    if (v.is_number_integer()) {
+      r.min = r.max = v.get<int>();
+      return r;
+    }
+    r.min = v.at("min").get<int>();
+    r.max = v.at("max").get<int>();
+    r.precision_pct = v.at("precision_pct").get<double>();
+    if (r.max < r.min)
+      fail("/replicates/max", fmt::format("max ({}) is below min ({})", r.max, r.min));
+    if (r.min < 2 && r.max > r.min)
+      fail("/replicates/min", "a spread needs at least 2 replicates to start from");
+    if (r.adaptive() && kind != "cut")
+      fail("/replicates", "replicates chosen from the scatter of E and M need a cut study");
+    return r;
+  }
+
   [[noreturn]] void fail(const std::string& pointer, const std::string& why) const {
     throw InputError(fmt::format("{}: {}: {}", doc_.where(pointer), key_path(pointer), why));
   }

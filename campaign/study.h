@@ -20,6 +20,16 @@ struct JobSpec : ResolvedJob {
   std::string label() const { return levels_label(levels); }
 };
 
+// How many specimens (seeds) each design point gets. `replicates: N` fixes the count;
+// `replicates: {min, max, precision_pct}` chooses it from the measured scatter: every point
+// starts with min, and `rockcut run` adds seeds (campaign/replicates.h) to each point whose
+// 95 % interval of E or M is wider than +-precision_pct of its mean, up to max.
+struct ReplicateRule {
+  int min = 1, max = 1;
+  double precision_pct = 0.0;  // 0: a fixed count
+  bool adaptive() const { return max > min; }
+};
+
 struct Study {
   std::string name;
   std::string kind;  // cut | lab
@@ -28,6 +38,10 @@ struct Study {
   Params source;                          // the validated document
   std::vector<std::string> factor_names;  // in the file's order, zip groups included
   std::vector<JobSpec> jobs;              // full design, exclusions applied, extra points last
+  ReplicateRule replicates;
+  // Adaptive replicates: each design point's jobs for all `max` seeds, in seed order;
+  // `jobs` holds the first `min` of each, point by point.
+  std::vector<std::vector<JobSpec>> point_replicates;
 };
 
 // Every error names the file, line, column and key; nothing is half-expanded.

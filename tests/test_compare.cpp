@@ -78,6 +78,14 @@ TEST_F(Compare, MeanIntervalRatioAndInsideWorkedByHand) {
   EXPECT_EQ(a["e_ref_mpa"].get<double>(), 304.0);
   EXPECT_NEAR(a["e_ratio"].get<double>(), 310.0 / 304.0, 1e-12);
   EXPECT_TRUE(a["e_ref_inside"].get<bool>());  // |304 - 310| < 24.8
+  // +-24.8 of 310 is +-8.0 %: three replicates reach the default +-10 %; for +-5 % (15.5)
+  // four give t(0.975, 3) 10 / 2 = 15.9, five 2.7764 x 10 / sqrt 5 = 12.4.
+  EXPECT_NEAR(a["e_mpa_ci95_pct"].get<double>(), 100.0 * half / 310.0, 1e-9);
+  EXPECT_EQ(a["e_mpa_replicates_needed"].get<int>(), 3);
+  EXPECT_FALSE(a.contains("ft_cv_replicates_needed"));  // a spread is compared, not planned
+  o.precision_pct = 5.0;
+  EXPECT_EQ(compare_with_reference(rows, o).rows[0]["e_mpa_replicates_needed"].get<int>(), 5);
+  o.precision_pct = 10.0;
   EXPECT_NEAR(a["m_mean"].get<double>(), 1.6, 1e-12);
   EXPECT_EQ(a["m_ref"].get<double>(), 1.67);
   EXPECT_NEAR(a["ft_ratio"].get<double>(), 620.0 / 1452.0, 1e-12);
@@ -87,6 +95,7 @@ TEST_F(Compare, MeanIntervalRatioAndInsideWorkedByHand) {
   const Json& b = c.rows[1];
   EXPECT_EQ(b["n"].get<int>(), 1);
   EXPECT_TRUE(b["e_mpa_ci95"].is_null());
+  EXPECT_TRUE(b["e_mpa_replicates_needed"].is_null());  // one seed: no spread to plan from
   EXPECT_TRUE(b["e_ref_inside"].is_null());
   EXPECT_NEAR(b["e_ratio"].get<double>(), 600.0 / 470.0, 1e-12);
   EXPECT_EQ(b["reference_note"].get<std::string>(), "a note, with a comma");

@@ -55,6 +55,34 @@ TEST(EnsembleStats, PairedTestIsAOneSampleTOnTheDifferences) {
               2.0 * std::tan(0.45 * M_PI) / std::sqrt(2.0), 1e-9);
 }
 
+// The replicates for a target half-width, from tabulated t quantiles: sd 10, +-10:
+// n = 6 gives t(0.975, 5) 10 / sqrt 6 = 2.5706 x 4.0825 = 10.49, too wide; n = 7 gives
+// 2.4469 x 3.7796 = 9.25. sd 1, +-0.5: n = 17 gives 2.1199 / 4.1231 = 0.514, n = 18
+// gives 2.1098 / 4.2426 = 0.497.
+TEST(EnsembleStats, ReplicatesForAHalfWidthAreTheFirstCountWhoseTIntervalFits) {
+  EXPECT_EQ(replicates_for_half_width(10.0, 10.0), 7u);
+  EXPECT_EQ(replicates_for_half_width(1.0, 0.5), 18u);
+  EXPECT_EQ(replicates_for_half_width(0.0, 1.0), 2u);  // no spread: the fewest with an interval
+  EXPECT_EQ(replicates_for_half_width(1.0, 100.0), 2u);
+  // The count it gives is the first one that fits: one fewer does not.
+  for (const double sd : {0.3, 2.0, 17.0}) {
+    const std::size_t n = replicates_for_half_width(sd, 1.0);
+    EXPECT_LE(t_interval_half_width({n, 0.0, sd}), 1.0);
+    if (n > 2) {
+      EXPECT_GT(t_interval_half_width({n - 1, 0.0, sd}), 1.0);
+    }
+  }
+  EXPECT_THROW(replicates_for_half_width(1.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(replicates_for_half_width(-1.0, 1.0), std::invalid_argument);
+  // As a percentage of the mean: {90, 100, 110} (sd 10) is +-24.8 % at n = 3 and needs 7
+  // for +-10 %; one value, or a zero mean, says nothing.
+  const PrecisionPlan p = precision_plan(summarize({90.0, 100.0, 110.0}), 10.0);
+  EXPECT_NEAR(p.half_width_pct, 4.302652729749464 * 10.0 / std::sqrt(3.0), 1e-9);
+  EXPECT_EQ(p.replicates_needed, 7u);
+  EXPECT_EQ(precision_plan(summarize({5.0}), 10.0).replicates_needed, 0u);
+  EXPECT_TRUE(std::isnan(precision_plan(summarize({-1.0, 1.0}), 10.0).half_width_pct));
+}
+
 TEST(EnsembleStats, BrownForsytheIsAnAnovaOfDeviationsFromTheMedians) {
   // {1,2,3}: deviations {1,0,1}; {2,4,9}: {2,0,5}. Between 25/6, within 40/3 on 4 df:
   // F = 1.25 on (1, 4), whose p is the two-sided t's with t^2 = F on 4 df,

@@ -204,6 +204,13 @@ TEST(Summary, FactorSummaryAveragesReplicatesPerGroup) {
   const double half = 12.706204736174707 * std::sqrt(0.5) / std::sqrt(2.0);
   EXPECT_NEAR(out["table"][0]["e_mpa_ci95"][0].get<double>(), 101.5 - half, 1e-9);
   EXPECT_NEAR(out["table"][0]["e_mpa_ci95"][1].get<double>(), 101.5 + half, 1e-9);
+  // +-6.353 of 101.5 is +-6.26 %; for +-10 % (10.15) two replicates are already enough,
+  // for +-0.5 % (0.5075) sd 0.7071 needs n = 10: t(0.975, 9) 0.7071 / sqrt 10 = 0.506
+  // against t(0.975, 8) 0.7071 / 3 = 0.544 at 9.
+  EXPECT_NEAR(out["table"][0]["e_mpa_ci95_pct"].get<double>(), 100.0 * half / 101.5, 1e-9);
+  EXPECT_EQ(out["table"][0]["e_mpa_replicates_needed"].get<int>(), 2);
+  o.precision_pct = 0.5;
+  EXPECT_EQ(summarize_factor(rows, o)["table"][0]["e_mpa_replicates_needed"].get<int>(), 10);
   o.x = "colour";
   EXPECT_THROW(summarize_factor(rows, o), std::invalid_argument);
 }

@@ -165,7 +165,8 @@ Json interval(double lo, double hi) {
 }
 
 void add_quantity(Json& row, const std::vector<double>& values, double ref, const std::string& base,
-                  const std::string& unit, double level) {
+                  const std::string& unit, const CompareOptions& o, bool plan_replicates) {
+  const double level = o.level;
   std::vector<double> v;
   for (double x : values)
     if (std::isfinite(x)) v.push_back(x);
@@ -176,6 +177,12 @@ void add_quantity(Json& row, const std::vector<double>& values, double ref, cons
   row[base + u + "_mean"] = finite_or_null(mean);
   row[base + u + "_sd"] = s.n >= 2 ? Json(s.sd) : Json();
   row[base + u + "_ci95"] = interval(mean - half, mean + half);
+  if (plan_replicates) {  // what the spread says: the interval in % and the n for the target
+    const PrecisionPlan plan = precision_plan(s, o.precision_pct, level);
+    row[base + u + "_ci95_pct"] = finite_or_null(plan.half_width_pct);
+    row[base + u + "_replicates_needed"] =
+        plan.replicates_needed > 0 ? Json(plan.replicates_needed) : Json();
+  }
   row[base + "_ref" + u] = finite_or_null(ref);
   const bool ratio_ok = std::isfinite(ref) && ref != 0.0;
   row[base + "_ratio"] = ratio_ok ? finite_or_null(mean / ref) : Json();
@@ -337,14 +344,14 @@ Comparison compare_with_reference(const Json& cut_rows, const CompareOptions& o)
       for (const auto& [k, q] : l.quantities) {
         std::vector<double> v;
         for (const Json* m : g.rows) v.push_back(number_field(*m, q->model));
-        add_quantity(row, v, number(ref[k]).value_or(kNaN), q->base, q->unit, o.level);
+        add_quantity(row, v, number(ref[k]).value_or(kNaN), q->base, q->unit, o, true);
       }
       for (const auto& [k, km, s] : l.spreads) {
         std::vector<double> v;
         for (const Json* m : g.rows)
           v.push_back(number_field(*m, s->model_std) / std::abs(number_field(*m, s->model_mean)));
         const double ref_cv = number(ref[k]).value_or(kNaN) / number(ref[km]).value_or(kNaN);
-        add_quantity(row, v, ref_cv, s->base, "", o.level);
+        add_quantity(row, v, ref_cv, s->base, "", o, false);
       }
       row["window_found"] = [&] {
         std::size_t found = 0;

@@ -15,6 +15,9 @@ struct CompareOptions {
   std::vector<std::string> skip;  // reference columns left out on purpose
   std::string plots_dir;          // empty: no plots
   double level = 0.95;            // of the intervals
+  // Each point's interval as a % of its mean, and the replicates its measured spread needs
+  // for +-precision_pct at `level`.
+  double precision_pct = 10.0;
 };
 
 // The reference columns the comparison understands, as "reference name -> model column

@@ -193,6 +193,7 @@ std::string short_label(const std::string& s) {
 // A mean over replicates and its 95 % Student t interval (NaN ends with fewer than two).
 struct MeanInterval {
   double mean = kNaN, lo = kNaN, hi = kNaN;
+  SampleSummary sample;
   Records json() const { return std::isfinite(lo) ? Records::array({lo, hi}) : Records(); }
 };
 
@@ -202,6 +203,7 @@ MeanInterval mean_interval(const std::vector<const Records*>& rows, const std::s
     if (const double x = number_field(*r, key); std::isfinite(x)) v.push_back(x);
   const SampleSummary s = summarize(v);
   MeanInterval out;
+  out.sample = s;
   if (s.n == 0) return out;
   out.mean = s.mean;
   if (s.n < 2) return out;
@@ -841,6 +843,15 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
                            m = mean_interval(rs, "m");
         j["e_mpa"] = e.mean, j["s_mpa"] = s.mean, j["m"] = m.mean;
         j["e_mpa_ci95"] = e.json(), j["s_mpa_ci95"] = s.json(), j["m_ci95"] = m.json();
+        // What the spread says: how wide the interval is, and how many replicates would
+        // bring it to +-precision_pct (the replicate count chosen from measured scatter).
+        for (const auto& [key, q] : {std::pair{"e_mpa", &e}, {"s_mpa", &s}, {"m", &m}}) {
+          const PrecisionPlan plan = precision_plan(q->sample, o.precision_pct);
+          j[std::string(key) + "_ci95_pct"] =
+              std::isfinite(plan.half_width_pct) ? Records(plan.half_width_pct) : Records();
+          j[std::string(key) + "_replicates_needed"] =
+              plan.replicates_needed > 0 ? Records(plan.replicates_needed) : Records();
+        }
         table.push_back(j);
         cx.values.push_back(x), ce.values.push_back(e.mean), cm.values.push_back(m.mean);
         // A single specimen has no interval: its bar is the point itself.
@@ -877,6 +888,7 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
   out["x"] = o.x;
   out["by"] = o.by;
   out["panels"] = e_panels.size();
+  out["precision_pct"] = o.precision_pct;
   out["table"] = table;
   out["plots"] = plots;
   return out;

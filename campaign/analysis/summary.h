@@ -23,6 +23,9 @@ struct SummaryOptions {
   std::vector<std::string> by;    // factor summary: one facet (table block, plot) per value
   std::string surface_x, surface_y;
   std::string lab_data;  // envelope: laboratory CSV (conf_mpa, peak_stress_mpa) drawn beside
+  // Factor summary: each point's interval as a % of its mean, and the replicates that its
+  // measured spread needs for +-precision_pct (95 %).
+  double precision_pct = 10.0;
 };
 
 // Result rows of the first pass of every finished cut (v_cut_results), lab rows.

@@ -21,6 +21,7 @@ struct CompareArgs {
   std::vector<std::string> skip;
   bool no_plots = false;
   std::string format = "table";
+  double precision_pct = 10.0;
 };
 
 std::string fixed(const nlohmann::ordered_json& v, int digits) {
@@ -38,7 +39,9 @@ std::string inside(const nlohmann::ordered_json& v) {
 }
 
 // The human table: the point, n, then E and M (mean, interval, reference, ratio, inside).
-nlohmann::ordered_json readable(const Comparison& c) {
+nlohmann::ordered_json readable(const Comparison& c, double precision_pct) {
+  const std::string n_e = fmt::format("n for E +-{:g}%", precision_pct),
+                    n_m = fmt::format("n for M +-{:g}%", precision_pct);
   nlohmann::ordered_json t = nlohmann::ordered_json::array();
   for (const auto& r : c.rows) {
     nlohmann::ordered_json o;
@@ -54,6 +57,7 @@ nlohmann::ordered_json readable(const Comparison& c) {
       o["E ref"] = fixed(r["e_ref_mpa"], 0);
       o["E ratio"] = fixed(r["e_ratio"], 2);
       o["ref in CI"] = inside(r["e_ref_inside"]);
+      o[n_e] = r.value("e_mpa_replicates_needed", nlohmann::ordered_json());
     }
     if (r.contains("m_mean")) {
       o["M"] = fixed(r["m_mean"], 2);
@@ -61,6 +65,7 @@ nlohmann::ordered_json readable(const Comparison& c) {
       o["M ref"] = fixed(r["m_ref"], 2);
       o["M ratio"] = fixed(r["m_ratio"], 2);
       o["M ref in CI"] = inside(r["m_ref_inside"]);
+      o[n_m] = r.value("m_replicates_needed", nlohmann::ordered_json());
     }
     if (r.contains("ft_cv_mean")) {
       o["CV(Ft)"] = fixed(r["ft_cv_mean"], 2);
@@ -87,6 +92,9 @@ void compare(const CompareArgs& a) {
     for (std::string t; std::getline(ss, t, ',');)
       if (!t.empty()) o.skip.push_back(t);
   }
+  if (!(a.precision_pct > 0.0 && a.precision_pct < 100.0))
+    throw UsageError("--precision-pct takes a half-width between 0 and 100 % of the mean");
+  o.precision_pct = a.precision_pct;
   o.plots_dir = a.no_plots ? "" : (a.out.empty() ? default_out(a.db) : a.out);
   nlohmann::ordered_json rows;
   try {
@@ -105,7 +113,7 @@ void compare(const CompareArgs& a) {
   if (c.rows.empty())
     fmt::print("no point of {} matches a row of {} (matched on", a.db, a.reference);
   else
-    print_records(readable(c), f);
+    print_records(readable(c, o.precision_pct), f);
   if (c.rows.empty()) {
     for (const auto& k : c.matched_on) fmt::print(" {}", k);
     fmt::print(")\n");
@@ -118,8 +126,10 @@ void compare(const CompareArgs& a) {
       "reference\n"
       "drift %: the change of Ft across the steady window, 95 % interval over the replicates; "
       "steady = drifting when it excludes 0 and its mean exceeds {:g} %: E then depends on the "
-      "cut length\n",
-      WindowPrecision::kSteadyDriftPct);
+      "cut length\n"
+      "n for +-{:g}%: the replicates that each point's measured spread needs for a 95 % interval "
+      "of +-{:g} % of its mean (--precision-pct)\n",
+      WindowPrecision::kSteadyDriftPct, o.precision_pct, o.precision_pct);
   for (const auto& p : c.plots) fmt::print("plot: {}\n", p.get<std::string>());
 }
 
@@ -142,6 +152,9 @@ void add_compare_command(CLI::App& app) {
   c->add_option("--out", a->out,
                 "folder for the model-against-reference plots (default: <db>-compare)");
   c->add_flag("--no-plots", a->no_plots, "draw no plots");
+  c->add_option("--precision-pct", a->precision_pct,
+                "the 95 % half-width, in % of the mean, that the replicates needed are sized for")
+      ->capture_default_str();
   c->add_option("--format", a->format, "table | json | csv")->capture_default_str();
   c->callback([a] { compare(*a); });
 }

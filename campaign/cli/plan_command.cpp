@@ -47,6 +47,12 @@ void plan(const PlanArgs& a) {
   std::vector<std::size_t> all(s.jobs.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   const SpecimenBuild build = specimens_to_build(s.jobs, all);
+  // Replicates chosen from the scatter: the jobs above are the first round; the bound is
+  // every point at its max.
+  std::size_t count_at_max = 0;
+  double core_s_at_max = 0.0;
+  for (const auto& point : s.point_replicates)
+    for (const JobSpec& j : point) ++count_at_max, core_s_at_max += j.estimate.seconds;
   if (f == OutputFormat::Json) {
     nlohmann::ordered_json out;
     out["study"] = s.name;
@@ -60,6 +66,13 @@ void plan(const PlanArgs& a) {
     // Not in est_core_s: a second run of the study finds them cached.
     out["specimens_to_build"] = build.count;
     out["est_core_s_specimens"] = build.seconds;
+    if (s.replicates.adaptive()) {
+      out["replicates"] = {{"min", s.replicates.min},
+                           {"max", s.replicates.max},
+                           {"precision_pct", s.replicates.precision_pct}};
+      out["count_at_max"] = count_at_max;
+      out["est_core_s_at_max"] = core_s_at_max;
+    }
     out["jobs"] = jobs;
     print_records(out, f);
     return;
@@ -75,6 +88,13 @@ void plan(const PlanArgs& a) {
         "  and {} specimen(s) not cached yet, ~{:.0f} core-seconds to build them first "
         "({:.1f} min on 2 cores in all)\n",
         build.count, build.seconds, (total_s + build.seconds) / 120.0);
+  if (s.replicates.adaptive())
+    fmt::print(
+        "  replicates chosen from the scatter: these are the first {} a point; rockcut run adds "
+        "seeds where E or M is wider than +-{:g} % (95 %), up to {} a point: at most {} jobs, "
+        "~{:.0f} core-seconds ({:.1f} min on 2 cores)\n",
+        s.replicates.min, s.replicates.precision_pct, s.replicates.max, count_at_max, core_s_at_max,
+        core_s_at_max / 120.0);
   if (total_earliest < total_s)
     fmt::print(
         "  with the early stop on precision: as little as ~{:.0f} core-seconds if every pass "

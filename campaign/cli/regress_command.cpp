@@ -37,6 +37,9 @@ void regress(const RegressArgs& a) {
   } catch (const InputError& e) {
     throw UsageError(e.what());
   }
+  if (s.replicates.adaptive())  // a baseline compares ensembles of a fixed size
+    throw UsageError(fmt::format(
+        "{}: a regression study needs a fixed replicate count (replicates: N)", s.file));
   nlohmann::ordered_json baseline;
   if (!a.update) {
     std::ifstream in(a.baseline);

@@ -7,6 +7,7 @@
 #include "campaign/cli/commands.h"
 #include "campaign/interrupt.h"
 #include "campaign/output.h"
+#include "campaign/replicates.h"
 #include "campaign/runner.h"
 #include "campaign/slurm.h"
 #include "campaign/study.h"
@@ -56,7 +57,7 @@ void run(const RunArgs& a) {
   const std::string db = a.db.empty() ? default_database(s) : a.db;
   RunSummary r;
   try {
-    r = run_study(s, db, o);
+    r = run_adaptive_study(s, db, o);  // run_study itself for a fixed replicate count
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
@@ -73,6 +74,10 @@ void run(const RunArgs& a) {
   j["jobs_side_by_side"] = r.jobs;
   j["threads_per_job"] = r.threads_per_job;
   j["wall_s"] = r.wall_s;
+  if (s.replicates.adaptive()) {
+    j["replicate_rounds"] = r.rounds;
+    j["points_at_max_replicates"] = r.points_at_max;
+  }
   if (r.stopped_by != 0) {
     j["stopped_by"] = signal_name(r.stopped_by);
     j["interrupted"] = r.interrupted;

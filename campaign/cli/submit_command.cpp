@@ -72,6 +72,11 @@ void submit(const SubmitArgs& a) {
   if (a.shards > 0 && a.jobs_per_task > 0)
     throw UsageError("--shards and --jobs-per-task: give one of them");
   const Study s = load_study_file(a.study, a.set);
+  if (s.replicates.adaptive())
+    throw UsageError(fmt::format(
+        "{}: replicates chosen from the scatter (replicates: {{min, max, precision_pct}}) run "
+        "round by round with rockcut run; an array needs a fixed count: replicates: N",
+        s.file));
   SlurmOptions o;
   o.db = a.db.empty() ? default_database(s) : a.db;
   std::error_code ec;

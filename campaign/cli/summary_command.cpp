@@ -39,6 +39,7 @@ struct SummaryArgs {
   std::string x, by, surface, vary, phi, plots;
   std::string lab_data = default_lab_data();
   std::string format = "table";
+  double precision_pct = 10.0;
 };
 
 std::string default_plots_dir(const std::string& db) {
@@ -61,6 +62,9 @@ SummaryOptions options_of(const SummaryArgs& a) {
   o.plots_dir = a.plots.empty() ? default_plots_dir(a.db) : a.plots;
   o.x = a.x;
   o.by = split(a.by);
+  if (!(a.precision_pct > 0.0 && a.precision_pct < 100.0))
+    throw UsageError("--precision-pct takes a half-width between 0 and 100 % of the mean");
+  o.precision_pct = a.precision_pct;
   if (!o.by.empty() && o.x.empty()) throw UsageError("--by facets a factor summary: give --x too");
   o.lab_data = lab_data_of(a.lab_data);
   if (!a.surface.empty()) {
@@ -140,6 +144,10 @@ void add_summary_command(CLI::App& app) {
   c->add_option("--x", a->x, "E, S, M against this factor, one line per group of the others");
   c->add_option("--by", a->by,
                 "F[,G]: with --x, one facet (table block and plot) per value of these factors");
+  c->add_option("--precision-pct", a->precision_pct,
+                "with --x: the replicates each point's spread needs for a 95 % interval of "
+                "+-P % of its mean (columns *_replicates_needed)")
+      ->capture_default_str();
   c->add_option(
        "--lab-data", a->lab_data,
        "envelope: laboratory CSV (conf_mpa, peak_stress_mpa) drawn beside; 'none' for none")

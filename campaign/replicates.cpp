@@ -1,0 +1,175 @@
+#include "campaign/replicates.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "campaign/ensemble_stats.h"
+#include "campaign/query.h"
+
+namespace rockcut {
+
+namespace {
+
+std::string point_label(const JobSpec& job) {
+  Params levels = job.levels;
+  levels.erase("seed");
+  return levels_label(levels);
+}
+
+// The replicates a quantity's spread asks for at +-pct of its mean (0: nothing to ask).
+std::size_t asked(const SampleSummary& s, double pct, double& half_width_pct) {
+  const PrecisionPlan p = precision_plan(s, pct);
+  half_width_pct = p.half_width_pct;
+  return p.replicates_needed;
+}
+
+}  // namespace
+
+std::vector<PointReplicates> next_replicates(const Study& study,
+                                             const std::vector<std::size_t>& counts,
+                                             const std::map<std::string, ReplicateValues>& done) {
+  const ReplicateRule& rule = study.replicates;
+  if (counts.size() != study.point_replicates.size())
+    throw std::invalid_argument("next_replicates: one count a design point");
+  const std::size_t max = static_cast<std::size_t>(rule.max);
+  std::vector<PointReplicates> out;
+  for (std::size_t p = 0; p < counts.size(); ++p) {
+    const std::vector<JobSpec>& jobs = study.point_replicates[p];
+    PointReplicates r;
+    r.label = point_label(jobs.front());
+    r.attempted = std::min(counts[p], jobs.size());
+    std::vector<double> e, m;
+    for (std::size_t k = 0; k < r.attempted; ++k)
+      if (const auto it = done.find(jobs[k].id);
+          it != done.end() && std::isfinite(it->second.e_mpa) && std::isfinite(it->second.m))
+        e.push_back(it->second.e_mpa), m.push_back(it->second.m);
+    r.finished = e.size();
+    // Fewer than two finished (the others failed): one more at a time, until there is a
+    // spread to plan from or the point has used its max.
+    std::size_t wanted = r.attempted + (r.finished < 2 ? 2 - r.finished : 0);
+    r.e_ci95_pct = r.m_ci95_pct = NAN;
+    if (r.finished >= 2) {
+      const std::size_t ne = asked(summarize(e), rule.precision_pct, r.e_ci95_pct);
+      const std::size_t nm = asked(summarize(m), rule.precision_pct, r.m_ci95_pct);
+      const std::size_t need = std::max(ne, nm);
+      // The failed ones gave nothing: the count asked for is of finished replicates.
+      if (need > r.finished) wanted = r.attempted + (need - r.finished);
+    }
+    const std::size_t limit =
+        std::min({max, jobs.size(), 2 * std::max<std::size_t>(r.attempted, 1)});
+    r.next = std::max(r.attempted, std::min(wanted, limit));
+    r.at_max = wanted > r.attempted && r.attempted >= std::min(max, jobs.size());
+    out.push_back(r);
+  }
+  return out;
+}
+
+Study with_replicates(const Study& study, const std::vector<std::size_t>& counts) {
+  if (counts.size() != study.point_replicates.size())
+    throw std::invalid_argument("with_replicates: one count a design point");
+  Study s = study;
+  s.jobs.clear();
+  for (std::size_t p = 0; p < counts.size(); ++p) {
+    const auto& jobs = study.point_replicates[p];
+    s.jobs.insert(s.jobs.end(), jobs.begin(),
+                  jobs.begin() + static_cast<std::ptrdiff_t>(std::min(counts[p], jobs.size())));
+  }
+  return s;
+}
+
+namespace {
+
+std::map<std::string, ReplicateValues> finished_values(const std::string& db, const Study& s) {
+  std::map<std::string, ReplicateValues> out;
+  if (!std::filesystem::exists(db)) return out;
+  QueryOptions q;
+  q.kind = "cut";
+  q.where = {"pass=1"};
+  q.study = s.name;
+  for (const auto& row : query_database(db, q)) {
+    auto number = [&](const char* k) {
+      return row.contains(k) && row[k].is_number() ? row[k].get<double>() : NAN;
+    };
+    out[row.at("job_id").get<std::string>()] = {number("e_mpa"), number("m")};
+  }
+  return out;
+}
+
+}  // namespace
+
+RunSummary run_adaptive_study(const Study& study, const std::string& db_path,
+                              const RunOptions& options) {
+  if (!study.replicates.adaptive()) return run_study(study, db_path, options);
+  if (options.shard_count != 1)
+    throw std::invalid_argument(
+        "--shard: replicates chosen from the scatter run on one machine (each round depends on "
+        "the one before); give the study a fixed `replicates: N` to shard it");
+  std::vector<std::size_t> counts(study.point_replicates.size(),
+                                  static_cast<std::size_t>(study.replicates.min));
+  RunSummary total;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!options.quiet) {  // the ETA below is the first round's; this is the bound on the rest
+    std::size_t at_max = 0;
+    double core_s = 0.0;
+    for (const auto& point : study.point_replicates)
+      for (std::size_t k = static_cast<std::size_t>(study.replicates.min); k < point.size(); ++k)
+        ++at_max, core_s += point[k].estimate.seconds;
+    spdlog::info(
+        "{}: replicates chosen from the scatter: {} a point first, then rounds to +-{:g} % (95 %) "
+        "of E and M, at most {} more job(s), ~{:.0f} core-seconds",
+        study.name, study.replicates.min, study.replicates.precision_pct, at_max, core_s);
+  }
+  std::size_t succeeded_before = 0;  // in this run's earlier rounds
+  for (int round = 1;; ++round) {
+    const Study s = with_replicates(study, counts);
+    const RunSummary r = run_study(s, db_path, options);
+    total.planned = r.planned;
+    // Done before this run: what this round found done, less what earlier rounds did.
+    total.already_done = r.already_done - std::min(r.already_done, succeeded_before);
+    succeeded_before += r.succeeded;
+    total.skipped_failed = r.skipped_failed;
+    total.ran += r.ran, total.succeeded += r.succeeded, total.failed += r.failed;
+    total.failed_total = r.failed_total;
+    total.jobs = r.jobs, total.threads_per_job = r.threads_per_job;
+    total.stopped_by = r.stopped_by, total.interrupted = r.interrupted;
+    if (r.stopped_by != 0) break;
+    const std::vector<PointReplicates> next =
+        next_replicates(study, counts, finished_values(db_path, study));
+    std::size_t more = 0, points = 0, short_of = 0;
+    for (std::size_t p = 0; p < next.size(); ++p) {
+      more += next[p].next - counts[p];
+      points += next[p].next > counts[p];
+      short_of += next[p].at_max;
+      counts[p] = next[p].next;
+    }
+    total.rounds = round;
+    total.points_at_max = short_of;
+    if (more == 0) {
+      if (!options.quiet)
+        spdlog::info("{}: {} of {} point(s) within +-{:g} % (95 %) of their mean E and M{}",
+                     study.name, next.size() - short_of, next.size(),
+                     study.replicates.precision_pct,
+                     short_of > 0 ? fmt::format("; {} stopped at the max of {} replicates",
+                                                short_of, study.replicates.max)
+                                  : std::string());
+      for (const PointReplicates& p : next)
+        if (p.at_max && !options.quiet)
+          spdlog::warn("{}: {}: {} replicates ({} finished): E +-{:.0f} %, M +-{:.0f} %",
+                       study.name, p.label, p.attempted, p.finished, p.e_ci95_pct, p.m_ci95_pct);
+      break;
+    }
+    if (!options.quiet)
+      spdlog::info("{}: round {}: {} point(s) wider than +-{:g} %: {} replicate(s) more",
+                   study.name, round + 1, points, study.replicates.precision_pct, more);
+  }
+  total.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return total;
+}
+
+}  // namespace rockcut
