@@ -15,6 +15,8 @@ defaults:
 factors:
   confinement_mpa: [0, 20, 40]
   doc_mm: [0.5, 1.5]
-# Three specimens a point (seeds 1-3): every validation number is a mean with its 95 % interval
-# (rockcut compare ... --reference ../shared/reference/sharp_circular_sr0_br15.csv).
-replicates: 3
+# Specimens chosen from the measured scatter: three a point first, then more where E or M is
+# wider than +-20 % of its mean (95 %), up to 12 (a quick cut at 0 MPa scatters by +-50-150 %
+# at three seeds; docs/summaries.md, "How many replicates"). Every validation number is a mean
+# with its 95 % interval (rockcut compare ... --reference ../shared/reference/sharp_circular_sr0_br15.csv).
+replicates: {min: 3, max: 12, precision_pct: 20}

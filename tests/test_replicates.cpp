@@ -125,6 +125,8 @@ TEST_F(AdaptiveCampaign, RunsRoundByRoundToTheMaxAndReplaysTheRounds) {
     SQLite::Database d(db, SQLite::OPEN_READONLY);
     EXPECT_EQ(d.execAndGet("SELECT COUNT(*) FROM cut_results WHERE pass = 1").getInt(), 8);
     EXPECT_EQ(d.execAndGet("SELECT COUNT(DISTINCT seed) FROM v_cut_results").getInt(), 4);
+    // The view carries each job's threads: a point's cost in core-seconds.
+    EXPECT_EQ(d.execAndGet("SELECT COUNT(*) FROM v_cut_results WHERE threads >= 1").getInt(), 8);
   }
   const RunSummary again = run_adaptive_study(s, db, o);
   EXPECT_EQ(again.ran, 0u);

@@ -2,6 +2,7 @@
 // DOC, the E_opt model of the brief, the envelope, and groups too small to fit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -191,6 +192,7 @@ TEST(Summary, FactorSummaryAveragesReplicatesPerGroup) {
     for (double d : {1.0, 2.0}) {
       Records r = row(10, d, "sharp", 0, 100 * d + seed, 50, 1.0 + seed);
       r["seed"] = seed;
+      r["wall_s"] = 10.0 * seed, r["threads"] = 2;  // 20 and 40 core-seconds
       rows.push_back(r);
     }
   SummaryOptions o;
@@ -209,6 +211,15 @@ TEST(Summary, FactorSummaryAveragesReplicatesPerGroup) {
   // against t(0.975, 8) 0.7071 / 3 = 0.544 at 9.
   EXPECT_NEAR(out["table"][0]["e_mpa_ci95_pct"].get<double>(), 100.0 * half / 101.5, 1e-9);
   EXPECT_EQ(out["table"][0]["e_mpa_replicates_needed"].get<int>(), 2);
+  // A point asks for what E and M both need (M 2, 3 is the wider: +-141 %), and costs that
+  // many replicates at their mean 30 core-seconds.
+  const Records& p = out["table"][0];
+  EXPECT_DOUBLE_EQ(p["core_s_per_replicate"].get<double>(), 30.0);
+  EXPECT_EQ(p["replicates_needed"].get<int>(),
+            std::max(p["e_mpa_replicates_needed"].get<int>(), p["m_replicates_needed"].get<int>()));
+  EXPECT_GT(p["m_replicates_needed"].get<int>(), p["e_mpa_replicates_needed"].get<int>());
+  EXPECT_DOUBLE_EQ(p["core_s_for_precision"].get<double>(),
+                   30.0 * p["replicates_needed"].get<int>());
   o.precision_pct = 0.5;
   EXPECT_EQ(summarize_factor(rows, o)["table"][0]["e_mpa_replicates_needed"].get<int>(), 10);
   o.x = "colour";

@@ -212,6 +212,17 @@ MeanInterval mean_interval(const std::vector<const Records*>& rows, const std::s
   return out;
 }
 
+// The mean job cost of rows in core-seconds (wall_s x threads; rows without either are
+// left out), NaN when none has it.
+double mean_core_seconds(const std::vector<const Records*>& rows) {
+  std::vector<double> v;
+  for (const Records* r : rows) {
+    const double wall = number_field(*r, "wall_s"), threads = number_field(*r, "threads");
+    if (std::isfinite(wall) && std::isfinite(threads) && threads > 0) v.push_back(wall * threads);
+  }
+  return v.empty() ? kNaN : summarize(v).mean;
+}
+
 }  // namespace
 
 Records load_cut_rows(const std::string& db) {
@@ -845,13 +856,23 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
         j["e_mpa_ci95"] = e.json(), j["s_mpa_ci95"] = s.json(), j["m_ci95"] = m.json();
         // What the spread says: how wide the interval is, and how many replicates would
         // bring it to +-precision_pct (the replicate count chosen from measured scatter).
+        std::size_t needed = 0;  // for E and M both, as replicates: {precision_pct} asks
         for (const auto& [key, q] : {std::pair{"e_mpa", &e}, {"s_mpa", &s}, {"m", &m}}) {
           const PrecisionPlan plan = precision_plan(q->sample, o.precision_pct);
           j[std::string(key) + "_ci95_pct"] =
               std::isfinite(plan.half_width_pct) ? Records(plan.half_width_pct) : Records();
           j[std::string(key) + "_replicates_needed"] =
               plan.replicates_needed > 0 ? Records(plan.replicates_needed) : Records();
+          if (q != &s) needed = std::max(needed, plan.replicates_needed);
         }
+        // What one replicate cost (its job's wall time x threads) and what the point
+        // would cost at the replicates it needs.
+        const double cost = mean_core_seconds(rs);
+        j["replicates_needed"] = needed > 0 ? Records(needed) : Records();
+        j["core_s_per_replicate"] = std::isfinite(cost) ? Records(cost) : Records();
+        j["core_s_for_precision"] = needed > 0 && std::isfinite(cost)
+                                        ? Records(static_cast<double>(needed) * cost)
+                                        : Records();
         table.push_back(j);
         cx.values.push_back(x), ce.values.push_back(e.mean), cm.values.push_back(m.mean);
         // A single specimen has no interval: its bar is the point itself.
