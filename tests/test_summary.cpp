@@ -190,7 +190,7 @@ TEST(Summary, FactorSummaryAveragesReplicatesPerGroup) {
   Records rows = Records::array();
   for (int seed : {1, 2})
     for (double d : {1.0, 2.0}) {
-      Records r = row(10, d, "sharp", 0, 100 * d + seed, 50, 1.0 + seed);
+      Records r = row(10, d, "sharp", 0, 100 * d + seed, 50, 2.5);
       r["seed"] = seed;
       r["wall_s"] = 10.0 * seed, r["threads"] = 2;  // 20 and 40 core-seconds
       rows.push_back(r);
@@ -206,22 +206,19 @@ TEST(Summary, FactorSummaryAveragesReplicatesPerGroup) {
   const double half = 12.706204736174707 * std::sqrt(0.5) / std::sqrt(2.0);
   EXPECT_NEAR(out["table"][0]["e_mpa_ci95"][0].get<double>(), 101.5 - half, 1e-9);
   EXPECT_NEAR(out["table"][0]["e_mpa_ci95"][1].get<double>(), 101.5 + half, 1e-9);
-  // +-6.353 of 101.5 is +-6.26 %; for +-10 % (10.15) two replicates are already enough,
-  // for +-0.5 % (0.5075) sd 0.7071 needs n = 10: t(0.975, 9) 0.7071 / sqrt 10 = 0.506
-  // against t(0.975, 8) 0.7071 / 3 = 0.544 at 9.
-  EXPECT_NEAR(out["table"][0]["e_mpa_ci95_pct"].get<double>(), 100.0 * half / 101.5, 1e-9);
-  EXPECT_EQ(out["table"][0]["e_mpa_replicates_needed"].get<int>(), 2);
-  // A point asks for what E and M both need (M 2, 3 is the wider: +-141 %), and costs that
-  // many replicates at their mean 30 core-seconds.
+  // +-6.353 of 101.5 is +-6.26 %; for +-10 % (10.15) two replicates are already enough
+  // (M has no spread: two as well); for +-0.5 % (0.5075) sd 0.7071 needs n = 10:
+  // t(0.975, 9) 0.7071 / sqrt 10 = 0.506 against t(0.975, 8) 0.7071 / 3 = 0.544 at 9.
+  // Each replicate cost 20 and 40 core-seconds: 30 a replicate, 60 for two, 300 for ten.
   const Records& p = out["table"][0];
+  EXPECT_NEAR(p["e_mpa_ci95_pct"].get<double>(), 100.0 * half / 101.5, 1e-9);
+  EXPECT_EQ(p["replicates_needed"].get<int>(), 2);
   EXPECT_DOUBLE_EQ(p["core_s_per_replicate"].get<double>(), 30.0);
-  EXPECT_EQ(p["replicates_needed"].get<int>(),
-            std::max(p["e_mpa_replicates_needed"].get<int>(), p["m_replicates_needed"].get<int>()));
-  EXPECT_GT(p["m_replicates_needed"].get<int>(), p["e_mpa_replicates_needed"].get<int>());
-  EXPECT_DOUBLE_EQ(p["core_s_for_precision"].get<double>(),
-                   30.0 * p["replicates_needed"].get<int>());
+  EXPECT_DOUBLE_EQ(p["core_s_for_precision"].get<double>(), 60.0);
   o.precision_pct = 0.5;
-  EXPECT_EQ(summarize_factor(rows, o)["table"][0]["e_mpa_replicates_needed"].get<int>(), 10);
+  const Records tight = summarize_factor(rows, o)["table"][0];
+  EXPECT_EQ(tight["replicates_needed"].get<int>(), 10);
+  EXPECT_DOUBLE_EQ(tight["core_s_for_precision"].get<double>(), 300.0);
   o.x = "colour";
   EXPECT_THROW(summarize_factor(rows, o), std::invalid_argument);
 }

@@ -857,13 +857,11 @@ Records summarize_factor(const Records& rows, const SummaryOptions& o) {
         // What the spread says: how wide the interval is, and how many replicates would
         // bring it to +-precision_pct (the replicate count chosen from measured scatter).
         std::size_t needed = 0;  // for E and M both, as replicates: {precision_pct} asks
-        for (const auto& [key, q] : {std::pair{"e_mpa", &e}, {"s_mpa", &s}, {"m", &m}}) {
+        for (const auto& [key, q] : {std::pair{"e_mpa", &e}, {"m", &m}}) {
           const PrecisionPlan plan = precision_plan(q->sample, o.precision_pct);
           j[std::string(key) + "_ci95_pct"] =
               std::isfinite(plan.half_width_pct) ? Records(plan.half_width_pct) : Records();
-          j[std::string(key) + "_replicates_needed"] =
-              plan.replicates_needed > 0 ? Records(plan.replicates_needed) : Records();
-          if (q != &s) needed = std::max(needed, plan.replicates_needed);
+          needed = std::max(needed, plan.replicates_needed);
         }
         // What one replicate cost (its job's wall time x threads) and what the point
         // would cost at the replicates it needs.
