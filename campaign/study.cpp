@@ -296,6 +296,11 @@ Study expand_suite(const YamlDocument& doc, const std::string& materials_dir,
     if (m.kind == "suite")
       throw InputError(fmt::format("{}: studies[{}]: a suite cannot hold another suite",
                                    doc.where(fmt::format("/studies/{}", i)), i));
+    if (m.replicates.adaptive())  // its later rounds would be lost in the suite's one list
+      throw InputError(fmt::format(
+          "{}: studies[{}]: {} chooses its replicates from the scatter; a suite runs fixed "
+          "counts (replicates: N), or run that study on its own",
+          doc.where(fmt::format("/studies/{}", i)), i, member.string()));
     for (const std::string& f : m.factor_names)
       if (std::find(st.factor_names.begin(), st.factor_names.end(), f) == st.factor_names.end())
         st.factor_names.push_back(f);

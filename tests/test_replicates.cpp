@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "campaign/replicates.h"
 #include "campaign/study.h"
@@ -106,6 +107,19 @@ TEST(Replicates, EachPointGetsWhatItsSpreadAsksForAtMostDoubledAndCappedByMax) {
 }
 
 class AdaptiveCampaign : public testing_support::ScratchDirTest {};
+
+// A suite lists its jobs once: a member that grows round by round is refused by name.
+TEST_F(AdaptiveCampaign, ASuiteRefusesAMemberThatChoosesItsReplicates) {
+  std::ofstream(file("member.yaml")) << adaptive_study("{min: 3, max: 6, precision_pct: 10}");
+  std::ofstream(file("suite.yaml")) << "study: s\nkind: suite\nstudies: [member.yaml]\n";
+  try {
+    load_study(file("suite.yaml"));
+    ADD_FAILURE() << "the suite was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("member.yaml chooses its replicates"), std::string::npos)
+        << e.what();
+  }
+}
 
 // At +-0.5 % no point of a 3 mm test cut settles: round one runs 2 a point, round two
 // doubles to the max of 4, and a second run replays the rounds from the stored results
