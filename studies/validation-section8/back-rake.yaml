@@ -6,4 +6,7 @@ defaults: {dim: 3d, material: vosges-3d, fidelity: quick, cutter: circular, edge
 factors:
   confinement_mpa: [0, 20]
   back_rake_deg: [15, 30, 45]
-replicates: 3
+# Six specimens a point, chosen from the scatter of the first three: at that count a 5 % test
+# finds most of the section-8 changes the first three showed, at their measured size, with
+# 80 % power (docs/experiments/section8.py, last column; docs/validation.md).
+replicates: 6

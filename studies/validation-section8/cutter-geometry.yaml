@@ -14,4 +14,7 @@ cutters:
 factors:
   confinement_mpa: [0, 20]
   cutter: [circ-sharp, circ-45x0.5, rect-sharp, rect-worn-1, rect-worn-2]
-replicates: 3
+# Six specimens a point, chosen from the scatter of the first three: at that count a 5 % test
+# finds most of the section-8 changes the first three showed, at their measured size, with
+# 80 % power (docs/experiments/section8.py, last column; docs/validation.md).
+replicates: 6

@@ -8,4 +8,7 @@ factors:
   confinement_mpa: [0, 20]
   passes:
     - [{doc_mm: 1}, {doc_mm: 1, overlap_pct: 50}]
-replicates: 3
+# Six specimens a point, chosen from the scatter of the first three: at that count a 5 % test
+# finds most of the section-8 changes the first three showed, at their measured size, with
+# 80 % power (docs/experiments/section8.py, last column; docs/validation.md).
+replicates: 6
