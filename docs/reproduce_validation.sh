@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Reproduces docs/validation.md: protocol 1 (brief section 7.1) in 3D and 2D, the tables
 # (docs/data/validation-*.csv) and the plots (docs/validation/*.png) next to the study's
-# shared/reference/sharp_circular_sr0_br15.csv, three seeds a point. On the 2-core
-# development machine: about 5 min for 3D (quick profile) and 13 min for 2D (standard).
+# shared/reference/sharp_circular_sr0_br15.csv: three seeds a point, and in 3D up to 12 where
+# the scatter asks (the study's replicates: {min, max, precision_pct}). On the 2-core
+# development machine: about 10 min for 3D (quick profile, 60 cuts) and 13 min for 2D (standard).
 # ROCKCUT_NO_RUN=1: tables and plots from the databases already there.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,7 +23,8 @@ for d in 3d 2d; do
 done
 
 # Model against reference, per point: n, mean, 95 % interval, ratio (and its plots).
-$rc compare results/validation-protocol-1-3d.db --reference "$ref" --out docs/validation/compare-3d-quick
+$rc compare results/validation-protocol-1-3d.db --reference "$ref" --precision-pct 20 \
+  --out docs/validation/compare-3d-quick
 $rc compare results/validation-protocol-1-2d.db --reference "$ref" --skip cutter \
   --out docs/validation/compare-2d-standard
 $rc summary results/validation-protocol-1-2d.db --x confinement_mpa --by doc_mm
