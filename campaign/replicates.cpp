@@ -83,8 +83,6 @@ Study with_replicates(const Study& study, const std::vector<std::size_t>& counts
   return s;
 }
 
-namespace {
-
 std::map<std::string, ReplicateValues> finished_values(const std::string& db, const Study& s) {
   std::map<std::string, ReplicateValues> out;
   if (!std::filesystem::exists(db)) return out;
@@ -101,7 +99,36 @@ std::map<std::string, ReplicateValues> finished_values(const std::string& db, co
   return out;
 }
 
-}  // namespace
+ReplicateState replicate_state(const Study& study,
+                               const std::map<std::string, ReplicateValues>& done) {
+  ReplicateState st;
+  st.counts.assign(study.point_replicates.size(), static_cast<std::size_t>(study.replicates.min));
+  // A job counts as settled once it has a result; a failed one has none, so a round with
+  // a failure is taken as not finished here (`rockcut status` names it).
+  auto finished = [&](const std::vector<std::size_t>& from, const std::vector<std::size_t>& to) {
+    for (std::size_t p = 0; p < to.size(); ++p)
+      for (std::size_t k = from[p]; k < to[p]; ++k)
+        if (!done.count(study.point_replicates[p][k].id)) return false;
+    return true;
+  };
+  const std::vector<std::size_t> none(st.counts.size(), 0);
+  if (!finished(none, st.counts)) {  // nothing to plan from until the first round is in
+    st.next = next_replicates(study, st.counts, done);
+    for (std::size_t p = 0; p < st.next.size(); ++p) st.next[p].next = st.counts[p];
+  } else {
+    for (st.rounds = 1;; ++st.rounds) {
+      st.next = next_replicates(study, st.counts, done);
+      std::vector<std::size_t> to(st.counts.size());
+      for (std::size_t p = 0; p < to.size(); ++p) to[p] = st.next[p].next;
+      if (to == st.counts || !finished(st.counts, to)) break;
+      st.counts = to;
+    }
+  }
+  for (std::size_t p = 0; p < st.next.size(); ++p)
+    for (std::size_t k = st.counts[p]; k < st.next[p].next; ++k)
+      ++st.jobs_next, st.core_s_next += study.point_replicates[p][k].estimate.seconds;
+  return st;
+}
 
 RunSummary run_adaptive_study(const Study& study, const std::string& db_path,
                               const RunOptions& options) {

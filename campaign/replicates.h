@@ -37,6 +37,23 @@ std::vector<PointReplicates> next_replicates(const Study& study,
                                              const std::vector<std::size_t>& counts,
                                              const std::map<std::string, ReplicateValues>& done);
 
+// The finished first-pass E and M of the study's jobs in a database (empty: none yet).
+std::map<std::string, ReplicateValues> finished_values(const std::string& db_path,
+                                                       const Study& study);
+
+// Where an adaptive study stands in a database: the rounds its stored results have
+// decided (each round's new jobs all finished), the counts they reached, and what each
+// point asks for next. `rounds` is 0 while the first round's jobs are not all finished.
+struct ReplicateState {
+  int rounds = 0;
+  std::vector<std::size_t> counts;    // the jobs decided so far, per point
+  std::vector<PointReplicates> next;  // what each point asks for from those
+  std::size_t jobs_next = 0;          // jobs the next round adds
+  double core_s_next = 0.0;           // their estimated cost
+};
+ReplicateState replicate_state(const Study& study,
+                               const std::map<std::string, ReplicateValues>& done);
+
 // The study with each point's first counts[p] replicates as its jobs, point by point.
 Study with_replicates(const Study& study, const std::vector<std::size_t>& counts);
 

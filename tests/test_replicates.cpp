@@ -142,6 +142,23 @@ TEST_F(AdaptiveCampaign, RunsRoundByRoundToTheMaxAndReplaysTheRounds) {
     // The view carries each job's threads: a point's cost in core-seconds.
     EXPECT_EQ(d.execAndGet("SELECT COUNT(*) FROM v_cut_results WHERE threads >= 1").getInt(), 8);
   }
+  // Where the database stands: two rounds decided, nothing asked for (both at max).
+  ReplicateState st = replicate_state(s, finished_values(db, s));
+  EXPECT_EQ(st.rounds, 2);
+  EXPECT_EQ(st.counts, (std::vector<std::size_t>{4, 4}));
+  EXPECT_EQ(st.jobs_next, 0u);
+  // A database with the first round only: the next round is the doubling to 4 a point;
+  // with no database, nothing is decided.
+  const std::string round_one = file("first.db");
+  run_study(with_replicates(s, {2, 2}), round_one, o);
+  st = replicate_state(s, finished_values(round_one, s));
+  EXPECT_EQ(st.rounds, 1);
+  EXPECT_EQ(st.counts, (std::vector<std::size_t>{2, 2}));
+  EXPECT_EQ(st.jobs_next, 4u);
+  EXPECT_GT(st.core_s_next, 0.0);
+  st = replicate_state(s, finished_values(file("none.db"), s));
+  EXPECT_EQ(st.rounds, 0);
+  EXPECT_EQ(st.jobs_next, 0u);
   const RunSummary again = run_adaptive_study(s, db, o);
   EXPECT_EQ(again.ran, 0u);
   EXPECT_EQ(again.already_done, 8u);

@@ -1,10 +1,14 @@
 // rockcut plan: a study's jobs and what each will cost, before anything runs.
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "campaign/cli/commands.h"
 #include "campaign/output.h"
+#include "campaign/replicates.h"
+#include "campaign/runner.h"
 #include "campaign/study.h"
 
 namespace rockcut::cli {
@@ -12,7 +16,7 @@ namespace rockcut::cli {
 namespace {
 
 struct PlanArgs {
-  std::string study;
+  std::string study, db;
   std::vector<std::string> set;
   std::string format = "table";
 };
@@ -53,6 +57,15 @@ void plan(const PlanArgs& a) {
   double core_s_at_max = 0.0;
   for (const auto& point : s.point_replicates)
     for (const JobSpec& j : point) ++count_at_max, core_s_at_max += j.estimate.seconds;
+  // And where its database stands: the rounds decided so far and the next one.
+  const std::string db = a.db.empty() ? default_database(s) : a.db;
+  std::optional<ReplicateState> state;
+  if (s.replicates.adaptive() && std::filesystem::exists(db))
+    state = replicate_state(s, finished_values(db, s));
+  std::size_t decided = 0, wanting = 0;
+  if (state)
+    for (std::size_t p = 0; p < state->counts.size(); ++p)
+      decided += state->counts[p], wanting += state->next[p].next > state->counts[p];
   if (f == OutputFormat::Json) {
     nlohmann::ordered_json out;
     out["study"] = s.name;
@@ -72,6 +85,14 @@ void plan(const PlanArgs& a) {
                            {"precision_pct", s.replicates.precision_pct}};
       out["count_at_max"] = count_at_max;
       out["est_core_s_at_max"] = core_s_at_max;
+      if (state) {
+        out["database"] = db;
+        out["rounds_done"] = state->rounds;
+        out["jobs_decided"] = decided;
+        out["points_asking_for_more"] = wanting;
+        out["jobs_next_round"] = state->jobs_next;
+        out["est_core_s_next_round"] = state->core_s_next;
+      }
     }
     out["jobs"] = jobs;
     print_records(out, f);
@@ -95,6 +116,15 @@ void plan(const PlanArgs& a) {
         "~{:.0f} core-seconds ({:.1f} min on 2 cores)\n",
         s.replicates.min, s.replicates.precision_pct, s.replicates.max, count_at_max, core_s_at_max,
         core_s_at_max / 120.0);
+  if (state && state->rounds == 0)
+    fmt::print("  {}: the first round is not finished yet\n", db);
+  else if (state && state->jobs_next == 0)
+    fmt::print("  {}: {} round(s), {} jobs: no point asks for more\n", db, state->rounds, decided);
+  else if (state)
+    fmt::print(
+        "  {}: {} round(s), {} jobs so far; the next round adds {} jobs for {} point(s), ~{:.0f} "
+        "core-seconds\n",
+        db, state->rounds, decided, state->jobs_next, wanting, state->core_s_next);
   if (total_earliest < total_s)
     fmt::print(
         "  with the early stop on precision: as little as ~{:.0f} core-seconds if every pass "
@@ -111,6 +141,9 @@ void add_plan_command(CLI::App& app) {
   plan_cmd->add_option("study", p->study, "study file (YAML)")
       ->required()
       ->check(CLI::ExistingFile);
+  plan_cmd->add_option("--db", p->db,
+                       "replicates chosen from the scatter: the database whose results decide "
+                       "the next round (default: the study's own)");
   plan_cmd->add_option("--set", p->set, "KEY=VALUE: override a default of the study (repeatable)");
   plan_cmd->add_option("--format", p->format, "table | json | csv")->capture_default_str();
   plan_cmd->callback([p] { plan(*p); });
