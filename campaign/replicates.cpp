@@ -83,6 +83,18 @@ Study with_replicates(const Study& study, const std::vector<std::size_t>& counts
   return s;
 }
 
+namespace {
+
+// Every point's first round: min replicates (or all it has, should a point have fewer).
+std::vector<std::size_t> first_counts(const Study& study) {
+  std::vector<std::size_t> c;
+  for (const auto& point : study.point_replicates)
+    c.push_back(std::min(point.size(), static_cast<std::size_t>(study.replicates.min)));
+  return c;
+}
+
+}  // namespace
+
 std::map<std::string, ReplicateValues> finished_values(const std::string& db, const Study& s) {
   std::map<std::string, ReplicateValues> out;
   if (!std::filesystem::exists(db)) return out;
@@ -102,7 +114,7 @@ std::map<std::string, ReplicateValues> finished_values(const std::string& db, co
 ReplicateState replicate_state(const Study& study,
                                const std::map<std::string, ReplicateValues>& done) {
   ReplicateState st;
-  st.counts.assign(study.point_replicates.size(), static_cast<std::size_t>(study.replicates.min));
+  st.counts = first_counts(study);
   // A job counts as settled once it has a result; a failed one has none, so a round with
   // a failure is taken as not finished here (`rockcut status` names it).
   auto finished = [&](const std::vector<std::size_t>& from, const std::vector<std::size_t>& to) {
@@ -137,8 +149,7 @@ RunSummary run_adaptive_study(const Study& study, const std::string& db_path,
     throw std::invalid_argument(
         "--shard: replicates chosen from the scatter run on one machine (each round depends on "
         "the one before); give the study a fixed `replicates: N` to shard it");
-  std::vector<std::size_t> counts(study.point_replicates.size(),
-                                  static_cast<std::size_t>(study.replicates.min));
+  std::vector<std::size_t> counts = first_counts(study);
   RunSummary total;
   const auto t0 = std::chrono::steady_clock::now();
   if (!options.quiet) {  // the ETA below is the first round's; this is the bound on the rest
