@@ -43,6 +43,7 @@ const std::vector<std::string>& cut_parameter_keys() {
                                                 "block_width_mm",
                                                 "block_length_mm",
                                                 "setup",
+                                                "confinement_loads",
                                                 "cutter_mud",
                                                 "precision_pct",
                                                 "min_steady_mm"};
@@ -210,6 +211,8 @@ CutJob cut_job_on(const Params& p, const Material& m) {
   if (p.contains("block_length_mm"))
     job.block_length = p.at("block_length_mm").get<double>() * 1e-3;
   if (p.contains("setup")) job.setup = cut_setup(p.at("setup").get<std::string>());
+  if (p.contains("confinement_loads"))
+    job.confinement_loads = p.at("confinement_loads").get<std::string>();
   if (p.contains("cutter_mud")) job.cutter_mud = p.at("cutter_mud").get<std::string>();
   if (p.contains("precision_pct")) job.precision.pct = p.at("precision_pct").get<double>();
   if (p.contains("min_steady_mm"))
@@ -268,7 +271,13 @@ Params resolve_cut_on(const Params& given, const std::string& materials_dir, Mat
   } catch (const std::invalid_argument& e) {
     bad("setup", e.what());
   }
-  // Stored only when it is not the study's convention (contact forces only), likewise.
+  // Stored only when it is not the study's lamp (the body and the debris touching it), and
+  // the mud on the cutter only when it is not the study's convention (contact forces
+  // only), likewise.
+  const std::string loads = text(given, "confinement_loads", "touching");
+  if (!is_confinement_loads(loads))
+    bad("confinement_loads", std::string("must be ") + kConfinementLoadsValues);
+  if (loads != "touching") p["confinement_loads"] = loads;
   const std::string cutter_mud = text(given, "cutter_mud", "none");
   if (!is_cutter_mud(cutter_mud)) bad("cutter_mud", std::string("must be ") + kCutterMudValues);
   if (cutter_mud != "none") p["cutter_mud"] = cutter_mud;

@@ -313,6 +313,9 @@ TEST(Cutting, RefusesJobsThatMakeNoSense) {
   job = tiny_2d_job();
   job.cutter_mud = "everywhere";
   EXPECT_THROW(validate_job(job), std::invalid_argument);
+  job = tiny_2d_job();
+  job.confinement_loads = "everywhere";
+  EXPECT_THROW(validate_job(job), std::invalid_argument);
   try {
     job = tiny_2d_job();
     job.passes = {CutPass{9e-3, 0.0}};

@@ -4,8 +4,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "campaign/job.h"
 #include "campaign/study.h"
@@ -265,21 +267,33 @@ TEST(JobIdentity, TheDefaultSetupIsNotStoredSoBlockJobsKeepTheirIdentities) {
   expect_refused_naming({{"dim", "3d"}, {"setup", "box"}}, "setup");
 }
 
-// The mud on the cutter is stored only off the study's convention (contact forces), so
-// the jobs that do not name it keep their identities, and reaches the job that runs.
-TEST(JobIdentity, TheMudOnTheCutterIsStoredOnlyOffTheStudysConvention) {
+// What the mud loads and what of it acts on the cutter are stored only off the study's
+// convention (the lamp on the body and the debris touching it; contact forces), so the jobs
+// that do not name them keep their identities, and reach the job that runs.
+TEST(JobIdentity, TheMudOptionsAreStoredOnlyOffTheStudysConvention) {
+  struct Option {
+    std::string key, study, other;
+    std::function<std::string(const CutJob&)> of;
+  };
+  const std::vector<Option> options = {
+      {"cutter_mud", "none", "pile", [](const CutJob& j) { return j.cutter_mud; }},
+      {"confinement_loads", "touching", "below-surface",
+       [](const CutJob& j) { return j.confinement_loads; }}};
   const Params plain = resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}});
-  const Params named =
-      resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}, {"cutter_mud", "none"}});
-  EXPECT_FALSE(plain.contains("cutter_mud"));
-  EXPECT_EQ(job_id(plain), job_id(named));
-  const Params pile =
-      resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}, {"cutter_mud", "pile"}});
-  EXPECT_EQ(pile.at("cutter_mud"), "pile");
-  EXPECT_NE(job_id(plain), job_id(pile));
-  EXPECT_EQ(resolve_job("cut", pile).cut->cutter_mud, "pile");
-  EXPECT_EQ(resolve_job("cut", plain).cut->cutter_mud, "none");
-  expect_refused_naming({{"dim", "3d"}, {"cutter_mud", "everywhere"}}, "cutter_mud");
+  for (const Option& o : options) {
+    SCOPED_TRACE(o.key);
+    const Params named =
+        resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}, {o.key, o.study}});
+    EXPECT_FALSE(plain.contains(o.key));
+    EXPECT_EQ(job_id(plain), job_id(named));
+    const Params other =
+        resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}, {o.key, o.other}});
+    EXPECT_EQ(other.at(o.key), o.other);
+    EXPECT_NE(job_id(plain), job_id(other));
+    EXPECT_EQ(o.of(*resolve_job("cut", other).cut), o.other);
+    EXPECT_EQ(o.of(*resolve_job("cut", plain).cut), o.study);
+    expect_refused_naming({{"dim", "3d"}, {o.key, "everywhere"}}, o.key);
+  }
 }
 
 // The early stop is off unless a job asks for it: its target is stored only when on (the

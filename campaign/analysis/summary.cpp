@@ -118,6 +118,7 @@ const std::map<std::string, FactorWords> kFactorWords = {
     {"cut_length_mm", {"cut", "cut length", "mm"}},
     {"block_length_mm", {"block", "block length", "mm"}},
     {"pass_count", {"passes", "", ""}},
+    {"confinement_loads", {"mud loads:", "what the mud loads", ""}},
     {"cutter_mud", {"mud on the cutter:", "mud on the cutter", ""}},
     {"precision_pct", {"stop at +-", "precision target", "%"}},
     {"min_steady_mm", {"steady", "steady travel before a stop", "mm"}},

@@ -99,10 +99,11 @@ void run_cutting(const CalibrateArgs& a, OutputFormat f) {
         r.best.e_sd[i] * 1e-6, t.points[i].e * 1e-6, r.best.m[i], r.best.m_sd[i], t.points[i].m);
   m.provenance["cutter_achieved"] = achieved + fmt::format(" (mean +- sd over seeds {})", seeds);
   m.provenance["cutter_protocol"] = fmt::format(
-      "fidelity {}, seeds {}, {} {} cutter, back rake {:g}, side rake {:g}, mud on the cutter {}; "
+      "fidelity {}, seeds {}, {} {} cutter, back rake {:g}, side rake {:g}, mud loads {}, mud on "
+      "the cutter {}; "
       "{} evaluations; {}",
       t.fidelity, seeds, t.cutter.edge, t.cutter.shape, t.cutter.back_rake_deg,
-      t.cutter.side_rake_deg, t.cutter_mud, r.history.size(), r.optimiser);
+      t.cutter.side_rake_deg, t.confinement_loads, t.cutter_mud, r.history.size(), r.optimiser);
   const std::string out = a.out.empty() ? results_dir() + "/" + m.name + ".yaml" : a.out;
   write_card(m, out);
   nlohmann::ordered_json j;

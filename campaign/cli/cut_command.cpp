@@ -24,7 +24,6 @@ struct CutArgs {
   int threads = 0;
   std::vector<int> alternate_threads;
   int confinement_interval = 0;
-  std::string confinement_loads = "touching";
   double debris_contact_gap = 0.0;
   std::string out;
   bool snapshots = false, no_files = false, quiet = false;
@@ -76,7 +75,6 @@ void run(const CutArgs& a) {
   job.threads = a.threads;
   job.alternate_threads = a.alternate_threads;
   job.confinement_interval = a.confinement_interval;
-  job.confinement_loads = a.confinement_loads;
   job.debris_contact_gap = a.debris_contact_gap;
   if (snapshots) job.snapshot_dir = dir + "/snapshots";
   // One bar a pass, in mm of cutter travel.
@@ -163,12 +161,11 @@ void add_cut_command(CLI::App& app) {
   c->add_option("--confinement-interval", a->confinement_interval,
                 "steps between two evaluations of the confinement (default 200 in 3D, 20 in 2D; "
                 "a numerical experiment, docs/cutting-experiments.md)");
-  c->add_option("--confinement-loads", a->confinement_loads,
-                "what the mud pressure loads: touching (the body and the debris in contact with "
-                "it) | bonded (intact rock only) | below-surface (not the pile above the initial "
-                "surface) | compacted (debris only where it touches 4 grains or more, 3 in 2D); "
-                "a numerical experiment")
-      ->capture_default_str();
+  param_flag<std::string>(c, a, "confinement-loads",
+                          "what the mud pressure loads: touching (the body and the debris in "
+                          "contact with it, default) | bonded (intact rock only) | below-surface "
+                          "(not the pile above the initial surface) | compacted (debris only "
+                          "where it touches 4 grains or more, 3 in 2D)");
   c->add_option("--debris-contact-gap", a->debris_contact_gap,
                 "with --confinement-loads compacted: neighbours within this fraction of the "
                 "smallest grain radius count as touching (0..0.25; a numerical experiment)")

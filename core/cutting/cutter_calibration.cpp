@@ -57,8 +57,8 @@ CuttingTarget load_cutting_target(const std::string& name_or_path) {
   const YAML::Node root = load_target_yaml(name_or_path, "cutting target", path);
   if (!root.IsMap()) throw std::runtime_error(path + ": a cutting target is a map");
   only_keys(path, root, "",
-            {"name", "kind", "source", "held_out", "cutter", "fidelity", "cutter_mud", "seeds",
-             "friction_range", "points"});
+            {"name", "kind", "source", "held_out", "cutter", "fidelity", "confinement_loads",
+             "cutter_mud", "seeds", "friction_range", "points"});
   if (!root["kind"] || root["kind"].as<std::string>() != "cutting")
     refuse(path, root, "kind", "must be 'cutting' (lab targets go to --target lab-...)");
   CuttingTarget t;
@@ -79,6 +79,12 @@ CuttingTarget load_cutting_target(const std::string& name_or_path) {
     } catch (const std::invalid_argument& e) {
       refuse(path, root["fidelity"], "fidelity", e.what());
     }
+  }
+  if (root["confinement_loads"]) {
+    t.confinement_loads = root["confinement_loads"].as<std::string>();
+    if (!is_confinement_loads(t.confinement_loads))
+      refuse(path, root["confinement_loads"], "confinement_loads",
+             std::string("must be ") + kConfinementLoadsValues);
   }
   if (root["cutter_mud"]) {
     t.cutter_mud = root["cutter_mud"].as<std::string>();
@@ -153,6 +159,7 @@ CutterCalibrationResult calibrate_cutter_friction(const Material& card, const Cu
       job.passes = {{p.doc, 0.0}};
       job.confinement = p.confinement;
       job.fidelity = t.fidelity;
+      job.confinement_loads = t.confinement_loads;
       job.cutter_mud = t.cutter_mud;
       job.seed = t.seeds[k % ns];
       job.threads = 1;

@@ -83,6 +83,10 @@ int effective_confinement_interval(const CutJob& job) {
   return job.material.dim == 2 ? 20 : 200;
 }
 
+bool is_confinement_loads(const std::string& name) {
+  return name == "touching" || name == "bonded" || name == "below-surface" || name == "compacted";
+}
+
 bool is_cutter_mud(const std::string& name) {
   return name == "none" || name == "uncovered" || name == "pile";
 }
@@ -106,9 +110,9 @@ void validate_job(const CutJob& job) {
     throw std::invalid_argument(
         "debris contact gap: a fraction of the smallest radius in [0, 0.25]");
   if (job.block_length < 0.0) throw std::invalid_argument("block length must not be negative");
-  if (job.confinement_loads != "touching" && job.confinement_loads != "bonded" &&
-      job.confinement_loads != "below-surface" && job.confinement_loads != "compacted")
-    throw std::invalid_argument("confinement_loads: touching | bonded | below-surface | compacted");
+  if (!is_confinement_loads(job.confinement_loads))
+    throw std::invalid_argument(std::string("confinement_loads: must be ") +
+                                kConfinementLoadsValues);
   if (!(job.precision.pct >= 0.0) || !std::isfinite(job.precision.pct))
     throw std::invalid_argument("precision_pct: the target must be 0 (off) or positive");
   if (!(job.precision.min_steady_travel > 0.0) || !std::isfinite(job.precision.min_steady_travel))

@@ -73,7 +73,7 @@ struct CutJob {
   // "below-surface", touching but not the grains wholly above the initial surface (the
   // pile on the face), or "compacted", touching but not through loose debris (a grain
   // with no intact bond touching fewer than 4 grains, 3 in 2D: the mud flows through it).
-  std::string confinement_loads = "touching";
+  std::string confinement_loads = "touching";  // is_confinement_loads() names the four
   // "compacted": neighbours within this fraction of the smallest grain radius count as
   // touching (0: real contacts only; at most the Verlet skin, a quarter of it).
   double debris_contact_gap = 0.0;
@@ -95,6 +95,11 @@ struct CutJob {
   std::string snapshot_dir;  // VTK snapshots at the end of each pass when set
   std::function<void(int pass, double done, double total)> on_progress;
 };
+
+// Whether `name` is one of CutJob::confinement_loads's values.
+bool is_confinement_loads(const std::string& name);
+inline constexpr const char* kConfinementLoadsValues =
+    "touching, bonded, below-surface or compacted";
 
 // Whether `name` is one of CutJob::cutter_mud's values: none, uncovered or pile.
 bool is_cutter_mud(const std::string& name);
