@@ -280,6 +280,46 @@ TEST(ShiningLamp, OnlyTheBodyIsLoadedNotALooseGrainAboveIt) {
               0.1 * kP * std::numbers::pi * kR * kR);
 }
 
+TEST(ShiningLamp, APermeablePileIsNeitherLoadedNorShadingTheRockUnderIt) {
+  // The raised heap of the test above, one fragment with the box, taken out of it as a
+  // pile the mud flows through (detach_from_fragments): the heap gets nothing and the
+  // box gets exactly what it gets alone, its top p x its area. A heap grain stands first,
+  // so the body's label has to move to the box's first ball.
+  const int ni = 30, nj = 16, nk = 6;
+  const Body box = fcc_box(ni, nj, nk);
+  const double s = kR * std::numbers::sqrt2;
+  Body b;
+  for (int l = 1; l <= 3; ++l)
+    for (int j = 4 + l; j <= 12 - l; ++j)
+      for (int i = 12 + l; i <= 24 - l; ++i) {
+        if ((i + j + nk + l) % 2 != 0) continue;
+        b.x.emplace_back(i * s, j * s, (nk + l) * s);
+        b.r.push_back(kR);
+      }
+  const std::size_t heap = b.x.size();
+  ASSERT_GT(heap, 20u);
+  b.x.insert(b.x.end(), box.x.begin(), box.x.end());
+  b.r.insert(b.r.end(), box.r.begin(), box.r.end());
+  std::vector<std::uint32_t> fragment(b.x.size(), 0);
+  std::vector<char> pile(b.x.size(), 0);
+  for (std::size_t q = 0; q < b.x.size(); ++q) pile[q] = b.x[q].z() - b.r[q] > nk * s;
+  EXPECT_EQ(std::count(pile.begin(), pile.end(), 1), static_cast<long>(heap));
+  detach_from_fragments(fragment, pile);
+  for (std::size_t q = 0; q < heap; ++q) EXPECT_EQ(fragment[q], q);
+  for (std::size_t q = heap; q < b.x.size(); ++q) EXPECT_EQ(fragment[q], heap);
+
+  ShiningLamp lamp(kP);
+  std::vector<Vec3> alone, f;
+  lamp.compute(box.x, box.r, Occluder{}, alone);
+  confine_largest_fragment(lamp, b.x, b.r, fragment, Occluder{}, f);
+  for (std::size_t q = 0; q < heap; ++q) EXPECT_EQ(f[q], Vec3::Zero()) << "heap ball " << q;
+  for (std::size_t q = 0; q < box.x.size(); ++q)
+    EXPECT_EQ(f[heap + q], alone[q]) << "box ball " << q;
+  const double top = kP * (ni * s + 2 * kR) * (nj * s + 2 * kR);
+  EXPECT_NEAR(-signed_sums(f).neg[2], top, 0.03 * top);
+  EXPECT_THROW(detach_from_fragments(fragment, std::vector<char>(3, 0)), std::invalid_argument);
+}
+
 TEST(ShiningLamp, CutterTouchingAStepKeepsTheMudOffIt) {
   // A groove cut along +x up to a step; the cutter (a vertical plate, two triangles)
   // stands against the step. Without it the lamp shining along +x loads the step

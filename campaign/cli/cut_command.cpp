@@ -161,11 +161,13 @@ void add_cut_command(CLI::App& app) {
   c->add_option("--confinement-interval", a->confinement_interval,
                 "steps between two evaluations of the confinement (default 200 in 3D, 20 in 2D; "
                 "a numerical experiment, docs/cutting-experiments.md)");
-  param_flag<std::string>(c, a, "confinement-loads",
-                          "what the mud pressure loads: touching (the body and the debris in "
-                          "contact with it, default) | bonded (intact rock only) | below-surface "
-                          "(not the pile above the initial surface) | compacted (debris only "
-                          "where it touches 4 grains or more, 3 in 2D)");
+  param_flag<std::string>(
+      c, a, "confinement-loads",
+      "what the mud pressure loads: touching (the body and the debris in "
+      "contact with it, default) | bonded (intact rock only) | below-surface "
+      "(not the pile above the initial surface) | permeable-pile (that pile lets "
+      "the mud through to the rock under it) | compacted (debris only "
+      "where it touches 4 grains or more, 3 in 2D)");
   c->add_option("--debris-contact-gap", a->debris_contact_gap,
                 "with --confinement-loads compacted: neighbours within this fraction of the "
                 "smallest grain radius count as touching (0..0.25; a numerical experiment)")

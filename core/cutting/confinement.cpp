@@ -392,6 +392,22 @@ void confine_largest_fragment(Confinement& method, const std::vector<Vec3>& x,
   for (std::size_t k = 0; k < members.size(); ++k) force[members[k]] = fb[k];
 }
 
+void detach_from_fragments(std::vector<std::uint32_t>& fragment, const std::vector<char>& loose) {
+  if (loose.size() != fragment.size())
+    throw std::invalid_argument("detach_from_fragments: fragments and marks differ in size");
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> relabel(fragment.size(), kNone);
+  for (std::uint32_t i = 0; i < fragment.size(); ++i) {
+    if (loose[i]) {
+      fragment[i] = i;
+      continue;
+    }
+    std::uint32_t& to = relabel.at(fragment[i]);
+    if (to == kNone) to = i;  // ascending i: the smallest member left
+    fragment[i] = to;
+  }
+}
+
 // --- SpanningChain --------------------------------------------------------------------
 
 SpanningChain::SpanningChain(double pressure, double x_left, double x_right, double thickness)

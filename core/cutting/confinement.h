@@ -56,6 +56,11 @@ void confine_largest_fragment(Confinement& method, const std::vector<Vec3>& x,
                               const std::vector<std::uint32_t>& fragment, const Occluder& opaque,
                               std::vector<Vec3>& force);
 
+// Takes the balls marked `loose` out of their fragments: each becomes a fragment of its
+// own (the mud flows through it, so it is neither loaded nor in the way of the light), and
+// the others keep theirs, labelled by their smallest remaining index as before.
+void detach_from_fragments(std::vector<std::uint32_t>& fragment, const std::vector<char>& loose);
+
 // 3D "shining lamp". Lamps at infinity shine on the body; a ball lit by lamp k receives
 // F = p * A_lit * d_k, with d_k the direction the light travels and A_lit the part of
 // the ball's silhouette not hidden by balls or the cutter nearer to the lamp.

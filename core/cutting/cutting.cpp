@@ -84,7 +84,8 @@ int effective_confinement_interval(const CutJob& job) {
 }
 
 bool is_confinement_loads(const std::string& name) {
-  return name == "touching" || name == "bonded" || name == "below-surface" || name == "compacted";
+  return name == "touching" || name == "bonded" || name == "below-surface" ||
+         name == "permeable-pile" || name == "compacted";
 }
 
 bool is_cutter_mud(const std::string& name) {
@@ -400,8 +401,14 @@ class CutTest {
     // shading; compacted debris on the body is.
     const int min_contacts = job_.confinement_loads == "compacted" ? Dim::kDim + 1 : 0;
     const double gap = job_.debris_contact_gap * min_radius_;
-    confine_largest_fragment(*confinement_, p.x, p.radius,
-                             sim.fragments(job_.confinement_loads == "bonded", min_contacts, gap),
+    std::vector<std::uint32_t> fragment =
+        sim.fragments(job_.confinement_loads == "bonded", min_contacts, gap);
+    if (job_.confinement_loads == "permeable-pile") {  // the mud through the pile, to the rock
+      std::vector<char> pile(p.x.size());
+      for (std::size_t i = 0; i < pile.size(); ++i) pile[i] = p.x[i].z() - p.radius[i] > height_;
+      detach_from_fragments(fragment, pile);
+    }
+    confine_largest_fragment(*confinement_, p.x, p.radius, fragment,
                              cutter_wall >= 0 ? occluder(sim, cutter_wall) : Occluder{}, pressure_);
     if (job_.confinement_loads == "below-surface")  // the pile above the surface: no load
       for (std::size_t i = 0; i < pressure_.size(); ++i)

@@ -71,9 +71,11 @@ struct CutJob {
   // every grain in contact with it (the debris piled on the face too), or "bonded", the
   // body held by intact bonds (broken grains are permeable to the mud and carry none), or
   // "below-surface", touching but not the grains wholly above the initial surface (the
-  // pile on the face), or "compacted", touching but not through loose debris (a grain
+  // pile on the face, which still shades the rock under it), or "permeable-pile", the same
+  // pile letting the mud through to the rock under it (neither loaded nor shading), or
+  // "compacted", touching but not through loose debris (a grain
   // with no intact bond touching fewer than 4 grains, 3 in 2D: the mud flows through it).
-  std::string confinement_loads = "touching";  // is_confinement_loads() names the four
+  std::string confinement_loads = "touching";  // is_confinement_loads() names the five
   // "compacted": neighbours within this fraction of the smallest grain radius count as
   // touching (0: real contacts only; at most the Verlet skin, a quarter of it).
   double debris_contact_gap = 0.0;
@@ -99,7 +101,7 @@ struct CutJob {
 // Whether `name` is one of CutJob::confinement_loads's values.
 bool is_confinement_loads(const std::string& name);
 inline constexpr const char* kConfinementLoadsValues =
-    "touching, bonded, below-surface or compacted";
+    "touching, bonded, below-surface, permeable-pile or compacted";
 
 // Whether `name` is one of CutJob::cutter_mud's values: none, uncovered or pile.
 bool is_cutter_mud(const std::string& name);
