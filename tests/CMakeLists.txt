@@ -25,3 +25,7 @@ set_tests_properties(ReplayStop.TheOfflineStopIsTheCutsOwn PROPERTIES TIMEOUT 30
 add_test(NAME Snapshots.EveryFileReadsInVtkWithTheCutsCounts
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/snapshots_vtk.sh $<TARGET_FILE:rockcut>)
 set_tests_properties(Snapshots.EveryFileReadsInVtkWithTheCutsCounts PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+# The cut command's mud flags reach the record by the names the docs give.
+add_test(NAME CutFlags.TheMudOptionsReachTheRecord
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cut_flags.sh $<TARGET_FILE:rockcut>)
+set_tests_properties(CutFlags.TheMudOptionsReachTheRecord PROPERTIES TIMEOUT 300)

@@ -144,7 +144,7 @@ void add_cut_command(CLI::App& app) {
       "block | slab (3D slab test: sample as wide as the groove, half-height side walls)");
   param_flag<std::string>(c, a, "fidelity", "thesis | standard | quick | test (default quick)");
   param_flag<std::uint64_t>(c, a, "seed", "specimen seed (default 1)");
-  param_flag<std::string>(c, a, "cutter_mud",
+  param_flag<std::string>(c, a, "cutter-mud",
                           "what of the mud's pressure on the cutter counts in its forces: none "
                           "(contact forces, default) | uncovered (every face the lamp sees "
                           "uncovered) | pile (the cutter's back behind the debris pile)");
