@@ -390,6 +390,12 @@ class CutTest {
     return o;
   }
 
+  // A grain wholly above the initial surface: the debris piled on the face, which the
+  // pile's mud options and the pile's sensor act on (docs/cutting-experiments.md, E5-E22).
+  bool in_pile(const ParticleArrays& p, std::size_t i) const {
+    return p.x[i].z() - p.radius[i] > height_;
+  }
+
   void apply_confinement(Simulation<Dim>& sim, int cutter_wall) {
     if (!confinement_) return;
     sim.in_arena([&] { load_confinement(sim, cutter_wall); });  // on the job's threads
@@ -405,14 +411,14 @@ class CutTest {
         sim.fragments(job_.confinement_loads == "bonded", min_contacts, gap);
     if (job_.confinement_loads == "permeable-pile") {  // the mud through the pile, to the rock
       std::vector<char> pile(p.x.size());
-      for (std::size_t i = 0; i < pile.size(); ++i) pile[i] = p.x[i].z() - p.radius[i] > height_;
+      for (std::size_t i = 0; i < pile.size(); ++i) pile[i] = in_pile(p, i);
       detach_from_fragments(fragment, pile);
     }
     confine_largest_fragment(*confinement_, p.x, p.radius, fragment,
                              cutter_wall >= 0 ? occluder(sim, cutter_wall) : Occluder{}, pressure_);
     if (job_.confinement_loads == "below-surface")  // the pile above the surface: no load
       for (std::size_t i = 0; i < pressure_.size(); ++i)
-        if (p.x[i].z() - p.radius[i] > height_) pressure_[i].setZero();
+        if (in_pile(p, i)) pressure_[i].setZero();
     p.external = pressure_;
     mud_ = job_.cutter_mud == "uncovered" && cutter_wall >= 0 ? confinement_->occluder_force()
                                                               : Vec3::Zero();
@@ -610,7 +616,7 @@ class CutTest {
         {
           const ParticleArrays& pa = sim.particles();
           for (std::size_t i = 0; i < pa.size(); ++i)
-            if (pa.x[i].z() - pa.radius[i] > height_) {
+            if (in_pile(pa, i)) {
               pile_n += 1.0;
               if (i < pressure_.size()) fx += pressure_[i].x(), fz += pressure_[i].z();
             }
