@@ -158,6 +158,27 @@ TEST_F(Compare, GroupsOutsideTheReferenceAreLabelled) {
   EXPECT_EQ(c.rows[1]["group"].get<std::string>(), "material=card-b");
 }
 
+// A study rerun after a model change lands beside its old rows with the same parameters:
+// the two physics versions are two points, not one pooled over both.
+TEST_F(Compare, RowsOfTwoPhysicsVersionsAreNotPooled) {
+  Json rows = Json::array();
+  for (int seed : {1, 2}) {
+    Json old_row = row(20, 1, seed, 300, 1.5), new_row = row(20, 1, seed, 200, 1.5);
+    old_row["physics_version"] = "2026.12.20.1";
+    new_row["physics_version"] = "2026.12.22.1";
+    rows.push_back(old_row), rows.push_back(new_row);
+  }
+  CompareOptions o;
+  o.reference = reference(kAppendixC);
+  const Comparison c = compare_with_reference(rows, o);
+  ASSERT_EQ(c.rows.size(), 2u);
+  EXPECT_EQ(c.rows[0]["group"].get<std::string>(), "physics_version=2026.12.20.1");
+  EXPECT_EQ(c.rows[0]["n"], 2);
+  EXPECT_DOUBLE_EQ(c.rows[0]["e_mpa_mean"].get<double>(), 300.0);
+  EXPECT_EQ(c.rows[1]["group"].get<std::string>(), "physics_version=2026.12.22.1");
+  EXPECT_DOUBLE_EQ(c.rows[1]["e_mpa_mean"].get<double>(), 200.0);
+}
+
 TEST_F(Compare, AnUnknownColumnIsNamedAndSkipLeavesItOut) {
   Json rows = Json::array();
   rows.push_back(row(20, 1, 1, 300, 1.5));

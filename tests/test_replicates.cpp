@@ -2,6 +2,7 @@
 // hand on made-up results, the study file's form and its errors, and a tiny 2D study run
 // round by round to its max and replayed.
 #include <SQLiteCpp/Database.h>
+#include <SQLiteCpp/Statement.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 
 #include "campaign/replicates.h"
 #include "campaign/study.h"
+#include "core/base/version.h"
 #include "support.h"
 
 namespace rockcut {
@@ -141,6 +143,11 @@ TEST_F(AdaptiveCampaign, RunsRoundByRoundToTheMaxAndReplaysTheRounds) {
     EXPECT_EQ(d.execAndGet("SELECT COUNT(DISTINCT seed) FROM v_cut_results").getInt(), 4);
     // The view carries each job's threads: a point's cost in core-seconds.
     EXPECT_EQ(d.execAndGet("SELECT COUNT(*) FROM v_cut_results WHERE threads >= 1").getInt(), 8);
+    // And the physics it ran on: rows of another model are not pooled with these.
+    SQLite::Statement q(d, "SELECT COUNT(*) FROM v_cut_results WHERE physics_version = ?");
+    q.bind(1, std::string(kPhysicsVersion));
+    ASSERT_TRUE(q.executeStep());
+    EXPECT_EQ(q.getColumn(0).getInt(), 8);
   }
   // Where the database stands: two rounds decided, nothing asked for (both at max).
   ReplicateState st = replicate_state(s, finished_values(db, s));

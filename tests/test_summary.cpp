@@ -223,6 +223,28 @@ TEST(Summary, FactorSummaryAveragesReplicatesPerGroup) {
   EXPECT_THROW(summarize_factor(rows, o), std::invalid_argument);
 }
 
+// The same study run on two physics versions into one database: two series a pressure,
+// named by the version, each the mean of its own replicates only.
+TEST(Summary, TwoPhysicsVersionsAreTwoSeries) {
+  Records rows = Records::array();
+  for (const char* version : {"2026.12.20.1", "2026.12.22.1"})
+    for (int seed : {1, 2}) {
+      Records r = row(10, 1.0, "sharp", 0, (version[9] == '0' ? 300 : 200) + seed, 50, 2.5);
+      r["seed"] = seed;
+      r["physics_version"] = version;
+      rows.push_back(r);
+    }
+  SummaryOptions o;
+  o.x = "doc_mm";
+  const Records out = summarize_factor(rows, o);
+  ASSERT_EQ(out["table"].size(), 2u);
+  EXPECT_EQ(out["table"][0]["group"], "physics_version=2026.12.20.1");
+  EXPECT_EQ(out["table"][0]["replicates"], 2);
+  EXPECT_DOUBLE_EQ(out["table"][0]["e_mpa"].get<double>(), 301.5);
+  EXPECT_EQ(out["table"][1]["group"], "physics_version=2026.12.22.1");
+  EXPECT_DOUBLE_EQ(out["table"][1]["e_mpa"].get<double>(), 201.5);
+}
+
 // The 3D block width follows the groove, so it changes with the DOC: it must not split
 // the DOC series of one pressure into single points.
 TEST(Summary, BlockWidthThatFollowsTheDocDoesNotSplitGroups) {

@@ -313,7 +313,7 @@ Comparison compare_with_reference(const Json& cut_rows, const CompareOptions& o)
   // Parameters outside the reference that still tell model groups apart (a material, a
   // fidelity): they label the rows.
   std::vector<std::string> label_keys;
-  for (const auto& col : cut_parameter_keys()) {
+  for (const auto& col : row_grouping_keys()) {
     if (col == "seed" || col == "block_width_mm") continue;
     if (std::find(c.matched_on.begin(), c.matched_on.end(), col) != c.matched_on.end()) continue;
     std::set<std::string> seen;

@@ -59,9 +59,18 @@ std::string label_text(const Records& v) {
   return v.dump();
 }
 
+const std::vector<std::string>& row_grouping_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> k = cut_parameter_keys();
+    k.push_back("physics_version");
+    return k;
+  }();
+  return keys;
+}
+
 std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::string>& free) {
   std::vector<std::string> keys;
-  for (const auto& c : cut_parameter_keys())
+  for (const auto& c : row_grouping_keys())
     if (std::find(free.begin(), free.end(), c) == free.end() && c != "seed" &&
         c != "block_width_mm")
       keys.push_back(c);
@@ -122,6 +131,7 @@ const std::map<std::string, FactorWords> kFactorWords = {
     {"cutter_mud", {"mud on the cutter:", "mud on the cutter", ""}},
     {"precision_pct", {"stop at +-", "precision target", "%"}},
     {"min_steady_mm", {"steady", "steady travel before a stop", "mm"}},
+    {"physics_version", {"physics", "physics version", ""}},
 };
 
 std::string axis_words(const std::string& key) {
@@ -779,7 +789,7 @@ std::vector<std::pair<std::string, Records>> facets(const Records& rows,
 }  // namespace
 
 Records summarize_factor(const Records& rows, const SummaryOptions& o) {
-  const auto& params = cut_parameter_keys();
+  const auto& params = row_grouping_keys();
   if (o.x.empty()) throw std::invalid_argument("--x: name the factor for the x axis (e.g. doc_mm)");
   for (const auto& f : [&] {
          auto v = o.by;

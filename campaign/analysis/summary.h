@@ -61,7 +61,12 @@ struct RowGroup {
   std::string label;  // the full key of what varies between groups: "doc_mm=1, cutter_name=sharp"
   std::string title;  // the same in words, for legends: "DOC 1 mm, sharp"
 };
+// Rows grouped by what tells one model point from another (row_grouping_keys()), less
+// the `free` keys, the seed and the block width.
 std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::string>& free);
+// The job's parameters and the physics version it ran on: a study rerun after a model
+// change has the same parameters and other numbers, and its rows are not pooled with the old.
+const std::vector<std::string>& row_grouping_keys();
 
 // A factor's value in words for a legend: "DOC 1 mm", "p 20 MPa", "wear flat 0.5 mm", a
 // cutter by its name.
