@@ -228,6 +228,24 @@ TEST(Cutting, PileMudOnTheCutterGivesBackThePilesPushAndChangesNothingElse) {
   EXPECT_LT(balanced.passes.at(0).metrics.ft_mean, contact.passes.at(0).metrics.ft_mean);
 }
 
+// The pile the mud flows through, by hand: a grain of radius 0.2 mm at the surface
+// z = 10 mm is in the pile once its bottom clears the surface (z > 10.2 mm), or by its
+// centre once the centre does (z > 10 mm); so every grain of the first is in the second.
+TEST(Cutting, ThePileIsCountedByTheGrainsBottomOrByItsCentre) {
+  const double s = 10e-3, r = 0.2e-3;
+  EXPECT_FALSE(in_debris_pile(s - 0.1 * r, r, s, false));
+  EXPECT_FALSE(in_debris_pile(s - 0.1 * r, r, s, true));
+  EXPECT_FALSE(in_debris_pile(s + 0.5 * r, r, s, false));
+  EXPECT_TRUE(in_debris_pile(s + 0.5 * r, r, s, true));
+  EXPECT_TRUE(in_debris_pile(s + 1.5 * r, r, s, false));
+  EXPECT_TRUE(in_debris_pile(s + 1.5 * r, r, s, true));
+  for (int k = -40; k <= 40; ++k) {
+    const double z = s + k * 0.05 * r;
+    if (in_debris_pile(z, r, s, false)) EXPECT_TRUE(in_debris_pile(z, r, s, true)) << k;
+  }
+  EXPECT_TRUE(is_confinement_loads("permeable-pile-centres"));
+}
+
 // The early stop on precision: a loose target stops the tiny cut before the end of its
 // block, at the first sample whose record (read as the metrics read it: inside the block,
 // 2D-smoothed) passes precision_stop (tests/test_cut_signal.cpp replays that); the forces

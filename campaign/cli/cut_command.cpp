@@ -165,7 +165,8 @@ void add_cut_command(CLI::App& app) {
       c, a, "confinement-loads",
       "what the mud pressure loads: permeable-pile (the body and the debris touching "
       "it, but the pile above the initial surface lets the mud through to the rock "
-      "under it; default) | touching (the pile too) | bonded (intact rock only) | "
+      "under it; default) | permeable-pile-centres (the same, the pile counted by the "
+      "grains' centres) | touching (the pile too) | bonded (intact rock only) | "
       "below-surface (not the pile, which still shades the rock under it) | "
       "compacted (debris only where it touches 4 grains or more, 3 in 2D)");
   c->add_option("--debris-contact-gap", a->debris_contact_gap,

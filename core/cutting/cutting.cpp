@@ -85,7 +85,11 @@ int effective_confinement_interval(const CutJob& job) {
 
 bool is_confinement_loads(const std::string& name) {
   return name == "touching" || name == "bonded" || name == "below-surface" ||
-         name == "permeable-pile" || name == "compacted";
+         name == "permeable-pile" || name == "permeable-pile-centres" || name == "compacted";
+}
+
+bool in_debris_pile(double z, double radius, double surface, bool by_centre) {
+  return by_centre ? z > surface : z - radius > surface;
 }
 
 bool is_cutter_mud(const std::string& name) {
@@ -392,8 +396,8 @@ class CutTest {
 
   // A grain wholly above the initial surface: the debris piled on the face, which the
   // pile's mud options and the pile's sensor act on (docs/cutting-experiments.md, E5-E22).
-  bool in_pile(const ParticleArrays& p, std::size_t i) const {
-    return p.x[i].z() - p.radius[i] > height_;
+  bool in_pile(const ParticleArrays& p, std::size_t i, bool by_centre = false) const {
+    return in_debris_pile(p.x[i].z(), p.radius[i], height_, by_centre);
   }
 
   void apply_confinement(Simulation<Dim>& sim, int cutter_wall) {
@@ -409,9 +413,13 @@ class CutTest {
     const double gap = job_.debris_contact_gap * min_radius_;
     std::vector<std::uint32_t> fragment =
         sim.fragments(job_.confinement_loads == "bonded", min_contacts, gap);
-    if (job_.confinement_loads == "permeable-pile") {  // the mud through the pile, to the rock
+    // The mud through the pile, to the rock under it: the pile wholly above the initial
+    // surface, or (centres) every grain whose centre is above it.
+    if (job_.confinement_loads == "permeable-pile" ||
+        job_.confinement_loads == "permeable-pile-centres") {
+      const bool centres = job_.confinement_loads == "permeable-pile-centres";
       std::vector<char> pile(p.x.size());
-      for (std::size_t i = 0; i < pile.size(); ++i) pile[i] = in_pile(p, i);
+      for (std::size_t i = 0; i < pile.size(); ++i) pile[i] = in_pile(p, i, centres);
       detach_from_fragments(fragment, pile);
     }
     confine_largest_fragment(*confinement_, p.x, p.radius, fragment,

@@ -74,6 +74,9 @@ struct CutJob {
   // - "permeable-pile" (the default since physics 2026.12.22.1, E19-E25): the body and
   //   every grain in contact with it but the debris wholly above the initial surface,
   //   which the mud flows through to the rock under it (neither loaded nor shading);
+  // - "permeable-pile-centres": the same with the pile counted by the grain's centre
+  //   (above the initial surface), a boundary that does not rise with the grain radius
+  //   as "wholly above" does (E29);
   // - "touching": the body and every grain in contact with it, the pile too (the
   //   pressurised cut then drifts, E5);
   // - "bonded": the body held by intact bonds (broken grains carry none);
@@ -105,8 +108,11 @@ struct CutJob {
 
 // Whether `name` is one of CutJob::confinement_loads's values.
 bool is_confinement_loads(const std::string& name);
+// Whether a grain at height z (centre) and radius r is debris piled above the initial
+// surface at `surface`: wholly above it, or by_centre, its centre above it.
+bool in_debris_pile(double z, double radius, double surface, bool by_centre);
 inline constexpr const char* kConfinementLoadsValues =
-    "touching, bonded, below-surface, permeable-pile or compacted";
+    "touching, bonded, below-surface, permeable-pile, permeable-pile-centres or compacted";
 
 // Whether `name` is one of CutJob::cutter_mud's values: none, uncovered or pile.
 bool is_cutter_mud(const std::string& name);

@@ -1,8 +1,9 @@
 # docs/cutting-experiments.md, E26: does the atmospheric cut's shortfall (E0 ~0.6 of the
 # reference at the standard profile, E21) come from the grain size? The same cut at the
 # thesis profile (the study's grains, x1), on a shortened block (16 mm, a 10 mm
-# cut, as the quick profile's) so that a thesis cut costs minutes, not an hour; the two
-# files differ only in the profile (and in the seeds: seed 1 here, the thesis cut is the costly one).
+# cut, as the quick profile's) so that a thesis cut costs half an hour, not an hour; the
+# two files differ only in the profile. Seeds 1-3, ~35 min each on 2 threads here (seed 1
+# ran on 2026-12-22, seed 2 on 2026-12-24; a seed alone: `factors: {seed: [2]}`).
 study: e26-resolution-3d-thesis
 kind: cut
 reference: brief sections 2 and 5; shared/reference/sharp_circular_sr0_br15.csv
@@ -20,4 +21,4 @@ defaults:
   confinement_mpa: 0
 factors:
   doc_mm: [1.5]
-replicates: 1
+replicates: 3
