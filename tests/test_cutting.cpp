@@ -241,7 +241,9 @@ TEST(Cutting, ThePileIsCountedByTheGrainsBottomOrByItsCentre) {
   EXPECT_TRUE(in_debris_pile(s + 1.5 * r, r, s, true));
   for (int k = -40; k <= 40; ++k) {
     const double z = s + k * 0.05 * r;
-    if (in_debris_pile(z, r, s, false)) EXPECT_TRUE(in_debris_pile(z, r, s, true)) << k;
+    if (in_debris_pile(z, r, s, false)) {
+      EXPECT_TRUE(in_debris_pile(z, r, s, true)) << k;
+    }
   }
   EXPECT_TRUE(is_confinement_loads("permeable-pile-centres"));
 }
