@@ -227,9 +227,10 @@ TEST(Summary, FactorSummaryAveragesReplicatesPerGroup) {
 // named by the version, each the mean of its own replicates only.
 TEST(Summary, TwoPhysicsVersionsAreTwoSeries) {
   Records rows = Records::array();
-  for (const char* version : {"2026.12.20.1", "2026.12.22.1"})
+  const std::pair<const char*, double> runs[] = {{"2026.12.20.1", 300}, {"2026.12.22.1", 200}};
+  for (const auto& [version, e] : runs)
     for (int seed : {1, 2}) {
-      Records r = row(10, 1.0, "sharp", 0, (version[9] == '0' ? 300 : 200) + seed, 50, 2.5);
+      Records r = row(10, 1.0, "sharp", 0, e + seed, 50, 2.5);
       r["seed"] = seed;
       r["physics_version"] = version;
       rows.push_back(r);

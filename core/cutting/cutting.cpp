@@ -394,8 +394,9 @@ class CutTest {
     return o;
   }
 
-  // A grain wholly above the initial surface: the debris piled on the face, which the
-  // pile's mud options and the pile's sensor act on (docs/cutting-experiments.md, E5-E22).
+  // A grain wholly above the initial surface (by_centre: its centre above it): the debris
+  // piled on the face, which the pile's mud options and the pile's sensor act on
+  // (docs/cutting-experiments.md, E5-E22, E29).
   bool in_pile(const ParticleArrays& p, std::size_t i, bool by_centre = false) const {
     return in_debris_pile(p.x[i].z(), p.radius[i], height_, by_centre);
   }
@@ -415,9 +416,8 @@ class CutTest {
         sim.fragments(job_.confinement_loads == "bonded", min_contacts, gap);
     // The mud through the pile, to the rock under it: the pile wholly above the initial
     // surface, or (centres) every grain whose centre is above it.
-    if (job_.confinement_loads == "permeable-pile" ||
-        job_.confinement_loads == "permeable-pile-centres") {
-      const bool centres = job_.confinement_loads == "permeable-pile-centres";
+    const bool centres = job_.confinement_loads == "permeable-pile-centres";
+    if (centres || job_.confinement_loads == "permeable-pile") {
       std::vector<char> pile(p.x.size());
       for (std::size_t i = 0; i < pile.size(); ++i) pile[i] = in_pile(p, i, centres);
       detach_from_fragments(fragment, pile);
