@@ -44,6 +44,7 @@ const std::vector<std::string>& cut_parameter_keys() {
                                                 "block_length_mm",
                                                 "setup",
                                                 "confinement_loads",
+                                                "pile_edge_mm",
                                                 "cutter_mud",
                                                 "precision_pct",
                                                 "min_steady_mm"};
@@ -221,6 +222,7 @@ CutJob cut_job_on(const Params& p, const Material& m) {
   if (p.contains("setup")) job.setup = cut_setup(p.at("setup").get<std::string>());
   if (p.contains("confinement_loads"))
     job.confinement_loads = p.at("confinement_loads").get<std::string>();
+  if (p.contains("pile_edge_mm")) job.pile_edge = p.at("pile_edge_mm").get<double>() * 1e-3;
   if (p.contains("cutter_mud")) job.cutter_mud = p.at("cutter_mud").get<std::string>();
   if (p.contains("precision_pct")) job.precision.pct = p.at("precision_pct").get<double>();
   if (p.contains("min_steady_mm"))
@@ -284,6 +286,13 @@ Params resolve_cut_on(const Params& given, const std::string& materials_dir, Mat
   // the study's convention (contact forces only), so those jobs keep their identities.
   p["confinement_loads"] = choice(given, "confinement_loads", kDefaultConfinementLoads,
                                   is_confinement_loads, kConfinementLoadsValues);
+  // Where the centres rule's pile begins: stored only when above the surface, so the jobs
+  // of the plain centres rule keep their identities.
+  const double pile_edge = number(given, "pile_edge_mm", 0.0);
+  if (!(pile_edge >= 0.0)) bad("pile_edge_mm", "the pile's edge must not lie below the surface");
+  if (pile_edge > 0.0 && p["confinement_loads"] != "permeable-pile-centres")
+    bad("pile_edge_mm", "only with confinement_loads: permeable-pile-centres");
+  if (pile_edge > 0.0) p["pile_edge_mm"] = pile_edge;
   const std::string cutter_mud =
       choice(given, "cutter_mud", "none", is_cutter_mud, kCutterMudValues);
   if (cutter_mud != "none") p["cutter_mud"] = cutter_mud;

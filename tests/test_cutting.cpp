@@ -246,6 +246,29 @@ TEST(Cutting, ThePileIsCountedByTheGrainsBottomOrByItsCentre) {
     }
   }
   EXPECT_TRUE(is_confinement_loads("permeable-pile-centres"));
+  // A pile edge raises the centres rule's boundary by its height, not by the grain's size;
+  // the bottom rule ignores it.
+  const double edge = 0.5e-3;
+  EXPECT_FALSE(in_debris_pile(s + 0.4e-3, r, s, true, edge));
+  EXPECT_TRUE(in_debris_pile(s + 0.6e-3, r, s, true, edge));
+  EXPECT_FALSE(in_debris_pile(s + 0.6e-3, 3.0 * r, s, true, edge + 0.2e-3));
+  EXPECT_TRUE(in_debris_pile(s + 0.6e-3, 3.0 * r, s, true, edge));
+  EXPECT_EQ(in_debris_pile(s + 1.5 * r, r, s, false, edge),
+            in_debris_pile(s + 1.5 * r, r, s, false));
+}
+
+// A pile edge belongs to the centres rule and to the block: it is refused with the other
+// rules and at or above the block's height.
+TEST(Cutting, APileEdgeIsRefusedOutsideTheCentresRuleAndTheBlock) {
+  CutJob job = tiny_2d_job();
+  job.pile_edge = 0.5e-3;
+  EXPECT_THROW(validate_job(job), std::invalid_argument);
+  job.confinement_loads = "permeable-pile-centres";
+  EXPECT_NO_THROW(validate_job(job));
+  job.pile_edge = 1.0;
+  EXPECT_THROW(validate_job(job), std::invalid_argument);
+  job.pile_edge = -1e-4;
+  EXPECT_THROW(validate_job(job), std::invalid_argument);
 }
 
 // The early stop on precision: a loose target stops the tiny cut before the end of its

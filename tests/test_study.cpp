@@ -333,6 +333,32 @@ TEST(JobIdentity, ThePrecisionStopIsStoredOnlyWhenOn) {
   expect_refused_naming({{"dim", "3d"}, {"min_steady_mm", 0}}, "min_steady_mm");
 }
 
+// Where the centres rule's pile begins: stored only when above the surface (the plain
+// centres rule keeps its identities), reaching the job in metres, and refused below the
+// surface or with a rule it does not belong to.
+TEST(JobIdentity, ThePileEdgeIsStoredOnlyAboveTheSurfaceAndOnlyForTheCentresRule) {
+  const Params centres = resolve_cut_params(
+      {{"dim", "3d"}, {"fidelity", "test"}, {"confinement_loads", "permeable-pile-centres"}});
+  EXPECT_FALSE(centres.contains("pile_edge_mm"));
+  const Params at_surface = resolve_cut_params({{"dim", "3d"},
+                                                {"fidelity", "test"},
+                                                {"confinement_loads", "permeable-pile-centres"},
+                                                {"pile_edge_mm", 0}});
+  EXPECT_EQ(job_id(at_surface), job_id(centres));
+  const Params ribbon = resolve_cut_params({{"dim", "3d"},
+                                            {"fidelity", "test"},
+                                            {"confinement_loads", "permeable-pile-centres"},
+                                            {"pile_edge_mm", 0.5}});
+  EXPECT_EQ(ribbon.at("pile_edge_mm").get<double>(), 0.5);
+  EXPECT_NE(job_id(ribbon), job_id(centres));
+  EXPECT_NEAR(resolve_job("cut", ribbon).cut->pile_edge, 0.5e-3, 1e-15);
+  EXPECT_EQ(resolve_job("cut", centres).cut->pile_edge, 0.0);
+  expect_refused_naming(
+      {{"dim", "3d"}, {"confinement_loads", "permeable-pile-centres"}, {"pile_edge_mm", -0.1}},
+      "pile_edge_mm");
+  expect_refused_naming({{"dim", "3d"}, {"pile_edge_mm", 0.5}}, "pile_edge_mm");
+}
+
 // A block length is stored only when given (the profile's block keeps its identities),
 // reaches the block the job cuts, and must leave room for the cut.
 TEST(JobIdentity, ABlockLengthIsStoredOnlyWhenGiven) {

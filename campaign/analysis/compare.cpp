@@ -312,14 +312,7 @@ Comparison compare_with_reference(const Json& cut_rows, const CompareOptions& o)
       c.matched_on.push_back(model);
   // Parameters outside the reference that still tell model groups apart (a material, a
   // fidelity): they label the rows.
-  std::vector<std::string> label_keys;
-  for (const auto& col : row_grouping_keys()) {
-    if (col == "seed" || col == "block_width_mm") continue;
-    if (std::find(c.matched_on.begin(), c.matched_on.end(), col) != c.matched_on.end()) continue;
-    std::set<std::string> seen;
-    for (const auto& g : groups) seen.insert(g.key.value(col, Json()).dump());
-    if (seen.size() > 1) label_keys.push_back(col);
-  }
+  const std::vector<std::string> label_keys = keys_that_vary(groups, c.matched_on);
   std::vector<bool> used(groups.size(), false);
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const auto& ref = t.rows[r];

@@ -68,12 +68,32 @@ const std::vector<std::string>& row_grouping_keys() {
   return keys;
 }
 
-std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::string>& free) {
+namespace {
+// The grouping keys less the replicates' own (the seed, and the block width it sets) and
+// `leave_out`.
+std::vector<std::string> grouping_keys_less(const std::vector<std::string>& leave_out) {
   std::vector<std::string> keys;
   for (const auto& c : row_grouping_keys())
-    if (std::find(free.begin(), free.end(), c) == free.end() && c != "seed" &&
+    if (std::find(leave_out.begin(), leave_out.end(), c) == leave_out.end() && c != "seed" &&
         c != "block_width_mm")
       keys.push_back(c);
+  return keys;
+}
+}  // namespace
+
+std::vector<std::string> keys_that_vary(const std::vector<RowGroup>& groups,
+                                        const std::vector<std::string>& leave_out) {
+  std::vector<std::string> varying;
+  for (const auto& k : grouping_keys_less(leave_out)) {
+    std::set<std::string> seen;
+    for (const auto& g : groups) seen.insert(g.key.value(k, Records()).dump());
+    if (seen.size() > 1) varying.push_back(k);
+  }
+  return varying;
+}
+
+std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::string>& free) {
+  const std::vector<std::string> keys = grouping_keys_less(free);
   auto key_of = [&](const Records& r) {
     Records key = Records::object();
     for (const auto& k : keys) key[k] = r.contains(k) ? r.at(k) : Records();
@@ -86,12 +106,7 @@ std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::str
     for (std::size_t i : idx) g.rows.push_back(&rows[i]);
     groups.push_back(std::move(g));
   }
-  std::vector<std::string> varying;
-  for (const auto& k : keys) {
-    std::set<std::string> seen;
-    for (const auto& g : groups) seen.insert(g.key[k].dump());
-    if (seen.size() > 1) varying.push_back(k);
-  }
+  const std::vector<std::string> varying = keys_that_vary(groups, free);
   // The cutter's name stands for its edge and wear in a legend.
   const bool named_cutters =
       std::find(varying.begin(), varying.end(), "cutter_name") != varying.end();
@@ -128,6 +143,7 @@ const std::map<std::string, FactorWords> kFactorWords = {
     {"block_length_mm", {"block", "block length", "mm"}},
     {"pass_count", {"passes", "", ""}},
     {"confinement_loads", {"mud loads:", "what the mud loads", ""}},
+    {"pile_edge_mm", {"pile from", "pile edge above the surface", "mm"}},
     {"cutter_mud", {"mud on the cutter:", "mud on the cutter", ""}},
     {"precision_pct", {"stop at +-", "precision target", "%"}},
     {"min_steady_mm", {"steady", "steady travel before a stop", "mm"}},

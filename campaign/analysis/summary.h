@@ -67,6 +67,10 @@ std::vector<RowGroup> group_rows(const Records& rows, const std::vector<std::str
 // The job's parameters and the physics version it ran on: a study rerun after a model
 // change has the same parameters and other numbers, and its rows are not pooled with the old.
 const std::vector<std::string>& row_grouping_keys();
+// The grouping keys (less the seed, the block width and `leave_out`) whose values differ
+// between the groups: what a group's label must name.
+std::vector<std::string> keys_that_vary(const std::vector<RowGroup>& groups,
+                                        const std::vector<std::string>& leave_out);
 
 // A factor's value in words for a legend: "DOC 1 mm", "p 20 MPa", "wear flat 0.5 mm", a
 // cutter by its name.

@@ -169,6 +169,10 @@ void add_cut_command(CLI::App& app) {
       "grains' centres) | touching (the pile too) | bonded (intact rock only) | "
       "below-surface (not the pile, which still shades the rock under it) | "
       "compacted (debris only where it touches 4 grains or more, 3 in 2D)");
+  param_flag<double>(c, a, "pile-edge-mm",
+                     "with --confinement-loads permeable-pile-centres: the height above the "
+                     "initial surface where the pile the mud flows through begins; the debris "
+                     "below it stays loaded (default 0)");
   c->add_option("--debris-contact-gap", a->debris_contact_gap,
                 "with --confinement-loads compacted: neighbours within this fraction of the "
                 "smallest grain radius count as touching (0..0.25; a numerical experiment)")

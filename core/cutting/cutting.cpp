@@ -88,8 +88,8 @@ bool is_confinement_loads(const std::string& name) {
          name == "permeable-pile" || name == "permeable-pile-centres" || name == "compacted";
 }
 
-bool in_debris_pile(double z, double radius, double surface, bool by_centre) {
-  return by_centre ? z > surface : z - radius > surface;
+bool in_debris_pile(double z, double radius, double surface, bool by_centre, double edge) {
+  return by_centre ? z > surface + edge : z - radius > surface;
 }
 
 bool is_cutter_mud(const std::string& name) {
@@ -118,6 +118,11 @@ void validate_job(const CutJob& job) {
   if (!is_confinement_loads(job.confinement_loads))
     throw std::invalid_argument(std::string("confinement_loads: must be ") +
                                 kConfinementLoadsValues);
+  if (!(job.pile_edge >= 0.0 && job.pile_edge < height))
+    throw std::invalid_argument(
+        fmt::format("pile_edge_mm: must lie in [0, {:g}) mm, the block height", height * 1e3));
+  if (job.pile_edge > 0.0 && job.confinement_loads != "permeable-pile-centres")
+    throw std::invalid_argument("pile_edge_mm: only with confinement_loads permeable-pile-centres");
   if (!(job.precision.pct >= 0.0) || !std::isfinite(job.precision.pct))
     throw std::invalid_argument("precision_pct: the target must be 0 (off) or positive");
   if (!(job.precision.min_steady_travel > 0.0) || !std::isfinite(job.precision.min_steady_travel))
@@ -398,7 +403,7 @@ class CutTest {
   // piled on the face, which the pile's mud options and the pile's sensor act on
   // (docs/cutting-experiments.md, E5-E22, E29).
   bool in_pile(const ParticleArrays& p, std::size_t i, bool by_centre = false) const {
-    return in_debris_pile(p.x[i].z(), p.radius[i], height_, by_centre);
+    return in_debris_pile(p.x[i].z(), p.radius[i], height_, by_centre, job_.pile_edge);
   }
 
   void apply_confinement(Simulation<Dim>& sim, int cutter_wall) {
@@ -415,7 +420,7 @@ class CutTest {
     std::vector<std::uint32_t> fragment =
         sim.fragments(job_.confinement_loads == "bonded", min_contacts, gap);
     // The mud through the pile, to the rock under it: the pile wholly above the initial
-    // surface, or (centres) every grain whose centre is above it.
+    // surface, or (centres) every grain whose centre is above it by more than pile_edge.
     const bool centres = job_.confinement_loads == "permeable-pile-centres";
     if (centres || job_.confinement_loads == "permeable-pile") {
       std::vector<char> pile(p.x.size());

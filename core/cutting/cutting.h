@@ -75,8 +75,8 @@ struct CutJob {
   //   every grain in contact with it but the debris wholly above the initial surface,
   //   which the mud flows through to the rock under it (neither loaded nor shading);
   // - "permeable-pile-centres": the same with the pile counted by the grain's centre
-  //   (above the initial surface), a boundary that does not rise with the grain radius
-  //   as "wholly above" does (E29);
+  //   (above the initial surface plus pile_edge), a boundary that does not rise with the
+  //   grain radius as "wholly above" does (E29, E30);
   // - "touching": the body and every grain in contact with it, the pile too (the
   //   pressurised cut then drifts, E5);
   // - "bonded": the body held by intact bonds (broken grains carry none);
@@ -84,6 +84,10 @@ struct CutJob {
   // - "compacted": touching but not through loose debris (a grain with no intact bond
   //   touching fewer than 4 grains, 3 in 2D: the mud flows through it).
   std::string confinement_loads = kDefaultConfinementLoads;  // is_confinement_loads()
+  // "permeable-pile-centres": the height (m) above the initial surface where the pile the
+  // mud flows through begins. The debris below it, on the face, stays loaded: a ribbon of
+  // a physical thickness, the same at every grain size (docs/cutting-experiments.md, E30).
+  double pile_edge = 0.0;
   // "compacted": neighbours within this fraction of the smallest grain radius count as
   // touching (0: real contacts only; at most the Verlet skin, a quarter of it).
   double debris_contact_gap = 0.0;
@@ -109,8 +113,8 @@ struct CutJob {
 // Whether `name` is one of CutJob::confinement_loads's values.
 bool is_confinement_loads(const std::string& name);
 // Whether a grain at height z (centre) and radius r is debris piled above the initial
-// surface at `surface`: wholly above it, or by_centre, its centre above it.
-bool in_debris_pile(double z, double radius, double surface, bool by_centre);
+// surface at `surface`: wholly above it, or by_centre, its centre more than `edge` above it.
+bool in_debris_pile(double z, double radius, double surface, bool by_centre, double edge = 0.0);
 inline constexpr const char* kConfinementLoadsValues =
     "touching, bonded, below-surface, permeable-pile, permeable-pile-centres or compacted";
 
