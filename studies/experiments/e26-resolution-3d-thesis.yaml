@@ -2,8 +2,8 @@
 # reference at the standard profile, E21) come from the grain size? The same cut at the
 # thesis profile (the study's grains, x1), on a shortened block (16 mm, a 10 mm
 # cut, as the quick profile's) so that a thesis cut costs half an hour, not an hour; the
-# two files differ only in the profile. Seeds 1-3, ~35 min each on 2 threads here (seed 1
-# ran on 2026-12-22, seed 2 on 2026-12-24; a seed alone: `factors: {seed: [2]}`).
+# two files differ only in the profile. Seeds 1-3, ~30-37 min each on 2 cores here (seed 1
+# ran on 2026-12-22, seeds 2 and 3 on 2026-12-24, one shard each: --shard 1/3, --shard 2/3).
 study: e26-resolution-3d-thesis
 kind: cut
 reference: brief sections 2 and 5; shared/reference/sharp_circular_sr0_br15.csv
