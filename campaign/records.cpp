@@ -107,7 +107,8 @@ nlohmann::ordered_json cut_record(const CutJob& job, const CutResult& r) {
   j["confinement_interval_steps"] = effective_confinement_interval(job);
   j["confinement_loads"] = job.confinement_loads;
   if (job.confinement_loads == "compacted") j["debris_contact_gap"] = job.debris_contact_gap;
-  if (job.confinement_loads == "permeable-pile-centres") j["pile_edge_mm"] = job.pile_edge * 1e3;
+  if (job.confinement_loads == "permeable-pile-centres")
+    j["pile_edge_mm"] = effective_pile_edge(job) * 1e3;
   j["cutter_mud"] = job.cutter_mud;
   j["precision_target_pct"] = job.precision.pct;
   if (job.precision.pct > 0.0) j["min_steady_mm"] = job.precision.min_steady_travel * 1e3;

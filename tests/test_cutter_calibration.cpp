@@ -14,6 +14,17 @@ namespace {
 
 class CutterCalibration : public testing_support::ScratchDirTest {};
 
+// Two targets fit on the same reference points.
+void expect_same_points(const CuttingTarget& a, const CuttingTarget& b) {
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) {
+    EXPECT_EQ(a.points[i].confinement, b.points[i].confinement);
+    EXPECT_EQ(a.points[i].doc, b.points[i].doc);
+    EXPECT_EQ(a.points[i].e, b.points[i].e);
+    EXPECT_EQ(a.points[i].m, b.points[i].m);
+  }
+}
+
 TEST_F(CutterCalibration, ShippedTargetIsTheNamedSubsetOutsideProtocolOne) {
   const CuttingTarget t = load_cutting_target("cutting-vosges");
   EXPECT_TRUE(is_cutting_target("cutting-vosges"));
@@ -43,13 +54,30 @@ TEST_F(CutterCalibration, TheTwoDimensionalTargetIsTheSameSubsetForThePolylineCu
   EXPECT_EQ(t2.fidelity, "standard");
   EXPECT_EQ(t2.confinement_loads, kDefaultConfinementLoads);
   EXPECT_EQ(t3.confinement_loads, kDefaultConfinementLoads);
-  ASSERT_EQ(t2.points.size(), t3.points.size());
-  for (std::size_t i = 0; i < t2.points.size(); ++i) {
-    EXPECT_EQ(t2.points[i].confinement, t3.points[i].confinement);
-    EXPECT_EQ(t2.points[i].doc, t3.points[i].doc);
-    EXPECT_EQ(t2.points[i].e, t3.points[i].e);
-    EXPECT_EQ(t2.points[i].m, t3.points[i].m);
-  }
+  expect_same_points(t2, t3);
+}
+
+// The pile's edge is fitted alone (the friction stays the card's) on the friction's
+// subset, with the rule it belongs to, at the profile protocol 1 is checked at (E32).
+TEST_F(CutterCalibration, ThePileEdgeTargetFitsOnlyTheEdgeOnTheSameSubset) {
+  const CuttingTarget f = load_cutting_target("cutting-vosges");
+  const CuttingTarget t = load_cutting_target("cutting-vosges-pile-edge");
+  EXPECT_EQ(f.fit, "friction");
+  EXPECT_EQ(t.fit, "pile_edge");
+  EXPECT_EQ(t.confinement_loads, "permeable-pile-centres");
+  EXPECT_EQ(t.fidelity, "standard");
+  EXPECT_DOUBLE_EQ(t.fit_min(), 0.25e-3);
+  EXPECT_DOUBLE_EQ(t.fit_max(), 2.25e-3);
+  EXPECT_EQ(f.fit_max(), f.friction_max);
+  expect_same_points(t, f);
+  Material card;
+  card.cutter_friction = 0.2;
+  const Material edged = with_cutting_parameter(card, t, 1.5e-3);
+  EXPECT_EQ(edged.pile_edge, 1.5e-3);
+  EXPECT_EQ(edged.cutter_friction, 0.2);
+  const Material rubbed = with_cutting_parameter(card, f, 0.3);
+  EXPECT_EQ(rubbed.cutter_friction, 0.3);
+  EXPECT_EQ(rubbed.pile_edge, 0.0);
 }
 
 TEST_F(CutterCalibration, ObjectiveIsTheSumOfSquaredLogRatios) {
@@ -93,6 +121,20 @@ TEST_F(CutterCalibration, BadTargetsNameTheKeyAndLine) {
   refused(good + "friction_range: [0.5, 0.1]\n", "min < max");
   refused(good + "confinement_loads: everywhere\n", ":5: key 'confinement_loads'");
   refused(good + "cutter_mud: lots\n", ":5: key 'cutter_mud'");
+  refused(good + "fit: stiffness\n", ":5: key 'fit'");
+  refused(good + "pile_edge_range_mm: [0.5, 2]\n", "only with fit: pile_edge");
+  refused(good + "fit: pile_edge\nconfinement_loads: permeable-pile-centres\n",
+          "key 'pile_edge_range_mm'");
+  refused(good + "fit: pile_edge\npile_edge_range_mm: [0.5, 2]\n", "permeable-pile-centres");
+  refused(good +
+              "fit: pile_edge\nconfinement_loads: permeable-pile-centres\n"
+              "pile_edge_range_mm: [2, 1]\n",
+          ":7: key 'pile_edge_range_mm': needs 0 <= min < max");
+  const std::string edge = file("edge.yaml");
+  std::ofstream(edge) << good
+                      << "fit: pile_edge\nconfinement_loads: permeable-pile-centres\n"
+                         "pile_edge_range_mm: [0.5, 2]\n";
+  EXPECT_DOUBLE_EQ(load_cutting_target(edge).fit_max(), 2e-3);
 }
 
 }  // namespace

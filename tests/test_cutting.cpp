@@ -271,6 +271,22 @@ TEST(Cutting, APileEdgeIsRefusedOutsideTheCentresRuleAndTheBlock) {
   EXPECT_THROW(validate_job(job), std::invalid_argument);
 }
 
+// The card's fitted edge (Material::pile_edge) is the centres rule's when the job sets
+// none; the job's own wins, and the other rules have no edge to take.
+TEST(Cutting, TheCardsPileEdgeServesTheCentresRuleWhenTheJobSetsNone) {
+  CutJob job = tiny_2d_job();
+  job.material.pile_edge = 1.0e-3;
+  EXPECT_EQ(effective_pile_edge(job), 0.0);  // the default rule, permeable-pile
+  EXPECT_NO_THROW(validate_job(job));
+  job.confinement_loads = "permeable-pile-centres";
+  EXPECT_EQ(effective_pile_edge(job), 1.0e-3);
+  job.pile_edge = 0.5e-3;
+  EXPECT_EQ(effective_pile_edge(job), 0.5e-3);
+  job.pile_edge = 0.0;
+  job.material.pile_edge = 1.0;  // above the block: refused, like the job's own
+  EXPECT_THROW(validate_job(job), std::invalid_argument);
+}
+
 // The early stop on precision: a loose target stops the tiny cut before the end of its
 // block, at the first sample whose record (read as the metrics read it: inside the block,
 // 2D-smoothed) passes precision_stop (tests/test_cut_signal.cpp replays that); the forces

@@ -102,6 +102,7 @@ void expect_same(const Material& a, const Material& b) {
   EXPECT_EQ(a.cutter_normal_stiffness, b.cutter_normal_stiffness);
   EXPECT_EQ(a.cutter_kn_ks, b.cutter_kn_ks);
   EXPECT_EQ(a.cutter_friction, b.cutter_friction);
+  EXPECT_EQ(a.pile_edge, b.pile_edge);
   EXPECT_EQ(a.provenance, b.provenance);
   EXPECT_EQ(material_fingerprint(a), material_fingerprint(b));
 }
@@ -448,6 +449,23 @@ TEST(Material, SeatingStressIsOptionalAndOnlyThenInTheFingerprint) {
       replaced(kCard, "porosity: 0.2", "porosity: 0.2\n  seating_stress_mpa: 0");
   expect_refused(zero, line_of(zero, "seating_stress_mpa: 0"), "packing.seating_stress_mpa",
                  "must be > 0");
+}
+
+// The pile's edge the mud loads the face debris up to (a fitted value, E32): absent it is
+// 0, and neither the written card nor the fingerprint (so no job identity) mentions it.
+TEST(Material, ThePileEdgeIsOptionalAndOnlyThenInTheFingerprint) {
+  const Material plain = parse_material(kCard, "card.yaml");
+  EXPECT_EQ(plain.pile_edge, 0.0);
+  EXPECT_EQ(material_fingerprint(plain).find("pile_edge"), std::string::npos);
+  EXPECT_EQ(material_to_yaml(plain).find("pile_edge"), std::string::npos);
+  const std::string with = std::string(kCard) + "cutter_contact:\n  pile_edge_mm: 1.25\n";
+  const Material edged = parse_material(with, "card.yaml");
+  EXPECT_DOUBLE_EQ(edged.pile_edge, 1.25e-3);
+  EXPECT_NE(material_fingerprint(edged), material_fingerprint(plain));
+  expect_same(parse_material(material_to_yaml(edged), "written.yaml"), edged);
+  const std::string below = std::string(kCard) + "cutter_contact:\n  pile_edge_mm: -0.5\n";
+  expect_refused(below, line_of(below, "pile_edge_mm"), "cutter_contact.pile_edge_mm",
+                 "must be >= 0");
 }
 
 TEST(Material, AcceptsEdgeValues) {

@@ -12,6 +12,7 @@
 #include "core/cutting/cutter_calibration.h"
 #include "core/io/file_publish.h"
 #include "core/lab/calibration.h"
+#include "core/rock/specimen_generation.h"
 
 namespace rockcut::cli {
 
@@ -51,6 +52,7 @@ void write_card(const Material& m, const std::string& out) {
 nlohmann::ordered_json cutter_evaluation_json(const CuttingTarget& t, const CutterEvaluation& e) {
   nlohmann::ordered_json j;
   j["friction"] = e.friction;
+  if (t.fit == "pile_edge") j["pile_edge_mm"] = e.pile_edge * 1e3;
   for (std::size_t i = 0; i < t.points.size(); ++i) {
     const std::string at =
         fmt::format("p{:g}_doc{:g}", t.points[i].confinement * 1e-6, t.points[i].doc * 1e3);
@@ -62,8 +64,8 @@ nlohmann::ordered_json cutter_evaluation_json(const CuttingTarget& t, const Cutt
   return j;
 }
 
-// `--target` of kind cutting: the cutter-rock friction of a calibrated rock card, fitted
-// on the target's reference points (core/cutting/cutter_calibration.h).
+// `--target` of kind cutting: the cutter-rock friction of a calibrated rock card, or the
+// pile's edge, fitted on the target's reference points (core/cutting/cutter_calibration.h).
 void run_cutting(const CalibrateArgs& a, OutputFormat f) {
   const CuttingTarget t = load_cutting_target(a.target);
   const std::string start_card = a.start.empty() ? "vosges-" + a.dim : a.start;
@@ -75,32 +77,38 @@ void run_cutting(const CalibrateArgs& a, OutputFormat f) {
                                  a.target, t.cutter.shape, cutter_dim, start_card, start.dim));
   CutterCalibrationOptions o;
   o.max_evaluations = std::min(a.max_evaluations, 20);
+  // The evaluations cut the same specimens: packed once, as a campaign's jobs share them.
+  o.cache_dir = default_specimen_cache_dir();
+  const bool edge = t.fit == "pile_edge";
   o.on_evaluation = [&](const CutterEvaluation& e, int n) {
     std::string pts;
     for (std::size_t i = 0; i < t.points.size(); ++i)
       pts += fmt::format("; {:g} MPa {:g} mm: E {:.0f} MPa (ref {:.0f}), M {:.2f} (ref {:.2f})",
                          t.points[i].confinement * 1e-6, t.points[i].doc * 1e3, e.e[i] * 1e-6,
                          t.points[i].e * 1e-6, e.m[i], t.points[i].m);
-    spdlog::info("evaluation {}: friction {:.4f} -> J {:.4f}{}, {:.0f} s", n, e.friction,
-                 e.objective, pts, e.wall_s);
+    spdlog::info("evaluation {}: {} {:.4f}{} -> J {:.4f}{}, {:.0f} s", n,
+                 edge ? "pile edge" : "friction", edge ? e.pile_edge * 1e3 : e.friction,
+                 edge ? " mm" : "", e.objective, pts, e.wall_s);
   };
-  const CutterCalibrationResult r = calibrate_cutter_friction(start, t, o);
+  const CutterCalibrationResult r = calibrate_cutter_contact(start, t, o);
   Material m = r.material;
   if (!a.name.empty()) m.name = a.name;
   std::string seeds;
   for (auto s : t.seeds) seeds += (seeds.empty() ? "" : ",") + std::to_string(s);
-  m.provenance["cutter_calibrated_by"] =
+  // The edge's provenance sits beside the friction's: the card keeps both fits.
+  const std::string key = edge ? "pile_edge_" : "cutter_";
+  m.provenance[key + "calibrated_by"] =
       fmt::format("rockcut calibrate --target {} --start {} (rockcut {}, commit {})", a.target,
                   start_card, kVersion, git_commit());
-  m.provenance["cutter_target"] = fmt::format("{}: {}", t.name, t.source);
+  m.provenance[key + "target"] = fmt::format("{}: {}", t.name, t.source);
   std::string achieved;
   for (std::size_t i = 0; i < t.points.size(); ++i)
     achieved += fmt::format(
         "{}{:g} MPa / {:g} mm: E {:.1f} +- {:.1f} MPa (ref {:g}), M {:.3f} +- {:.3f} (ref {:g})",
         i ? "; " : "", t.points[i].confinement * 1e-6, t.points[i].doc * 1e3, r.best.e[i] * 1e-6,
         r.best.e_sd[i] * 1e-6, t.points[i].e * 1e-6, r.best.m[i], r.best.m_sd[i], t.points[i].m);
-  m.provenance["cutter_achieved"] = achieved + fmt::format(" (mean +- sd over seeds {})", seeds);
-  m.provenance["cutter_protocol"] = fmt::format(
+  m.provenance[key + "achieved"] = achieved + fmt::format(" (mean +- sd over seeds {})", seeds);
+  m.provenance[key + "protocol"] = fmt::format(
       "fidelity {}, seeds {}, {} {} cutter, back rake {:g}, side rake {:g}, mud loads {}, mud on "
       "the cutter {}; "
       "{} evaluations; {}",
@@ -111,6 +119,7 @@ void run_cutting(const CalibrateArgs& a, OutputFormat f) {
   nlohmann::ordered_json j;
   j["card"] = out;
   j["friction"] = r.best.friction;
+  if (edge) j["pile_edge_mm"] = r.best.pile_edge * 1e3;
   j["evaluations"] = r.history.size();
   j["wall_s"] = r.wall_s;
   j["best"] = cutter_evaluation_json(t, r.best);
@@ -192,8 +201,8 @@ void add_calibrate_command(CLI::App& app) {
   auto args = std::make_shared<CalibrateArgs>();
   CLI::App* c = app.add_subcommand(
       "calibrate",
-      "search micro-properties that match lab targets, or the cutter-rock friction that matches "
-      "reference cuts (--target cutting-vosges)");
+      "search micro-properties that match lab targets, or the cutter-rock friction (or the "
+      "pile's edge) that matches reference cuts (--target cutting-vosges)");
   c->add_option("--target", args->target,
                 "target set (materials/targets/) or YAML file: lab-vosges, or cutting-vosges (the "
                 "cutter contact of the --start card, default vosges-<dim>)")

@@ -58,7 +58,7 @@ CuttingTarget load_cutting_target(const std::string& name_or_path) {
   if (!root.IsMap()) throw std::runtime_error(path + ": a cutting target is a map");
   only_keys(path, root, "",
             {"name", "kind", "source", "held_out", "cutter", "fidelity", "confinement_loads",
-             "cutter_mud", "seeds", "friction_range", "points"});
+             "cutter_mud", "seeds", "fit", "friction_range", "pile_edge_range_mm", "points"});
   if (!root["kind"] || root["kind"].as<std::string>() != "cutting")
     refuse(path, root, "kind", "must be 'cutting' (lab targets go to --target lab-...)");
   CuttingTarget t;
@@ -101,6 +101,26 @@ CuttingTarget load_cutting_target(const std::string& name_or_path) {
     if (!(t.friction_min >= 0.0 && t.friction_max > t.friction_min))
       refuse(path, r, "friction_range", "needs 0 <= min < max");
   }
+  if (const YAML::Node f = root["fit"]) {
+    t.fit = f.as<std::string>();
+    if (t.fit != "friction" && t.fit != "pile_edge")
+      refuse(path, f, "fit", "friction or pile_edge");
+  }
+  if (const YAML::Node r = root["pile_edge_range_mm"]) {
+    if (t.fit != "pile_edge") refuse(path, r, "pile_edge_range_mm", "only with fit: pile_edge");
+    if (!r.IsSequence() || r.size() != 2) refuse(path, r, "pile_edge_range_mm", "[min, max]");
+    t.pile_edge_min = r[0].as<double>() * 1e-3;
+    t.pile_edge_max = r[1].as<double>() * 1e-3;
+    if (!(t.pile_edge_min >= 0.0 && t.pile_edge_max > t.pile_edge_min))
+      refuse(path, r, "pile_edge_range_mm", "needs 0 <= min < max");
+  }
+  if (t.fit == "pile_edge") {
+    if (!root["pile_edge_range_mm"])
+      refuse(path, root["fit"], "pile_edge_range_mm", "fit: pile_edge needs the range to search");
+    if (t.confinement_loads != "permeable-pile-centres")
+      refuse(path, root["fit"], "fit",
+             "pile_edge needs confinement_loads: permeable-pile-centres (the rule it belongs to)");
+  }
   const YAML::Node pts = root["points"];
   if (!pts || !pts.IsSequence() || pts.size() == 0)
     refuse(path, root, "points", "a list of reference points");
@@ -133,17 +153,22 @@ double cutting_objective(const CuttingTarget& t, const std::vector<double>& e,
   return j;
 }
 
-CutterCalibrationResult calibrate_cutter_friction(const Material& card, const CuttingTarget& t,
-                                                  const CutterCalibrationOptions& o) {
+Material with_cutting_parameter(const Material& card, const CuttingTarget& t, double x) {
+  Material m = card;
+  (t.fit == "pile_edge" ? m.pile_edge : m.cutter_friction) = x;
+  return m;
+}
+
+CutterCalibrationResult calibrate_cutter_contact(const Material& card, const CuttingTarget& t,
+                                                 const CutterCalibrationOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   CutterCalibrationResult out;
   const std::size_t np = t.points.size(), ns = t.seeds.size();
-  auto evaluate = [&](double mu) {
+  auto evaluate = [&](double x) {
+    const Material m = with_cutting_parameter(card, t, x);
     for (const CutterEvaluation& e : out.history)
-      if (e.friction == mu) return e.objective;
+      if (e.friction == m.cutter_friction && e.pile_edge == m.pile_edge) return e.objective;
     const auto te = std::chrono::steady_clock::now();
-    Material m = card;
-    m.cutter_friction = mu;
     std::vector<double> e(np * ns), a(np * ns);
     // One cut a task, one thread each: the results do not depend on the thread count.
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
@@ -168,7 +193,8 @@ CutterCalibrationResult calibrate_cutter_friction(const Material& card, const Cu
       a[k] = pr.metrics.ft_mean / pr.metrics.fn_mean;
     });
     CutterEvaluation ev;
-    ev.friction = mu;
+    ev.friction = m.cutter_friction;
+    ev.pile_edge = m.pile_edge;
     for (std::size_t i = 0; i < np; ++i) {
       double se = 0, sm = 0, qe = 0, qm = 0;
       for (std::size_t s = 0; s < ns; ++s) se += e[i * ns + s], sm += a[i * ns + s];
@@ -187,14 +213,18 @@ CutterCalibrationResult calibrate_cutter_friction(const Material& card, const Cu
     return ev.objective;
   };
   // Brent's method: golden sections and parabolic steps, to about 1/64 of the range.
-  std::uintmax_t iterations = static_cast<std::uintmax_t>(std::max(3, o.max_evaluations));
-  boost::math::tools::brent_find_minima(evaluate, t.friction_min, t.friction_max, 7, iterations);
+  // It evaluates once before its iterations, one evaluation each: max_evaluations in all.
+  std::uintmax_t iterations = static_cast<std::uintmax_t>(std::max(3, o.max_evaluations) - 1);
+  boost::math::tools::brent_find_minima(evaluate, t.fit_min(), t.fit_max(), 7, iterations);
   out.best = out.history.front();
   for (const CutterEvaluation& e : out.history)
     if (e.objective < out.best.objective) out.best = e;
   out.material = card;
   out.material.cutter_friction = out.best.friction;
-  out.optimiser = "Brent's minimisation (Boost.Math brent_find_minima, 7 bits) on the friction";
+  out.material.pile_edge = out.best.pile_edge;
+  out.optimiser =
+      fmt::format("Brent's minimisation (Boost.Math brent_find_minima, 7 bits) on the {}",
+                  t.fit == "pile_edge" ? "pile's edge" : "friction");
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

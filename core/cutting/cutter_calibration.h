@@ -3,11 +3,14 @@
 // calibration, it fits only what the study leaves free, on a named subset of the
 // reference cuts, and every other point stays held out for validation.
 //
-// The friction mu is found by Brent's minimisation (Boost.Math) of
-//   J(mu) = sum over the target points of ln(E/E_ref)^2 + ln(M/M_ref)^2,
+// The target's free parameter x (`fit`: the friction mu, or the pile's edge, the height
+// up to which the mud loads the debris on the face, E30-E32) is found by Brent's
+// minimisation (Boost.Math) of
+//   J(x) = sum over the target points of ln(E/E_ref)^2 + ln(M/M_ref)^2,
 // E and M the means over the target's seeds. The seeds are the same at every
 // evaluation (the packing and bond strengths do not depend on the cutter contact), so
-// J is one deterministic function of mu and the search is reproducible.
+// J is one deterministic function of x and the search is reproducible. The other
+// parameter stays the card's.
 #pragma once
 
 #include <functional>
@@ -34,8 +37,13 @@ struct CuttingTarget {
   std::string confinement_loads = kDefaultConfinementLoads;  // CutJob's, of the fitting cuts
   std::string cutter_mud = "none";                           // likewise
   std::vector<std::uint64_t> seeds = {1, 2, 3};
+  std::string fit = "friction";  // or "pile_edge" (needs the permeable-pile-centres rule)
   double friction_min = 0.0, friction_max = 0.6;
+  double pile_edge_min = 0.0, pile_edge_max = 0.0;  // m, `pile_edge_range_mm`
   std::vector<CuttingTargetPoint> points;
+  // The range of the fitted parameter (SI).
+  double fit_min() const { return fit == "pile_edge" ? pile_edge_min : friction_min; }
+  double fit_max() const { return fit == "pile_edge" ? pile_edge_max : friction_max; }
 };
 
 // materials/targets/<name>.yaml or a file; errors name the file, key and line.
@@ -45,6 +53,7 @@ bool is_cutting_target(const std::string& name_or_path);
 
 struct CutterEvaluation {
   double friction = 0.0;
+  double pile_edge = 0.0;    // m
   std::vector<double> e, m;  // per target point: means over the seeds
   std::vector<double> e_sd, m_sd;
   double objective = 0.0;
@@ -59,7 +68,7 @@ struct CutterCalibrationOptions {
 };
 
 struct CutterCalibrationResult {
-  Material material;  // the card with the fitted friction
+  Material material;  // the card with the fitted parameter
   CutterEvaluation best;
   std::vector<CutterEvaluation> history;
   std::string optimiser;
@@ -70,7 +79,10 @@ struct CutterCalibrationResult {
 double cutting_objective(const CuttingTarget& t, const std::vector<double>& e,
                          const std::vector<double>& m);
 
-CutterCalibrationResult calibrate_cutter_friction(const Material& card, const CuttingTarget& t,
-                                                  const CutterCalibrationOptions& o);
+// The card with its fitted parameter applied: x is the friction or the edge (m).
+Material with_cutting_parameter(const Material& card, const CuttingTarget& t, double x);
+
+CutterCalibrationResult calibrate_cutter_contact(const Material& card, const CuttingTarget& t,
+                                                 const CutterCalibrationOptions& o);
 
 }  // namespace rockcut

@@ -92,6 +92,11 @@ bool in_debris_pile(double z, double radius, double surface, bool by_centre, dou
   return by_centre ? z > surface + edge : z - radius > surface;
 }
 
+double effective_pile_edge(const CutJob& job) {
+  if (job.confinement_loads != "permeable-pile-centres") return job.pile_edge;
+  return job.pile_edge > 0.0 ? job.pile_edge : job.material.pile_edge;
+}
+
 bool is_cutter_mud(const std::string& name) {
   return name == "none" || name == "uncovered" || name == "pile";
 }
@@ -118,7 +123,7 @@ void validate_job(const CutJob& job) {
   if (!is_confinement_loads(job.confinement_loads))
     throw std::invalid_argument(std::string("confinement_loads: must be ") +
                                 kConfinementLoadsValues);
-  if (!(job.pile_edge >= 0.0 && job.pile_edge < height))
+  if (!(job.pile_edge >= 0.0 && effective_pile_edge(job) < height))
     throw std::invalid_argument(
         fmt::format("pile_edge_mm: must lie in [0, {:g}) mm, the block height", height * 1e3));
   if (job.pile_edge > 0.0 && job.confinement_loads != "permeable-pile-centres")
@@ -309,6 +314,7 @@ class CutTest {
     length_ = block.length;
     width_ = block.width;
     height_ = block.height;
+    pile_edge_ = effective_pile_edge(job_);
     cut_length_ = block.cut_length;
     min_radius_ = block.material.radius_min;
     const double doc_max = block.doc_max;
@@ -403,7 +409,7 @@ class CutTest {
   // piled on the face, which the pile's mud options and the pile's sensor act on
   // (docs/cutting-experiments.md, E5-E22, E29).
   bool in_pile(const ParticleArrays& p, std::size_t i, bool by_centre = false) const {
-    return in_debris_pile(p.x[i].z(), p.radius[i], height_, by_centre, job_.pile_edge);
+    return in_debris_pile(p.x[i].z(), p.radius[i], height_, by_centre, pile_edge_);
   }
 
   void apply_confinement(Simulation<Dim>& sim, int cutter_wall) {
@@ -789,6 +795,7 @@ class CutTest {
   CutJob job_;
   const FidelityProfile& f_;
   double length_ = 0, width_ = 0, height_ = 0, cut_length_ = 0;
+  double pile_edge_ = 0;   // effective_pile_edge(job_)
   double min_radius_ = 0;  // the block's smallest grain
   std::unique_ptr<Confinement> confinement_;
   std::vector<Vec3> pressure_;

@@ -87,6 +87,7 @@ struct CutJob {
   // "permeable-pile-centres": the height (m) above the initial surface where the pile the
   // mud flows through begins. The debris below it, on the face, stays loaded: a ribbon of
   // a physical thickness, the same at every grain size (docs/cutting-experiments.md, E30).
+  // 0: the card's (Material::pile_edge, fitted by rockcut calibrate), itself 0 by default.
   double pile_edge = 0.0;
   // "compacted": neighbours within this fraction of the smallest grain radius count as
   // touching (0: real contacts only; at most the Verlet skin, a quarter of it).
@@ -115,6 +116,8 @@ bool is_confinement_loads(const std::string& name);
 // Whether a grain at height z (centre) and radius r is debris piled above the initial
 // surface at `surface`: wholly above it, or by_centre, its centre more than `edge` above it.
 bool in_debris_pile(double z, double radius, double surface, bool by_centre, double edge = 0.0);
+// The pile's edge a job cuts with: its own, else its card's, for the centres rule only.
+double effective_pile_edge(const CutJob& job);
 inline constexpr const char* kConfinementLoadsValues =
     "touching, bonded, below-surface, permeable-pile, permeable-pile-centres or compacted";
 

@@ -467,13 +467,17 @@ void read_damping(const Section& root, Material& m) {
 
 void read_cutter_contact(const Section& root, Material& m) {
   if (root.find("cutter_contact") != nullptr) {
-    const Section w = root.sub("cutter_contact", {"normal_stiffness_n_per_m", "kn_ks", "friction"});
+    const Section w = root.sub("cutter_contact",
+                               {"normal_stiffness_n_per_m", "kn_ks", "friction", "pile_edge_mm"});
     const Number kn = w.number_or("normal_stiffness_n_per_m", kUnit, m.cutter_normal_stiffness);
     w.check("normal_stiffness_n_per_m", kn, kn.si > 0.0, "must be > 0");
     const Number knks = w.number_or("kn_ks", kUnit, m.cutter_kn_ks);
     w.check("kn_ks", knks, knks.si > 0.0, "must be > 0");
     const Number mu = w.number_or("friction", kUnit, m.cutter_friction);
     w.check("friction", mu, mu.si >= 0.0, "must be >= 0");
+    const Number edge = w.number_or("pile_edge_mm", kMm, m.pile_edge);
+    w.check("pile_edge_mm", edge, edge.si >= 0.0, "must be >= 0 (above the surface)");
+    m.pile_edge = edge.si;
     m.cutter_normal_stiffness = kn.si;
     m.cutter_kn_ks = knks.si;
     m.cutter_friction = mu.si;
@@ -606,6 +610,7 @@ std::string material_to_yaml(const Material& m) {
   y += fmt::format("  normal_stiffness_n_per_m: {}\n", num(m.cutter_normal_stiffness, kUnit));
   y += fmt::format("  kn_ks: {}\n", num(m.cutter_kn_ks, kUnit));
   y += fmt::format("  friction: {}\n", num(m.cutter_friction, kUnit));
+  if (m.pile_edge > 0.0) y += fmt::format("  pile_edge_mm: {}\n", num(m.pile_edge, kMm));
   if (!m.provenance.empty()) {
     y += "provenance:\n";
     for (const auto& [key, value] : m.provenance) {
@@ -632,7 +637,8 @@ std::string material_fingerprint(const Material& m) {
          (m.cutting_damping >= 0.0 ? fmt::format(" cutting_damping={}", m.cutting_damping) : "") +
          (m.seating_stress != kDefaultSeatingStress
               ? fmt::format(" seating_stress={}", m.seating_stress)
-              : "");
+              : "") +
+         (m.pile_edge > 0.0 ? fmt::format(" pile_edge={}", m.pile_edge) : "");
 }
 
 SimulationParams simulation_params(const Material& m) {

@@ -58,6 +58,11 @@ struct Material {
   double cutter_normal_stiffness = 1.0e8;
   double cutter_kn_ks = 1.0;
   double cutter_friction = 0.4;
+  // Height (m) above the initial surface up to which the mud keeps loading the debris on
+  // the cutter face, for confinement_loads permeable-pile-centres when the job sets none
+  // (CutJob::pile_edge). Not given by the study: fitted like the friction
+  // (rockcut calibrate, `fit: pile_edge`; docs/cutting-experiments.md, E30-E32). 0: none.
+  double pile_edge = 0.0;
 
   // Free-form provenance (calibration targets, achieved values, source).
   std::map<std::string, std::string> provenance;
