@@ -67,7 +67,7 @@ TEST_F(CutterCalibration, ThePileEdgeTargetFitsOnlyTheEdgeOnTheSameSubset) {
   EXPECT_EQ(t.confinement_loads, "permeable-pile-centres");
   EXPECT_EQ(t.fidelity, "standard");
   EXPECT_DOUBLE_EQ(t.fit_min(), 0.25e-3);
-  EXPECT_DOUBLE_EQ(t.fit_max(), 2.25e-3);
+  EXPECT_DOUBLE_EQ(t.fit_max(), 2.0e-3);
   EXPECT_EQ(f.fit_max(), f.friction_max);
   expect_same_points(t, f);
   Material card;
@@ -78,6 +78,31 @@ TEST_F(CutterCalibration, ThePileEdgeTargetFitsOnlyTheEdgeOnTheSameSubset) {
   const Material rubbed = with_cutting_parameter(card, f, 0.3);
   EXPECT_EQ(rubbed.cutter_friction, 0.3);
   EXPECT_EQ(rubbed.pile_edge, 0.0);
+}
+
+// The search closes in on the minimum within its budget on either range, not stopping at
+// its first evaluation: a parabola with its minimum at 1.1 mm (the edge, a range of
+// 1.75e-3 m) and at 0.3 (the friction).
+TEST_F(CutterCalibration, TheSearchClosesInOnTheMinimumOfEitherParameter) {
+  for (const auto& [name, best] :
+       {std::pair{"cutting-vosges-pile-edge", 1.1e-3}, std::pair{"cutting-vosges", 0.3}}) {
+    SCOPED_TRACE(name);
+    const CuttingTarget t = load_cutting_target(name);
+    std::vector<double> tried;
+    search_cutting_parameter(t, 8, [&, best = best](double x) {
+      tried.push_back(x);
+      return std::pow((x - best) / (t.fit_max() - t.fit_min()), 2);
+    });
+    EXPECT_GE(tried.size(), 4u);
+    EXPECT_LE(tried.size(), 8u);
+    double closest = tried.front();
+    for (double x : tried) {
+      EXPECT_GE(x, t.fit_min());
+      EXPECT_LE(x, t.fit_max());
+      if (std::abs(x - best) < std::abs(closest - best)) closest = x;
+    }
+    EXPECT_LT(std::abs(closest - best), 0.02 * (t.fit_max() - t.fit_min()));
+  }
 }
 
 TEST_F(CutterCalibration, ObjectiveIsTheSumOfSquaredLogRatios) {

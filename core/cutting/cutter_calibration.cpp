@@ -153,6 +153,18 @@ double cutting_objective(const CuttingTarget& t, const std::vector<double>& e,
   return j;
 }
 
+void search_cutting_parameter(const CuttingTarget& t, int max_evaluations,
+                              const std::function<double(double)>& objective) {
+  // Brent's method: golden sections and parabolic steps, to about 1/64 of the range.
+  // It evaluates once before its iterations, one evaluation each: max_evaluations in all.
+  std::uintmax_t iterations = static_cast<std::uintmax_t>(std::max(3, max_evaluations) - 1);
+  // Its tolerance has an absolute floor (2^-bits / 4): the edge is searched in mm, not
+  // m, lest a range of 2e-3 count as found at the first evaluation.
+  const double unit = t.fit == "pile_edge" ? 1e-3 : 1.0;
+  boost::math::tools::brent_find_minima([&](double u) { return objective(u * unit); },
+                                        t.fit_min() / unit, t.fit_max() / unit, 7, iterations);
+}
+
 Material with_cutting_parameter(const Material& card, const CuttingTarget& t, double x) {
   Material m = card;
   (t.fit == "pile_edge" ? m.pile_edge : m.cutter_friction) = x;
@@ -212,10 +224,7 @@ CutterCalibrationResult calibrate_cutter_contact(const Material& card, const Cut
     if (o.on_evaluation) o.on_evaluation(ev, static_cast<int>(out.history.size()));
     return ev.objective;
   };
-  // Brent's method: golden sections and parabolic steps, to about 1/64 of the range.
-  // It evaluates once before its iterations, one evaluation each: max_evaluations in all.
-  std::uintmax_t iterations = static_cast<std::uintmax_t>(std::max(3, o.max_evaluations) - 1);
-  boost::math::tools::brent_find_minima(evaluate, t.fit_min(), t.fit_max(), 7, iterations);
+  search_cutting_parameter(t, o.max_evaluations, evaluate);
   out.best = out.history.front();
   for (const CutterEvaluation& e : out.history)
     if (e.objective < out.best.objective) out.best = e;

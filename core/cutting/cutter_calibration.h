@@ -79,6 +79,12 @@ struct CutterCalibrationResult {
 double cutting_objective(const CuttingTarget& t, const std::vector<double>& e,
                          const std::vector<double>& m);
 
+// Brent's search of the target's parameter over its range: `objective` (of the value in
+// SI) is called at most max_evaluations times, the best of them is the fit (exposed for
+// tests: the search must not stop before its budget on a range of a few mm).
+void search_cutting_parameter(const CuttingTarget& t, int max_evaluations,
+                              const std::function<double(double)>& objective);
+
 // The card with its fitted parameter applied: x is the friction or the edge (m).
 Material with_cutting_parameter(const Material& card, const CuttingTarget& t, double x);
 
