@@ -108,12 +108,18 @@ void run_cutting(const CalibrateArgs& a, OutputFormat f) {
         i ? "; " : "", t.points[i].confinement * 1e-6, t.points[i].doc * 1e3, r.best.e[i] * 1e-6,
         r.best.e_sd[i] * 1e-6, t.points[i].e * 1e-6, r.best.m[i], r.best.m_sd[i], t.points[i].m);
   m.provenance[key + "achieved"] = achieved + fmt::format(" (mean +- sd over seeds {})", seeds);
-  m.provenance[key + "protocol"] = fmt::format(
-      "fidelity {}, seeds {}, {} {} cutter, back rake {:g}, side rake {:g}, mud loads {}, mud on "
-      "the cutter {}; "
-      "{} evaluations; {}",
-      t.fidelity, seeds, t.cutter.edge, t.cutter.shape, t.cutter.back_rake_deg,
-      t.cutter.side_rake_deg, t.confinement_loads, t.cutter_mud, r.history.size(), r.optimiser);
+  m.provenance[key + "protocol"] =
+      fmt::format(
+          "fidelity {}, seeds {}, {} {} cutter, back rake {:g}, side rake {:g}, mud loads {}, mud "
+          "on "
+          "the cutter {}; "
+          "{} evaluations; {}",
+          t.fidelity, seeds, t.cutter.edge, t.cutter.shape, t.cutter.back_rake_deg,
+          t.cutter.side_rake_deg, t.confinement_loads, t.cutter_mud, r.history.size(),
+          r.optimiser) +
+      (edge ? fmt::format(" in [{:g}, {:g}] mm, the friction held at the card's {:g}",
+                          t.pile_edge_min * 1e3, t.pile_edge_max * 1e3, start.cutter_friction)
+            : fmt::format(" in [{:g}, {:g}]", t.friction_min, t.friction_max));
   const std::string out = a.out.empty() ? results_dir() + "/" + m.name + ".yaml" : a.out;
   write_card(m, out);
   nlohmann::ordered_json j;
