@@ -110,10 +110,8 @@ void run_cutting(const CalibrateArgs& a, OutputFormat f) {
   m.provenance[key + "achieved"] = achieved + fmt::format(" (mean +- sd over seeds {})", seeds);
   m.provenance[key + "protocol"] =
       fmt::format(
-          "fidelity {}, seeds {}, {} {} cutter, back rake {:g}, side rake {:g}, mud loads {}, mud "
-          "on "
-          "the cutter {}; "
-          "{} evaluations; {}",
+          "fidelity {}, seeds {}, {} {} cutter, back rake {:g}, side rake {:g}, mud loads {}, "
+          "mud on the cutter {}; {} evaluations; {}",
           t.fidelity, seeds, t.cutter.edge, t.cutter.shape, t.cutter.back_rake_deg,
           t.cutter.side_rake_deg, t.confinement_loads, t.cutter_mud, r.history.size(),
           r.optimiser) +

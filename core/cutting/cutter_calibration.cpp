@@ -94,13 +94,15 @@ CuttingTarget load_cutting_target(const std::string& name_or_path) {
     t.seeds.clear();
     for (const auto& v : s) t.seeds.push_back(v.as<std::uint64_t>());
   }
-  if (const YAML::Node r = root["friction_range"]) {
-    if (!r.IsSequence() || r.size() != 2) refuse(path, r, "friction_range", "[min, max]");
-    t.friction_min = r[0].as<double>();
-    t.friction_max = r[1].as<double>();
-    if (!(t.friction_min >= 0.0 && t.friction_max > t.friction_min))
-      refuse(path, r, "friction_range", "needs 0 <= min < max");
-  }
+  // A search range [min, max] with 0 <= min < max, times `unit` (SI).
+  auto range = [&](const YAML::Node& r, const char* key, double unit, double& lo, double& hi) {
+    if (!r.IsSequence() || r.size() != 2) refuse(path, r, key, "[min, max]");
+    lo = r[0].as<double>() * unit;
+    hi = r[1].as<double>() * unit;
+    if (!(lo >= 0.0 && hi > lo)) refuse(path, r, key, "needs 0 <= min < max");
+  };
+  if (const YAML::Node r = root["friction_range"])
+    range(r, "friction_range", 1.0, t.friction_min, t.friction_max);
   if (const YAML::Node f = root["fit"]) {
     t.fit = f.as<std::string>();
     if (t.fit != "friction" && t.fit != "pile_edge")
@@ -108,11 +110,7 @@ CuttingTarget load_cutting_target(const std::string& name_or_path) {
   }
   if (const YAML::Node r = root["pile_edge_range_mm"]) {
     if (t.fit != "pile_edge") refuse(path, r, "pile_edge_range_mm", "only with fit: pile_edge");
-    if (!r.IsSequence() || r.size() != 2) refuse(path, r, "pile_edge_range_mm", "[min, max]");
-    t.pile_edge_min = r[0].as<double>() * 1e-3;
-    t.pile_edge_max = r[1].as<double>() * 1e-3;
-    if (!(t.pile_edge_min >= 0.0 && t.pile_edge_max > t.pile_edge_min))
-      refuse(path, r, "pile_edge_range_mm", "needs 0 <= min < max");
+    range(r, "pile_edge_range_mm", 1e-3, t.pile_edge_min, t.pile_edge_max);
   }
   if (t.fit == "pile_edge") {
     if (!root["pile_edge_range_mm"])
