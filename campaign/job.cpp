@@ -451,6 +451,9 @@ void run_cut_job(const CutJob& planned, const JobContext& ctx, JobOutcome& o) {
         "cracks_confinement", "balls_escaped", "threads", "wall_s", "specimen_key", "fidelity",
         "cutter_normal_stiffness_n_per_m", "cutter_friction"})
     o.run[k] = rec.at(k);
+  // The edge the centres rule used: the job's or, when it set none, the card's (the
+  // job's parameters alone do not say; the results view reads this).
+  if (rec.contains("pile_edge_mm")) o.run["pile_edge_mm"] = rec.at("pile_edge_mm");
   if (!ctx.out_dir.empty()) {
     const Params files = write_cut_files(job, r, ctx.out_dir);
     for (std::size_t i = 0; i < files.size(); ++i) {

@@ -219,6 +219,41 @@ defaults: {dim: 2d, fidelity: test, cut_length_mm: 3, material: card, doc_mm: 1.
   EXPECT_EQ(e_of(file("planned.db")), e_of(file("again.db")));  // the same bits
 }
 
+// The results view shows the pile's edge the cut used: the card's fitted edge when the
+// job sets none (the job's column is then empty), the job's own when it sets one.
+TEST_F(Campaign, TheResultsShowThePileEdgeTheCutUsed) {
+  namespace fs = std::filesystem;
+  const std::string cards = file("materials");
+  fs::create_directories(cards);
+  std::string card;
+  {
+    std::ifstream in(ROCKCUT_SOURCE_DIR "/materials/vosges-2d.yaml");
+    card.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const auto at = card.find("  friction: 0.4\n");
+  ASSERT_NE(at, std::string::npos);
+  card.insert(at, "  pile_edge_mm: 0.7\n");
+  std::ofstream(cards + "/edged.yaml") << card;
+  const char* yaml = R"(study: edged
+kind: cut
+defaults: {dim: 2d, fidelity: test, cut_length_mm: 3, velocity_m_s: 4, material: edged,
+           doc_mm: 1.0, confinement_mpa: 5, confinement_loads: permeable-pile-centres}
+factors:
+  pile_edge_mm: [0, 0.3]
+)";
+  const Study study = parse_study(yaml, "edged.yaml", cards);
+  ASSERT_EQ(study.jobs.size(), 2u);
+  const RunSummary r = run_study(study, file("edged.db"), options());
+  ASSERT_EQ(r.succeeded, 2u);
+  SQLite::Database d(file("edged.db"), SQLite::OPEN_READONLY);
+  SQLite::Statement q(d, "SELECT pile_edge_mm FROM v_cut_results ORDER BY pile_edge_mm");
+  ASSERT_TRUE(q.executeStep());
+  EXPECT_DOUBLE_EQ(q.getColumn(0).getDouble(), 0.3);  // the job's
+  ASSERT_TRUE(q.executeStep());
+  EXPECT_DOUBLE_EQ(q.getColumn(0).getDouble(), 0.7);  // the card's
+  EXPECT_FALSE(q.executeStep());
+}
+
 TEST_F(Campaign, ImpossibleJobsAreRefusedBeforeAnythingRuns) {
   try {
     parse_study(tiny_study("points:\n  - {doc_mm: 1.0, cut_length_mm: 90}\n"), "tiny.yaml");
