@@ -330,7 +330,14 @@ Study parse_study(const std::string& yaml_text, const std::string& file,
       throw InputError(
           fmt::format("--set {}: '{}' is a factor of {}; edit the study instead", kv, key, file));
     const YamlDocument value = parse_yaml_document(kv.substr(eq + 1), "--set " + key);
-    doc.json["defaults"][key] = value.json;
+    // A suite has no defaults of its own: it passes every override to its members.
+    if (doc.json.value("kind", "") == "suite") continue;
+    // The replicates are the study's, not a default of its jobs: the same seeds 1..N, so
+    // fewer replicates are the first jobs of more.
+    if (key == "replicates")
+      doc.json["replicates"] = value.json;
+    else
+      doc.json["defaults"][key] = value.json;
   }
   const std::vector<std::string> errors = schema_errors(doc);
   if (!errors.empty()) {

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 
 #include "campaign/replicates.h"
 #include "campaign/study.h"
@@ -108,6 +109,32 @@ TEST(Replicates, EachPointGetsWhatItsSpreadAsksForAtMostDoubledAndCappedByMax) {
   EXPECT_TRUE(std::isnan(next[1].e_ci95_pct));
 }
 
+// --set replicates=N: the study's own seeds 1..N at each point (the first jobs of a study
+// with more), a fixed count in place of a rule; a suite passes it to every member; a bad
+// count is refused by the schema, naming the key.
+TEST(Replicates, TheCommandLineSetsTheCountAndKeepsTheSeedsJobs) {
+  const Study six = parse_study(adaptive_study("6"), "a.yaml");
+  const Study three = parse_study(adaptive_study("6"), "a.yaml", "", {"replicates=3"});
+  ASSERT_EQ(six.jobs.size(), 12u);
+  ASSERT_EQ(three.jobs.size(), 6u);
+  std::set<std::string> ids;
+  for (const JobSpec& j : six.jobs) ids.insert(j.id);
+  for (const JobSpec& j : three.jobs) {
+    EXPECT_TRUE(ids.count(j.id)) << j.label();
+    EXPECT_LE(j.params.at("seed").get<int>(), 3);
+  }
+  const Study fixed = parse_study(adaptive_study("{min: 3, max: 8, precision_pct: 10}"), "a.yaml",
+                                  "", {"replicates=2"});
+  EXPECT_FALSE(fixed.replicates.adaptive());
+  EXPECT_EQ(fixed.jobs.size(), 4u);
+  try {
+    parse_study(adaptive_study("6"), "a.yaml", "", {"replicates=0"});
+    ADD_FAILURE() << "replicates=0 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("replicates"), std::string::npos) << e.what();
+  }
+}
+
 class AdaptiveCampaign : public testing_support::ScratchDirTest {};
 
 // A suite lists its jobs once: a member that grows round by round is refused by name.
@@ -121,6 +148,15 @@ TEST_F(AdaptiveCampaign, ASuiteRefusesAMemberThatChoosesItsReplicates) {
     EXPECT_NE(std::string(e.what()).find("member.yaml chooses its replicates"), std::string::npos)
         << e.what();
   }
+}
+
+// The same member in a suite run with --set replicates=N: fixed, so the suite takes it.
+TEST_F(AdaptiveCampaign, ASuitePassesTheCommandLinesReplicatesToItsMembers) {
+  std::ofstream(file("member.yaml")) << adaptive_study("{min: 3, max: 6, precision_pct: 10}");
+  std::ofstream(file("suite.yaml")) << "study: s\nkind: suite\nstudies: [member.yaml]\n";
+  const Study s = load_study(file("suite.yaml"), "", {"replicates=2", "cut_length_mm=2"});
+  ASSERT_EQ(s.jobs.size(), 4u);
+  EXPECT_EQ(s.jobs[0].params.at("cut_length_mm"), 2.0);  // a default, to every member
 }
 
 // At +-0.5 % no point of a 3 mm test cut settles: round one runs 2 a point, round two

@@ -26,6 +26,10 @@ void add_fingerprint_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_replay_stop_command(CLI::App& app);
 
+// The help of every command's --set (run, plan, prepare, submit): one meaning everywhere.
+inline constexpr const char* kSetOptionHelp =
+    "KEY=VALUE: override a default of the study, or its replicates (repeatable)";
+
 // Bad input (a file, a key, a value): exit status 2, nothing run.
 class UsageError : public std::runtime_error {
  public:

@@ -144,7 +144,7 @@ void add_plan_command(CLI::App& app) {
   plan_cmd->add_option("--db", p->db,
                        "replicates chosen from the scatter: the database whose results decide "
                        "the next round (default: the study's own)");
-  plan_cmd->add_option("--set", p->set, "KEY=VALUE: override a default of the study (repeatable)");
+  plan_cmd->add_option("--set", p->set, kSetOptionHelp);
   plan_cmd->add_option("--format", p->format, "table | json | csv")->capture_default_str();
   plan_cmd->callback([p] { plan(*p); });
 }

@@ -89,8 +89,7 @@ void add_prepare_command(CLI::App& app) {
   prepare_cmd->add_option("study", p->study, "study file (YAML)")
       ->required()
       ->check(CLI::ExistingFile);
-  prepare_cmd->add_option("--set", p->set,
-                          "KEY=VALUE: override a default of the study (repeatable)");
+  prepare_cmd->add_option("--set", p->set, kSetOptionHelp);
   prepare_cmd->add_option("--threads", p->threads, "threads per specimen (default: all cores)");
   prepare_cmd->add_option("--cache-dir", p->cache_dir,
                           "specimen cache (default $ROCKCUT_CACHE_DIR or results/specimens)");

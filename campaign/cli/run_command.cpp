@@ -96,7 +96,7 @@ void add_run_command(CLI::App& app) {
   CLI::App* run_cmd = app.add_subcommand(
       "run", "run a study's jobs into a database (resumes; skips finished jobs)");
   run_cmd->add_option("study", r->study, "study file (YAML)")->required()->check(CLI::ExistingFile);
-  run_cmd->add_option("--set", r->set, "KEY=VALUE: override a default of the study (repeatable)");
+  run_cmd->add_option("--set", r->set, kSetOptionHelp);
   run_cmd->add_option("--db", r->db, "database (default results/<study>.db)");
   run_cmd->add_option("--jobs", r->jobs, "jobs side by side (default: min(cores, jobs))");
   run_cmd->add_option("--threads-per-job", r->threads_per_job,

@@ -196,8 +196,7 @@ void add_submit_command(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   submit_cmd->add_flag("--slurm", s->slurm, "submit to Slurm (sbatch)");
-  submit_cmd->add_option("--set", s->set,
-                         "KEY=VALUE: override a default of the study (repeatable)");
+  submit_cmd->add_option("--set", s->set, kSetOptionHelp);
   submit_cmd->add_option("--db", s->db,
                          "campaign database (default results/<study>.db); the campaign "
                          "folder <db dir>/<study>-slurm/ goes beside it");
