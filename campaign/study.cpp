@@ -326,10 +326,20 @@ Study parse_study(const std::string& yaml_text, const std::string& file,
     if (eq == std::string::npos || eq == 0)
       throw InputError(fmt::format("--set '{}': expected KEY=VALUE", kv));
     const std::string key = kv.substr(0, eq);
-    if (doc.json.contains("factors") && doc.json["factors"].contains(key))
-      throw InputError(
-          fmt::format("--set {}: '{}' is a factor of {}; edit the study instead", kv, key, file));
     const YamlDocument value = parse_yaml_document(kv.substr(eq + 1), "--set " + key);
+    // A factor takes the levels given (one value or a list): the study's other factors
+    // and replicates stay, so the jobs are those of the whole study at these levels.
+    // In a zip group its lists would no longer pair: the study is to be edited there.
+    if (doc.json.contains("factors") && doc.json["factors"].contains(key)) {
+      for (const auto& group : doc.json.value("zip", Params::array()))
+        for (const auto& name : group)
+          if (name == key)
+            throw InputError(fmt::format(
+                "--set {}: '{}' is zipped with other factors of {}; edit the study instead", kv,
+                key, file));
+      doc.json["factors"][key] = value.json.is_array() ? value.json : Params::array({value.json});
+      continue;
+    }
     // A suite has no defaults of its own: it passes every override to its members.
     if (doc.json.value("kind", "") == "suite") continue;
     // The replicates are the study's, not a default of its jobs: the same seeds 1..N, so

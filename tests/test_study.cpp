@@ -88,6 +88,31 @@ TEST(StudyExpansion, ZipCountsAndPairs) {
   EXPECT_EQ(s.jobs[5].label(), "confinement_mpa=20, doc_mm=1.5, cutter=worn");
 }
 
+// --set on a factor gives it the levels named (a value or a list): the same jobs as the
+// whole study's at those levels; a zipped factor is refused, naming the key.
+TEST(StudyExpansion, TheCommandLineNarrowsAFactorToTheLevelsItNames) {
+  const Study whole = parse(kStudy);
+  std::set<std::string> ids;
+  for (const JobSpec& j : whole.jobs) ids.insert(j.id);
+  const Study one = parse_study(kStudy, "s.yaml", "", {"confinement_mpa=20"});
+  ASSERT_EQ(one.jobs.size(), 4u);
+  for (const JobSpec& j : one.jobs) {
+    EXPECT_TRUE(ids.count(j.id)) << j.label();
+    EXPECT_EQ(j.params.at("confinement_mpa"), 20.0);
+  }
+  EXPECT_EQ(parse_study(kStudy, "s.yaml", "", {"confinement_mpa=[0, 20]"}).jobs.size(), 8u);
+  // A level the study did not have is a level like the others.
+  EXPECT_EQ(parse_study(kStudy, "s.yaml", "", {"doc_mm=2"}).jobs[0].params.at("doc_mm"), 2.0);
+  const std::string zipped = replaced(kStudy, "doc_mm: [0.5, 1.0]", "doc_mm: [0.5, 1.0, 1.5]") +
+                             "zip:\n  - [confinement_mpa, doc_mm]\n";
+  try {
+    parse_study(zipped, "s.yaml", "", {"doc_mm=1.0"});
+    ADD_FAILURE() << "a zipped factor was narrowed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'doc_mm' is zipped"), std::string::npos) << e.what();
+  }
+}
+
 TEST(StudyExpansion, ExcludeRulesDropMatchingPoints) {
   const Study one = parse(std::string(kStudy) + "exclude:\n  - {cutter: worn, doc_mm: 0.5}\n");
   EXPECT_EQ(one.jobs.size(), 12u - 3u);

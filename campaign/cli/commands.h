@@ -28,7 +28,8 @@ void add_replay_stop_command(CLI::App& app);
 
 // The help of every command's --set (run, plan, prepare, submit): one meaning everywhere.
 inline constexpr const char* kSetOptionHelp =
-    "KEY=VALUE: override a default of the study, or its replicates (repeatable)";
+    "KEY=VALUE: override a default of the study, give a factor the levels named, or set the "
+    "replicates (repeatable)";
 
 // Bad input (a file, a key, a value): exit status 2, nothing run.
 class UsageError : public std::runtime_error {
