@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <string>
 #include <vector>
@@ -16,6 +17,12 @@
 #include "core/engine/simulation.h"
 
 namespace rockcut::testing_support {
+
+// A whole text file (a material card, a report) as one string.
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 // A fresh folder for each test, removed afterwards.
 class ScratchDirTest : public ::testing::Test {

@@ -138,11 +138,7 @@ TEST_F(Campaign, AFailingJobIsRecordedAndTheOthersFinish) {
   const std::string cards = file("materials");
   fs::create_directories(cards);
   fs::copy_file(ROCKCUT_SOURCE_DIR "/materials/vosges-2d.yaml", cards + "/stable.yaml");
-  std::string text;
-  {
-    std::ifstream in(cards + "/stable.yaml");
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::string text = testing_support::read_text(cards + "/stable.yaml");
   const auto at = text.find("density_kg_m3: 2650");
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 19, "density_kg_m3: 0.01");
@@ -187,11 +183,7 @@ TEST_F(Campaign, AJobRunsTheCardItWasPlannedWith) {
   fs::create_directories(cards);
   const std::string card = cards + "/card.yaml";
   fs::copy_file(ROCKCUT_SOURCE_DIR "/materials/vosges-2d.yaml", card);
-  std::string original;
-  {
-    std::ifstream in(card);
-    original.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  const std::string original = testing_support::read_text(card);
   const char* yaml = R"(study: one-card
 kind: cut
 defaults: {dim: 2d, fidelity: test, cut_length_mm: 3, material: card, doc_mm: 1.0}
@@ -225,11 +217,7 @@ TEST_F(Campaign, TheResultsShowThePileEdgeTheCutUsed) {
   namespace fs = std::filesystem;
   const std::string cards = file("materials");
   fs::create_directories(cards);
-  std::string card;
-  {
-    std::ifstream in(ROCKCUT_SOURCE_DIR "/materials/vosges-2d.yaml");
-    card.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::string card = testing_support::read_text(ROCKCUT_SOURCE_DIR "/materials/vosges-2d.yaml");
   const auto at = card.find("  friction: 0.4\n");
   ASSERT_NE(at, std::string::npos);
   card.insert(at, "  pile_edge_mm: 0.7\n");
