@@ -117,8 +117,9 @@ target_link_libraries(rockcut_lab PUBLIC rockcut_rock NLopt::nlopt_cxx)
 rockcut_room(rockcut_cutting core/cutting)
 target_link_libraries(rockcut_cutting PUBLIC rockcut_rock)
 
-# The study schema and the database migrations, compiled into the binary.
+# The study schema, the database migrations and views, compiled into the binary.
 file(READ ${CMAKE_SOURCE_DIR}/schemas/study.schema.json ROCKCUT_STUDY_SCHEMA)
+file(READ ${CMAKE_SOURCE_DIR}/schemas/views.sql ROCKCUT_DB_VIEWS)
 file(GLOB ROCKCUT_DB_MIGRATIONS ${CMAKE_SOURCE_DIR}/schemas/db/*.sql)
 list(SORT ROCKCUT_DB_MIGRATIONS)
 set(ROCKCUT_DB_MIGRATIONS_CODE "")
@@ -128,7 +129,8 @@ foreach(f ${ROCKCUT_DB_MIGRATIONS})
   string(APPEND ROCKCUT_DB_MIGRATIONS_CODE "    {\"${_name}\", R\"rockcut_sql(${_sql})rockcut_sql\"},\n")
 endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-  ${CMAKE_SOURCE_DIR}/schemas/study.schema.json ${ROCKCUT_DB_MIGRATIONS} ${CMAKE_SOURCE_DIR}/schemas/db)
+  ${CMAKE_SOURCE_DIR}/schemas/study.schema.json ${CMAKE_SOURCE_DIR}/schemas/views.sql
+  ${ROCKCUT_DB_MIGRATIONS} ${CMAKE_SOURCE_DIR}/schemas/db)
 configure_file(campaign/schemas.h.in ${CMAKE_BINARY_DIR}/generated/campaign/schemas.h @ONLY)
 
 rockcut_room(rockcut_campaign campaign)

@@ -135,18 +135,27 @@ int CampaignStore::latest_schema_version() {
 int CampaignStore::schema_version() { return db_.execAndGet("PRAGMA user_version").getInt(); }
 
 void CampaignStore::migrate() {
-  const int have = schema_version();
   const int want = latest_schema_version();
-  if (have > want)
-    throw std::runtime_error(fmt::format(
+  const auto newer = [&](int have) {
+    return std::runtime_error(fmt::format(
         "{}: database schema version {} is newer than this rockcut's ({}); use a newer rockcut",
         path_, have, want));
+  };
+  const int found = schema_version();
+  if (found > want) throw newer(found);
+  if (found == want) return;  // no write lock taken on an up-to-date database
+  // One write transaction, the version read again inside it (another process may have
+  // migrated meanwhile): a database is at a version with that version's views, or untouched.
+  SQLite::Transaction t(db_, SQLite::TransactionBehavior::IMMEDIATE);
+  const int have = schema_version();
+  if (have > want) throw newer(have);
+  if (have == want) return;
   for (int v = have; v < want; ++v) {
-    SQLite::Transaction t(db_);
     db_.exec(std::string(kDatabaseMigrations[v].second));
     db_.exec(fmt::format("PRAGMA user_version = {}", v + 1));
-    t.commit();
   }
+  db_.exec(std::string(kDatabaseViews));
+  t.commit();
 }
 
 int CampaignStore::register_study(const Study& study, const std::vector<double>& cost) {

@@ -75,6 +75,18 @@ TEST_F(Campaign, AnOlderDatabaseKeepsItsResultsThroughTheMigrations) {
   // Jobs from before the slab setup existed were block cuts.
   EXPECT_EQ(s.db().execAndGet("SELECT setup FROM v_cut_results WHERE job_id = 'a1'").getString(),
             "block");
+  // The views are this rockcut's (schemas/views.sql), as in a database made new today.
+  const auto views = [](SQLite::Database& d) {
+    std::vector<std::string> sql;
+    SQLite::Statement q(d,
+                        "SELECT name || ': ' || sql FROM sqlite_master WHERE type = 'view' "
+                        "ORDER BY name");
+    while (q.executeStep()) sql.push_back(q.getColumn(0).getString());
+    return sql;
+  };
+  CampaignStore fresh(file("fresh.db"));
+  EXPECT_EQ(views(s.db()), views(fresh.db()));
+  EXPECT_EQ(views(fresh.db()).size(), 3u);
 }
 
 TEST_F(Campaign, SnapshotsAreRecordedPerPassAndExist) {

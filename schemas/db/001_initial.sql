@@ -88,31 +88,4 @@ CREATE TABLE job_files (
   PRIMARY KEY (job_id, kind, pass)
 );
 
--- Friendly views for sqlite3 and pandas: parameters and results side by side.
-CREATE VIEW v_cut_results AS
-SELECT j.job_id, j.dim, j.material, j.fidelity, j.seed, j.cutter, j.cutter_name, j.edge,
-       j.diameter_mm, j.chamfer_angle_deg, j.chamfer_length_mm, j.wearflat_mm,
-       j.back_rake_deg, j.side_rake_deg, j.doc_mm, j.pass_count, j.velocity_m_s,
-       j.confinement_mpa, j.cut_length_mm, j.block_width_mm,
-       r.pass, r.pass_doc_mm, r.offset_mm, r.ac_mm2, r.ac_nominal_mm2,
-       r.ac_bookkeeping_face_mm2, r.ac_bookkeeping_chamfer_mm2, r.mean_doc_mm,
-       r.e_mpa, r.s_mpa, r.m, r.e_nominal_mpa, r.s_nominal_mpa,
-       r.ft_mean_n, r.ft_std_n, r.ft_max_n, r.fn_mean_n, r.fn_std_n, r.fn_max_n,
-       r.fl_mean_n, r.fl_std_n, r.cracks_tension, r.cracks_shear, r.cracks_penetration,
-       r.cracks_per_mm, r.window_begin_mm, r.window_end_mm, r.window_found,
-       p.particles, p.dt_s, p.steps AS total_steps, r.wall_s AS pass_wall_s, j.wall_s
-FROM jobs j JOIN cut_results r ON r.job_id = j.job_id LEFT JOIN job_runs p ON p.job_id = j.job_id
-WHERE j.status = 'done';
-
-CREATE VIEW v_lab_results AS
-SELECT j.job_id, j.dim, j.material, j.seed, j.test, j.sigma3_mpa, j.size_mm, j.strain_rate_per_s,
-       l.peak_stress_mpa, l.peak_deviatoric_mpa, l.strain_at_peak, l.young_modulus_gpa,
-       l.poisson_ratio, l.behaviour, l.termination, l.cracks_tension, l.cracks_shear, l.porosity,
-       p.particles, p.dt_s, p.steps, j.wall_s
-FROM jobs j JOIN lab_results l ON l.job_id = j.job_id LEFT JOIN job_runs p ON p.job_id = j.job_id
-WHERE j.status = 'done';
-
-CREATE VIEW v_jobs AS
-SELECT c.name AS study, cj.position, cj.label, j.job_id, j.kind, j.status, j.error_kind, j.error,
-       j.attempts, j.started_at, j.finished_at, j.host, j.wall_s
-FROM campaign_jobs cj JOIN campaigns c ON c.id = cj.campaign_id JOIN jobs j ON j.job_id = cj.job_id;
+-- The views: schemas/views.sql.
