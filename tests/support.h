@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,9 +19,11 @@
 
 namespace rockcut::testing_support {
 
-// A whole text file (a material card, a report) as one string.
+// A whole file (a material card, a report, a log) as one string; a missing one is an error,
+// not an empty text that a find() then fails on without saying why.
 inline std::string read_text(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open " + path);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 

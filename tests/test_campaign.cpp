@@ -413,8 +413,7 @@ void expect_stops_cleanly(const std::string& dir, int signal, const std::string&
   }
   ASSERT_TRUE(signalled) << "the run ended before a second job was running";
   waitpid(pid, &status, 0);
-  std::ifstream in(log);
-  const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string out = testing_support::read_text(log);
   ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal, not stopped:\n" << out;
   EXPECT_EQ(WEXITSTATUS(status), 128 + signal) << out;
   EXPECT_NE(out.find("stopped by " + name), std::string::npos) << out;

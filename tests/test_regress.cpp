@@ -47,8 +47,7 @@ points:
                        const std::string& key = "contact_modulus_gpa:", double factor = 1.0) {
     const std::string dir = file(name);
     std::filesystem::create_directories(dir);
-    std::ifstream in(ROCKCUT_SOURCE_DIR "/materials/vosges-2d.yaml");
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string text = testing_support::read_text(ROCKCUT_SOURCE_DIR "/materials/vosges-2d.yaml");
     const auto at = text.find(key);
     EXPECT_NE(at, std::string::npos) << key;
     const auto num = text.find_first_of("0123456789", at + key.size());
@@ -81,8 +80,7 @@ TEST_F(Regress, IdenticalRunPassesExactlyOnAnyThreadCountAndSmallChangesAreCaugh
     std::filesystem::remove(file("c.db"));
     if (factor != 1.01) continue;
     write_junit(changed, "reg", file("junit.xml"));
-    std::ifstream j(file("junit.xml"));
-    const std::string xml((std::istreambuf_iterator<char>(j)), std::istreambuf_iterator<char>());
+    const std::string xml = testing_support::read_text(file("junit.xml"));
     EXPECT_NE(xml.find("<failure"), std::string::npos);
     EXPECT_NE(xml.find("pass 1 | e_mpa | exact"), std::string::npos) << xml;
   }

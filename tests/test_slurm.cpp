@@ -429,8 +429,7 @@ TEST_F(SlurmScriptsDir, DryRunWritesScriptsThatRunTheShards) {
                        " --slurm-array 77 --slurm-tasks 0-2\n");
   const CommandResult p = run_command({"bash", sub.folder + "/scripts/prepare.sh"});
   EXPECT_EQ(p.out, "prepare " + fs::absolute(study_file).string() + " --threads 4 --set seed=2\n");
-  std::ifstream in(sub.folder + "/scripts/prepare.sh");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = testing_support::read_text(sub.folder + "/scripts/prepare.sh");
   EXPECT_NE(text.find("export ROCKCUT_CACHE_DIR=" + shell_quote(o.cache_dir) + "\n"),
             std::string::npos)
       << text;

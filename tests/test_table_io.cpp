@@ -100,8 +100,7 @@ TEST_F(TableIoTest, CsvQuotesAwkwardHeaders) {
   t.columns.push_back({"say \"hi\"", "m", {2.0}});
   const std::string path = file("q.csv");
   write_csv(t, path);
-  std::ifstream in(path);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = testing_support::read_text(path);
   EXPECT_EQ(text, "\"a,b\",\"say \"\"hi\"\" [m]\"\n1,2\n");
 }
 
@@ -260,8 +259,7 @@ TEST_F(TableIoTest, WritePlotSvgWithSecondAxis) {
   spec.series_y2 = {{"time", "alpha", ""}};
   const std::string path = file("plot.SVG");
   ASSERT_TRUE(write_plot(plottable_table(), spec, path));
-  std::ifstream in(path);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = testing_support::read_text(path);
   EXPECT_NE(text.find("<svg"), std::string::npos);
   EXPECT_NE(text.find("F_c"), std::string::npos);  // noenhanced: no subscript markup
 }

@@ -182,11 +182,7 @@ class XmlParser {
   std::size_t pos_ = 0;
 };
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open " + path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using testing_support::read_text;
 
 XmlNode parse_file(const std::string& path) { return XmlParser(read_text(path)).parse(); }
 
