@@ -257,6 +257,27 @@ TEST(Cutting, ThePileIsCountedByTheGrainsBottomOrByItsCentre) {
             in_debris_pile(s + 1.5 * r, r, s, false));
 }
 
+// The pile is counted from the rock the pass cuts: over an earlier rectangular pass's
+// groove (1 mm deep, 10 mm wide, centred at y = 2 mm) from its floor, up to the cut's end
+// (20 mm); beside the groove and beyond the cut's end from the block's top. A grain
+// resting 0.5 mm above the floor is then debris, which from the top it was not.
+TEST(Cutting, ThePileIsCountedFromTheRockThePassCuts) {
+  const double top = 8e-3, end = 20e-3, r = 0.2e-3;
+  CutterParams rect;
+  rect.shape = "rectangular";
+  rect.thickness = 10e-3;
+  const RockProfile groove = RockProfile::with_groove(top, rect, 1e-3, 2e-3);
+  EXPECT_NEAR(debris_surface_at(groove, 10e-3, 2e-3, end, top), 7e-3, 1e-15);
+  EXPECT_NEAR(debris_surface_at(groove, 10e-3, 6.9e-3, end, top), 7e-3, 1e-15);
+  EXPECT_EQ(debris_surface_at(groove, 10e-3, 7.1e-3, end, top), top);  // beside it
+  EXPECT_EQ(debris_surface_at(groove, 21e-3, 2e-3, end, top), top);    // beyond the end
+  const RockProfile flat = RockProfile::flat(top);
+  EXPECT_EQ(debris_surface_at(flat, 10e-3, 2e-3, end, top), top);  // a first pass
+  const double z = 7.5e-3;
+  EXPECT_TRUE(in_debris_pile(z, r, debris_surface_at(groove, 10e-3, 2e-3, end, top), false));
+  EXPECT_FALSE(in_debris_pile(z, r, debris_surface_at(flat, 10e-3, 2e-3, end, top), false));
+}
+
 // A pile edge belongs to the centres rule and to the block: it is refused with the other
 // rules and at or above the block's height.
 TEST(Cutting, APileEdgeIsRefusedOutsideTheCentresRuleAndTheBlock) {

@@ -92,6 +92,10 @@ bool in_debris_pile(double z, double radius, double surface, bool by_centre, dou
   return by_centre ? z > surface + edge : z - radius > surface;
 }
 
+double debris_surface_at(const RockProfile& rock, double x, double y, double cut_end, double top) {
+  return x < cut_end ? rock.height_at(y) : top;
+}
+
 double effective_pile_edge(const CutJob& job) {
   if (job.confinement_loads != "permeable-pile-centres") return job.pile_edge;
   return job.pile_edge > 0.0 ? job.pile_edge : job.material.pile_edge;
@@ -314,6 +318,7 @@ class CutTest {
     length_ = block.length;
     width_ = block.width;
     height_ = block.height;
+    surface_ = RockProfile::flat(height_);
     pile_edge_ = effective_pile_edge(job_);
     cut_length_ = block.cut_length;
     min_radius_ = block.material.radius_min;
@@ -405,11 +410,16 @@ class CutTest {
     return o;
   }
 
-  // A grain wholly above the initial surface (by_centre: its centre above it): the debris
+  // A grain wholly above the rock surface (by_centre: its centre above it): the debris
   // piled on the face, which the pile's mud options and the pile's sensor act on
-  // (docs/cutting-experiments.md, E5-E22, E29).
+  // (docs/cutting-experiments.md, E5-E22, E29). The surface is the rock this pass cuts:
+  // over an earlier pass's groove its floor, so that pass's debris left in it is debris
+  // too (E35); beyond the cut's end, where no pass went, the block's top.
   bool in_pile(const ParticleArrays& p, std::size_t i, bool by_centre = false) const {
-    return in_debris_pile(p.x[i].z(), p.radius[i], height_, by_centre, pile_edge_);
+    const Vec3& x = p.x[i];
+    const double surface =
+        debris_surface_at(surface_, x.x(), Dim::kDim == 3 ? x.y() : 0.0, cut_length_, height_);
+    return in_debris_pile(x.z(), p.radius[i], surface, by_centre, pile_edge_);
   }
 
   void apply_confinement(Simulation<Dim>& sim, int cutter_wall) {
@@ -477,6 +487,7 @@ class CutTest {
   PassResult run_pass(Simulation<Dim>& sim, const Material& m, int k, RockProfile& rock,
                       CutResult& total) {
     const auto t0 = std::chrono::steady_clock::now();
+    surface_ = rock;  // what the earlier passes left (the pile is counted from it)
     PassResult pr;
     const PassStart start = place_pass(m, k, rock, pr);
     const int wall = prepare_pass(sim, m, k, start.g, total);
@@ -795,8 +806,9 @@ class CutTest {
   CutJob job_;
   const FidelityProfile& f_;
   double length_ = 0, width_ = 0, height_ = 0, cut_length_ = 0;
-  double pile_edge_ = 0;   // effective_pile_edge(job_)
-  double min_radius_ = 0;  // the block's smallest grain
+  double pile_edge_ = 0;                          // effective_pile_edge(job_)
+  RockProfile surface_ = RockProfile::flat(0.0);  // the rock the pass cuts (run_pass)
+  double min_radius_ = 0;                         // the block's smallest grain
   std::unique_ptr<Confinement> confinement_;
   std::vector<Vec3> pressure_;
   Vec3 mud_ = Vec3::Zero();  // the mud's force on the cutter, from the last evaluation

@@ -116,6 +116,10 @@ bool is_confinement_loads(const std::string& name);
 // Whether a grain at height z (centre) and radius r is debris piled above the initial
 // surface at `surface`: wholly above it, or by_centre, its centre more than `edge` above it.
 bool in_debris_pile(double z, double radius, double surface, bool by_centre, double edge = 0.0);
+// The surface the pile is counted from at a grain's (x, y): the rock the pass cuts, the
+// profile the earlier passes left (`rock`: over a groove its floor), up to the cut's end
+// (`cut_end`, from the entry face), and beyond it, where no pass went, the block's `top`.
+double debris_surface_at(const RockProfile& rock, double x, double y, double cut_end, double top);
 // The pile's edge a job cuts with: its own, else its card's, for the centres rule only.
 double effective_pile_edge(const CutJob& job);
 inline constexpr const char* kConfinementLoadsValues =
