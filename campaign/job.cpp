@@ -284,7 +284,7 @@ Params resolve_cut_on(const Params& given, const std::string& materials_dir, Mat
   // What the mud loads is always stored: rows of physics before 2026.12.22.1 lack it and
   // were "touching" (the view reads them so); the mud on the cutter only when it is not
   // the study's convention (contact forces only), so those jobs keep their identities.
-  p["confinement_loads"] = choice(given, "confinement_loads", kDefaultConfinementLoads,
+  p["confinement_loads"] = choice(given, "confinement_loads", default_confinement_loads(m),
                                   is_confinement_loads, kConfinementLoadsValues);
   // Where the centres rule's pile begins: stored only when above the surface, so the jobs
   // of the plain centres rule keep their identities.

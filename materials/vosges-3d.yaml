@@ -24,6 +24,7 @@ cutter_contact:
   normal_stiffness_n_per_m: 1.0e8
   kn_ks: 1
   friction: 0.23504293231334267
+  pile_edge_mm: 1.3315595090389251
 provenance:
   achieved: "UCS 70.89 MPa, E 8.661 GPa, sigma1 147.42 MPa; brittle unconfined, ductile confined"
   calibrated_by: "rockcut calibrate --target lab-vosges --dim 3d (rockcut 0.1.0, commit ad297fd502f8-dirty)"
@@ -35,6 +36,10 @@ provenance:
   lab_protocol: "specimen 10 mm, seed 1, strain rate 20 /s"
   multipliers: "moduli x1.20010, strengths x1.12563, shear x1.00000"
   optimiser: "NLopt LN_SBPLX (Subplex) on ln a, ln b, ln c, after a proportional scaling step"
+  pile_edge_achieved: "10 MPa / 1 mm: E 180.7 +- 21.0 MPa (ref 205), M 1.581 +- 0.205 (ref 1.52); 30 MPa / 1 mm: E 384.2 +- 26.6 MPa (ref 387), M 1.623 +- 0.128 (ref 1.61) (mean +- sd over seeds 1,2,3)"
+  pile_edge_calibrated_by: "rockcut calibrate --target cutting-vosges-pile-edge --start vosges-3d (rockcut 0.1.0, commit 9d399b6eec46-dirty)"
+  pile_edge_protocol: "fidelity standard, seeds 1,2,3, sharp circular cutter, back rake 15, side rake 0, mud loads permeable-pile-centres, mud on the cutter none; 6 evaluations; Brent's minimisation (Boost.Math brent_find_minima, 7 bits) on the pile's edge"
+  pile_edge_target: "cutting-vosges-pile-edge: sharp_circular_sr0_br15.csv rows conf 10 and 30 MPa at DOC 1 mm (E 205 / 387 MPa, M 1.52 / 1.61)"
   start_card: "pfc-vosges-3d"
   target: "lab-vosges: UCS 71 MPa, E 8.668 GPa, sigma1 148 MPa at sigma3 20 MPa"
   within_tolerance: "yes"

@@ -294,8 +294,8 @@ TEST(JobIdentity, TheDefaultSetupIsNotStoredSoBlockJobsKeepTheirIdentities) {
 
 // The mud on the cutter is stored only off the study's convention (contact forces), so the
 // jobs that do not name it keep their identities; what the mud loads is always stored
-// (rows of earlier physics lack it and were "touching"), its default is the permeable
-// pile; both reach the job that runs.
+// (rows of earlier physics lack it and were "touching"), its default on the 3D card (which
+// carries a fitted pile edge) is the centres rule; both reach the job that runs.
 TEST(JobIdentity, TheMudOptionsReachTheJobAndTheDefaultsNamedChangeNothing) {
   struct Option {
     std::string key, fallback, other;
@@ -304,7 +304,7 @@ TEST(JobIdentity, TheMudOptionsReachTheJobAndTheDefaultsNamedChangeNothing) {
   };
   const std::vector<Option> options = {
       {"cutter_mud", "none", "pile", false, [](const CutJob& j) { return j.cutter_mud; }},
-      {"confinement_loads", "permeable-pile", "touching", true,
+      {"confinement_loads", "permeable-pile-centres", "touching", true,
        [](const CutJob& j) { return j.confinement_loads; }}};
   const Params plain = resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}});
   for (const Option& o : options) {
@@ -381,7 +381,33 @@ TEST(JobIdentity, ThePileEdgeIsStoredOnlyAboveTheSurfaceAndOnlyForTheCentresRule
   expect_refused_naming(
       {{"dim", "3d"}, {"confinement_loads", "permeable-pile-centres"}, {"pile_edge_mm", -0.1}},
       "pile_edge_mm");
-  expect_refused_naming({{"dim", "3d"}, {"pile_edge_mm", 0.5}}, "pile_edge_mm");
+  expect_refused_naming(
+      {{"dim", "3d"}, {"confinement_loads", "permeable-pile"}, {"pile_edge_mm", 0.5}},
+      "pile_edge_mm");
+  expect_refused_naming({{"dim", "2d"}, {"pile_edge_mm", 0.5}}, "pile_edge_mm");
+}
+
+// The mud's rule by default is the card's: the centres rule, with the card's edge, on a card
+// that carries one (the 3D card: the edge fitted on the calibration subset, E32); the
+// permeable pile on one without (the 2D card). A job naming another rule cuts without it.
+TEST(JobIdentity, ACardWithAPileEdgeCutsWithTheCentresRuleByDefault) {
+  const Material card3 = load_material("vosges-3d", ROCKCUT_SOURCE_DIR "/materials");
+  const Material card2 = load_material("vosges-2d", ROCKCUT_SOURCE_DIR "/materials");
+  ASSERT_GT(card3.pile_edge, 0.0);
+  ASSERT_EQ(card2.pile_edge, 0.0);
+  EXPECT_EQ(default_confinement_loads(card3), "permeable-pile-centres");
+  EXPECT_EQ(default_confinement_loads(card2), std::string(kDefaultConfinementLoads));
+  const Params three = resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}});
+  EXPECT_EQ(three.at("confinement_loads"), "permeable-pile-centres");
+  EXPECT_FALSE(three.contains("pile_edge_mm"));  // the card's, not the job's
+  EXPECT_EQ(effective_pile_edge(*resolve_job("cut", three).cut), card3.pile_edge);
+  const Params two = resolve_cut_params({{"dim", "2d"}, {"fidelity", "test"}});
+  EXPECT_EQ(two.at("confinement_loads"), "permeable-pile");
+  EXPECT_EQ(effective_pile_edge(*resolve_job("cut", two).cut), 0.0);
+  const Params plain_pile = resolve_cut_params(
+      {{"dim", "3d"}, {"fidelity", "test"}, {"confinement_loads", "permeable-pile"}});
+  EXPECT_NE(job_id(plain_pile), job_id(three));
+  EXPECT_EQ(effective_pile_edge(*resolve_job("cut", plain_pile).cut), 0.0);
 }
 
 // A block length is stored only when given (the profile's block keeps its identities),
@@ -410,7 +436,7 @@ TEST(JobIdentity, PinnedForFixedParameters) {
   const Params p = {{"kind", "cut"}, {"doc_mm", 1.0}, {"seed", 1}};
   EXPECT_EQ(job_id(p), job_id(Params::parse(p.dump())));
   EXPECT_EQ(job_id(p).size(), 16u);
-  EXPECT_EQ(job_id(p), "e356320fe5732d1c");
+  EXPECT_EQ(job_id(p), "eb0adf0fe98b1545");
 }
 
 TEST(JobIdentity, EveryParameterMovesIt) {

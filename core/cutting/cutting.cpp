@@ -88,6 +88,10 @@ bool is_confinement_loads(const std::string& name) {
          name == "permeable-pile" || name == "permeable-pile-centres" || name == "compacted";
 }
 
+std::string default_confinement_loads(const Material& card) {
+  return card.pile_edge > 0.0 ? "permeable-pile-centres" : kDefaultConfinementLoads;
+}
+
 bool in_debris_pile(double z, double radius, double surface, bool by_centre, double edge) {
   return by_centre ? z > surface + edge : z - radius > surface;
 }

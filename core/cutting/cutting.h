@@ -33,8 +33,13 @@ struct FidelityProfile {
   double sample_distance = 0.05e-3;  // m of cutter travel between samples
 };
 const FidelityProfile& fidelity_profile(const std::string& name);
-// What the mud loads unless a job says otherwise (CutJob::confinement_loads).
+// What the mud loads unless a job says otherwise (CutJob::confinement_loads), on a card
+// without a pile edge.
 inline constexpr const char* kDefaultConfinementLoads = "permeable-pile";
+// The default on this card: the centres rule where the card carries a pile edge (fitted
+// with that rule, rockcut calibrate's `fit: pile_edge`, which refuses any other), else
+// kDefaultConfinementLoads. A job naming another rule cuts without the card's edge.
+std::string default_confinement_loads(const Material& card);
 
 struct CutJob;
 // Steps between two evaluations of the confinement: the job's, or 200 (3D lamp) / 20 (2D chain).
