@@ -118,8 +118,9 @@ struct CutJob {
 
 // Whether `name` is one of CutJob::confinement_loads's values.
 bool is_confinement_loads(const std::string& name);
-// Whether a grain at height z (centre) and radius r is debris piled above the initial
-// surface at `surface`: wholly above it, or by_centre, its centre more than `edge` above it.
+// Whether a grain at height z (centre) and radius r is debris piled above the rock
+// surface at `surface` (debris_surface_at): wholly above it, or by_centre, its centre more
+// than `edge` above it.
 bool in_debris_pile(double z, double radius, double surface, bool by_centre, double edge = 0.0);
 // The surface the pile is counted from at a grain's (x, y): the rock the pass cuts, the
 // profile the earlier passes left (`rock`: over a groove its floor), up to the cut's end
