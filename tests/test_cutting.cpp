@@ -127,24 +127,32 @@ TEST(Cutting, CostEstimateCountsTheGrainsOfEachZone) {
   }
 }
 
-// The time estimate: under pressure half as much again as the same cut dry (same steps:
-// the equilibrium is within the 5 % margin), and a particle-step of a bigger block costs
-// more (the standard block against the quick one).
+// The time estimate: under pressure the lamp's work on top of the balls' (same steps: the
+// equilibrium is within the 5 % margin). The lamp's follows the block's surface, N^(2/3)
+// (one constant for both blocks), so it weighs less on the bigger block; and a
+// particle-step of a bigger block costs more (the standard block against the quick one).
 TEST(Cutting, TimeEstimateCostsTheMudAndTheBlock) {
   CutJob job = tiny_2d_job();
   job.material = load_material("vosges-3d");
   job.cutter.shape = "circular";
-  job.fidelity = "quick";
-  job.confinement = 0.0;
-  const CutCost dry = estimate_cut_cost(job);
-  job.confinement = 20e6;
-  const CutCost wet = estimate_cut_cost(job);
+  auto cost = [&](const char* fidelity, double confinement) {
+    job.fidelity = fidelity;
+    job.confinement = confinement;
+    return estimate_cut_cost(job);
+  };
+  const CutCost dry = cost("quick", 0.0), wet = cost("quick", 20e6);
+  const CutCost big_dry = cost("standard", 0.0), big_wet = cost("standard", 20e6);
   EXPECT_EQ(wet.steps, dry.steps);
-  EXPECT_NEAR(wet.seconds / dry.seconds, 1.5, 1e-12);
-  job.fidelity = "standard";
-  const CutCost big = estimate_cut_cost(job);
-  EXPECT_GT(big.particles, 3 * wet.particles);
-  EXPECT_GT(big.seconds / big.particle_steps, wet.seconds / wet.particle_steps);
+  EXPECT_EQ(big_wet.steps, big_dry.steps);
+  auto lamp_per_surface = [](const CutCost& w, const CutCost& d) {
+    return (w.seconds - d.seconds) / static_cast<double>(w.steps) /
+           std::pow(static_cast<double>(w.particles), 2.0 / 3.0);
+  };
+  EXPECT_GT(lamp_per_surface(wet, dry), 0.0);
+  EXPECT_NEAR(lamp_per_surface(big_wet, big_dry) / lamp_per_surface(wet, dry), 1.0, 1e-9);
+  EXPECT_GT(big_dry.particles, 3 * dry.particles);
+  EXPECT_LT(big_wet.seconds / big_dry.seconds, wet.seconds / dry.seconds);
+  EXPECT_GT(big_dry.seconds / big_dry.particle_steps, dry.seconds / dry.particle_steps);
 }
 
 // With the early stop on, the plan says the least a cut may take: every pass stopping

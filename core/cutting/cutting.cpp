@@ -244,14 +244,17 @@ Specimen cut_specimen(const CutJob& job, bool* was_cached) {
 }
 
 namespace {
-// One core of the 2-core AMD EPYC development VM, portable build, 2026-12-20, two jobs
-// side by side: fitted on the 36 cuts of studies/validation-protocol-1-3d{,-standard}.yaml
-// against the estimated particles and steps (so the estimates' own bias is absorbed;
-// docs/cutting.md). 3D: 5.1e-8 s a particle-step at 600 balls, +0.86e-8 per e-fold of
-// balls, x1.5 under pressure. 2D: 16.6 M estimated particle-steps a second over the 24
-// cuts of studies/quickstart.yaml (14-19 M by job, with or without pressure).
-constexpr double kParticleStepSeconds3d = 5.1e-8, kPerEfoldOfBalls3d = 0.86e-8;
-constexpr double kConfinedCostFactor3d = 1.5;
+// One core of the 2-core AMD EPYC development VM, portable build, 2026-12-25, two jobs
+// side by side and nothing else running: fitted on the 36 cuts of
+// studies/validation-protocol-1-3d{,-standard}.yaml (3 seeds) against the estimated
+// particles N and steps n (so the estimates' own bias is absorbed; docs/cutting.md,
+// docs/experiments/cost_fit.py). 3D: n (N (a + b ln(N / 600)) + k N^(2/3) under
+// pressure): the balls' work, dearer per ball in a bigger block (caches), and the lamp's,
+// which follows the block's surface (the pressure cost x1.45 at the quick profile, x1.23
+// at the standard). 2D: 16.6 M estimated particle-steps a second over the 24 cuts of
+// studies/quickstart.yaml (14-19 M by job, with or without pressure; 2026-12-20).
+constexpr double kParticleStepSeconds3d = 4.59e-8, kPerEfoldOfBalls3d = 0.696e-8;
+constexpr double kLampSecondsPerStep3d = 1.88e-7;  // x N^(2/3)
 constexpr double kParticleStepSeconds2d = 1.0 / 16.6e6;
 }  // namespace
 
@@ -297,7 +300,9 @@ CutCost estimate_cut_cost(const CutJob& job) {
     const double per =
         std::max(0.6 * kParticleStepSeconds3d,
                  kParticleStepSeconds3d + kPerEfoldOfBalls3d * std::log(balls / 600.0));
-    c.seconds = c.particle_steps * per * (job.confinement > 0.0 ? kConfinedCostFactor3d : 1.0);
+    const double lamp =
+        job.confinement > 0.0 ? kLampSecondsPerStep3d * std::pow(balls, 2.0 / 3.0) : 0.0;
+    c.seconds = static_cast<double>(c.steps) * (balls * per + lamp);
   } else {
     c.seconds = c.particle_steps * kParticleStepSeconds2d;
   }
