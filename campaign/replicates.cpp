@@ -108,6 +108,14 @@ std::map<std::string, ReplicateValues> finished_values(const std::string& db, co
     };
     out[row.at("job_id").get<std::string>()] = {number("e_mpa"), number("m")};
   }
+  // A failed job is settled too (a rerun skips it unless told to retry): it stays in its
+  // round with nothing to give, as run_adaptive_study counts it.
+  QueryOptions f;
+  f.kind = "jobs";
+  f.where = {"status=failed"};
+  f.study = s.name;
+  for (const auto& row : query_database(db, f))
+    out.try_emplace(row.at("job_id").get<std::string>(), ReplicateValues{NAN, NAN});
   return out;
 }
 
@@ -115,8 +123,7 @@ ReplicateState replicate_state(const Study& study,
                                const std::map<std::string, ReplicateValues>& done) {
   ReplicateState st;
   st.counts = first_counts(study);
-  // A job counts as settled once it has a result; a failed one has none, so a round with
-  // a failure is taken as not finished here (`rockcut status` names it).
+  // A round is decided once each of its jobs is settled: finished, or failed (NaN values).
   auto finished = [&](const std::vector<std::size_t>& from, const std::vector<std::size_t>& to) {
     for (std::size_t p = 0; p < to.size(); ++p)
       for (std::size_t k = from[p]; k < to[p]; ++k)
@@ -149,7 +156,15 @@ RunSummary run_adaptive_study(const Study& study, const std::string& db_path,
     throw std::invalid_argument(
         "--shard: replicates chosen from the scatter run on one machine (each round depends on "
         "the one before); give the study a fixed `replicates: N` to shard it");
+  // A run that resumes starts at the rounds its database has decided (replicate_state
+  // reads them from the stored results, as the loop below would); with --force or
+  // --retry-failed those rounds' jobs may change, so they are replayed from the first.
   std::vector<std::size_t> counts = first_counts(study);
+  int first_round = 1;
+  if (!options.force && !options.retry_failed) {
+    const ReplicateState decided = replicate_state(study, finished_values(db_path, study));
+    if (decided.rounds > 0) counts = decided.counts, first_round = decided.rounds;
+  }
   RunSummary total;
   const auto t0 = std::chrono::steady_clock::now();
   if (!options.quiet) {  // the ETA below is the first round's; this is the bound on the rest
@@ -164,7 +179,7 @@ RunSummary run_adaptive_study(const Study& study, const std::string& db_path,
         study.name, study.replicates.min, study.replicates.precision_pct, at_max, core_s);
   }
   std::size_t succeeded_before = 0;  // in this run's earlier rounds
-  for (int round = 1;; ++round) {
+  for (int round = first_round;; ++round) {
     const Study s = with_replicates(study, counts);
     const RunSummary r = run_study(s, db_path, options);
     total.planned = r.planned;

@@ -4,7 +4,7 @@
 // +-precision_pct of its mean gets the seeds its own spread says it needs
 // (replicates_for_half_width), at most doubling a round (a spread from three specimens is
 // known to within a factor of about two) and never beyond `max`. A round's decision depends
-// only on stored results, so a killed run replays the same rounds and resumes.
+// only on stored results, so a killed run finds the rounds it had decided and resumes.
 #pragma once
 
 #include <map>
@@ -37,7 +37,8 @@ std::vector<PointReplicates> next_replicates(const Study& study,
                                              const std::vector<std::size_t>& counts,
                                              const std::map<std::string, ReplicateValues>& done);
 
-// The finished first-pass E and M of the study's jobs in a database (empty: none yet).
+// The settled jobs of the study in a database (empty: none yet): the finished ones with
+// their first-pass E and M, the failed ones with NaN for both.
 std::map<std::string, ReplicateValues> finished_values(const std::string& db_path,
                                                        const Study& study);
 

@@ -199,6 +199,32 @@ TEST_F(AdaptiveCampaign, RunsRoundByRoundToTheMaxAndReplaysTheRounds) {
   EXPECT_EQ(st.counts, (std::vector<std::size_t>{2, 2}));
   EXPECT_EQ(st.jobs_next, 4u);
   EXPECT_GT(st.core_s_next, 0.0);
+  // A failed job settles its round as a finished one does: round one is decided, and its
+  // point, with one replicate finished, asks for one more (a spread needs two); the
+  // other point still doubles.
+  {
+    SQLite::Database d(round_one, SQLite::OPEN_READWRITE);
+    const std::string id = s.point_replicates[0][0].id;
+    SQLite::Statement del(d, "DELETE FROM cut_results WHERE job_id = ?");
+    del.bind(1, id);
+    del.exec();
+    SQLite::Statement fail(d, "UPDATE jobs SET status = 'failed' WHERE job_id = ?");
+    fail.bind(1, id);
+    fail.exec();
+  }
+  st = replicate_state(s, finished_values(round_one, s));
+  EXPECT_EQ(st.rounds, 1);
+  ASSERT_EQ(st.next.size(), 2u);
+  EXPECT_EQ(st.next[0].finished, 1u);
+  EXPECT_EQ(st.next[0].next, 3u);
+  EXPECT_EQ(st.next[1].next, 4u);
+  EXPECT_EQ(st.jobs_next, 3u);
+  // Resumed from there, the run does only what the later rounds add: the failed job stays
+  // failed (skipped, counted as tried), point 0 grows to its max of 4 in two rounds.
+  const RunSummary resumed = run_adaptive_study(s, round_one, o);
+  EXPECT_EQ(resumed.ran, 4u);
+  EXPECT_EQ(resumed.skipped_failed, 1u);
+  EXPECT_EQ(resumed.rounds, 3);
   st = replicate_state(s, finished_values(file("none.db"), s));
   EXPECT_EQ(st.rounds, 0);
   EXPECT_EQ(st.jobs_next, 0u);
