@@ -302,7 +302,7 @@ CutCost estimate_cut_cost(const CutJob& job) {
                  kParticleStepSeconds3d + kPerEfoldOfBalls3d * std::log(balls / 600.0));
     const double lamp =
         job.confinement > 0.0 ? kLampSecondsPerStep3d * std::pow(balls, 2.0 / 3.0) : 0.0;
-    c.seconds = static_cast<double>(c.steps) * (balls * per + lamp);
+    c.seconds = c.particle_steps * per + static_cast<double>(c.steps) * lamp;
   } else {
     c.seconds = c.particle_steps * kParticleStepSeconds2d;
   }
