@@ -230,9 +230,10 @@ TEST_F(Campaign, TheResultsShowThePileEdgeTheCutUsed) {
   const std::string cards = file("materials");
   fs::create_directories(cards);
   std::string card = testing_support::read_text(ROCKCUT_SOURCE_DIR "/materials/vosges-2d.yaml");
-  const auto at = card.find("  friction: 0.4\n");
+  // The shipped card's own edge, replaced by 0.7 mm.
+  const auto at = card.find("  pile_edge_mm: ");
   ASSERT_NE(at, std::string::npos);
-  card.insert(at, "  pile_edge_mm: 0.7\n");
+  card.replace(at, card.find('\n', at) - at, "  pile_edge_mm: 0.7");
   std::ofstream(cards + "/edged.yaml") << card;
   const char* yaml = R"(study: edged
 kind: cut

@@ -384,26 +384,42 @@ TEST(JobIdentity, ThePileEdgeIsStoredOnlyAboveTheSurfaceAndOnlyForTheCentresRule
   expect_refused_naming(
       {{"dim", "3d"}, {"confinement_loads", "permeable-pile"}, {"pile_edge_mm", 0.5}},
       "pile_edge_mm");
-  expect_refused_naming({{"dim", "2d"}, {"pile_edge_mm", 0.5}}, "pile_edge_mm");
+  expect_refused_naming(
+      {{"dim", "2d"}, {"confinement_loads", "permeable-pile"}, {"pile_edge_mm", 0.5}},
+      "pile_edge_mm");
+  // The 2D card carries an edge too, so a 2D job cuts with the centres rule by default and
+  // may name its own edge.
+  const Params flat =
+      resolve_cut_params({{"dim", "2d"}, {"fidelity", "test"}, {"pile_edge_mm", 0.5}});
+  EXPECT_NEAR(resolve_job("cut", flat).cut->pile_edge, 0.5e-3, 1e-15);
 }
 
 // The mud's rule by default is the card's: the centres rule, with the card's edge, on a card
-// that carries one (the 3D card: the edge fitted on the calibration subset, E32); the
-// permeable pile on one without (the 2D card). A job naming another rule cuts without it.
+// that carries one (both shipped cards: the edges fitted on the calibration subset, E32 and
+// E39); the permeable pile on one without (PFC's start cards). A job naming another rule
+// cuts without it.
 TEST(JobIdentity, ACardWithAPileEdgeCutsWithTheCentresRuleByDefault) {
-  const Material card3 = load_material("vosges-3d", ROCKCUT_SOURCE_DIR "/materials");
-  const Material card2 = load_material("vosges-2d", ROCKCUT_SOURCE_DIR "/materials");
+  const std::string dir = ROCKCUT_SOURCE_DIR "/materials";
+  const Material card3 = load_material("vosges-3d", dir);
+  const Material card2 = load_material("vosges-2d", dir);
+  const Material start2 = load_material("pfc-vosges-2d", dir);
   ASSERT_GT(card3.pile_edge, 0.0);
-  ASSERT_EQ(card2.pile_edge, 0.0);
+  ASSERT_GT(card2.pile_edge, 0.0);
+  ASSERT_EQ(start2.pile_edge, 0.0);
   EXPECT_EQ(default_confinement_loads(card3), "permeable-pile-centres");
-  EXPECT_EQ(default_confinement_loads(card2), std::string(kDefaultConfinementLoads));
+  EXPECT_EQ(default_confinement_loads(card2), "permeable-pile-centres");
+  EXPECT_EQ(default_confinement_loads(start2), std::string(kDefaultConfinementLoads));
   const Params three = resolve_cut_params({{"dim", "3d"}, {"fidelity", "test"}});
   EXPECT_EQ(three.at("confinement_loads"), "permeable-pile-centres");
   EXPECT_FALSE(three.contains("pile_edge_mm"));  // the card's, not the job's
   EXPECT_EQ(effective_pile_edge(*resolve_job("cut", three).cut), card3.pile_edge);
   const Params two = resolve_cut_params({{"dim", "2d"}, {"fidelity", "test"}});
-  EXPECT_EQ(two.at("confinement_loads"), "permeable-pile");
-  EXPECT_EQ(effective_pile_edge(*resolve_job("cut", two).cut), 0.0);
+  EXPECT_EQ(two.at("confinement_loads"), "permeable-pile-centres");
+  EXPECT_EQ(effective_pile_edge(*resolve_job("cut", two).cut), card2.pile_edge);
+  const Params pfc =
+      resolve_cut_params({{"dim", "2d"}, {"fidelity", "test"}, {"material", "pfc-vosges-2d"}});
+  EXPECT_EQ(pfc.at("confinement_loads"), "permeable-pile");
+  EXPECT_EQ(effective_pile_edge(*resolve_job("cut", pfc).cut), 0.0);
   const Params plain_pile = resolve_cut_params(
       {{"dim", "3d"}, {"fidelity", "test"}, {"confinement_loads", "permeable-pile"}});
   EXPECT_NE(job_id(plain_pile), job_id(three));
@@ -436,7 +452,7 @@ TEST(JobIdentity, PinnedForFixedParameters) {
   const Params p = {{"kind", "cut"}, {"doc_mm", 1.0}, {"seed", 1}};
   EXPECT_EQ(job_id(p), job_id(Params::parse(p.dump())));
   EXPECT_EQ(job_id(p).size(), 16u);
-  EXPECT_EQ(job_id(p), "eb0adf0fe98b1545");
+  EXPECT_EQ(job_id(p), "eb0adc0fe98b102c");
 }
 
 TEST(JobIdentity, EveryParameterMovesIt) {

@@ -1,6 +1,6 @@
 # docs/cutting-experiments.md, E39: protocol 1's pressurised points in 2D, held out, with the
 # 2D card's pile edge fitted on 10 and 30 MPa at DOC 1 mm
-# (studies/experiments/targets/cutting-vosges-2d-pile-edge.yaml; the card it wrote is
+# (materials/targets/cutting-vosges-2d-pile-edge.yaml; the card it wrote is
 # studies/experiments/cards/vosges-2d-pile-edge.yaml, vosges-2d with the edge and its
 # provenance). The jobs name no edge, so they cut with the card's and the centres rule.
 # The specimens of studies/validation-protocol-1-2d.yaml, seeds 1-3; 12 cuts, ~25 s each.

@@ -38,5 +38,5 @@ provenance:
   target: "lab-vosges: UCS 71 MPa, E 8.668 GPa, sigma1 148 MPa at sigma3 20 MPa"
   within_tolerance: "yes"
   pile_edge_achieved: "10 MPa / 1 mm: E 183 MPa (ref 205), M 1.85 (ref 1.52); 30 MPa / 1 mm: E 400 MPa (ref 387), M 1.82 (ref 1.61) (means over seeds 1,2,3)"
-  pile_edge_calibrated_by: "the best of the first 4 evaluations of rockcut calibrate --target studies/experiments/targets/cutting-vosges-2d-pile-edge.yaml --dim 2d --start vosges-2d --max-evaluations 8 (rockcut 0.1.0, commit a900c5e), stopped after 4 to keep the session's time; the search is deterministic, so --max-evaluations 4 gives the same 4 (docs/data/e39-pile-edge-2d-calibration-amd-2026-12-25.log)"
+  pile_edge_calibrated_by: "the best of the first 4 evaluations of rockcut calibrate --target materials/targets/cutting-vosges-2d-pile-edge.yaml --dim 2d --start vosges-2d --max-evaluations 8 (rockcut 0.1.0, commit a900c5e), stopped after 4 to keep the session's time; the search is deterministic, so --max-evaluations 4 gives the same 4 (docs/data/e39-pile-edge-2d-calibration-amd-2026-12-25.log)"
   pile_edge_protocol: "fidelity standard, seeds 1,2,3, sharp polyline2d cutter, back rake 15, mud loads permeable-pile-centres; Brent's minimisation on the pile's edge over [0.25, 8] mm"

@@ -1,6 +1,6 @@
-# docs/cutting-experiments.md, E39: the pile's edge of the 2D card, fitted as E32 fitted the
-# 3D one (rockcut calibrate --target studies/experiments/targets/cutting-vosges-2d-pile-edge.yaml
-# --dim 2d --start vosges-2d): with confinement_loads permeable-pile-centres the chain loads
+# Calibration target of the 2D card's pile edge (docs/cutting-experiments.md, E39), fitted
+# as E32 fitted the 3D one (rockcut calibrate --target cutting-vosges-2d-pile-edge
+# --start vosges-2d): with confinement_loads permeable-pile-centres the chain loads
 # the debris on the cutter face up to a height above the rock the pass cuts. The study
 # gives no such height, so it is fitted, and only it (the friction stays the card's 0.4),
 # on the friction's own subset. Points: ../shared/reference/sharp_circular_sr0_br15.csv,
