@@ -76,6 +76,11 @@ nlohmann::ordered_json pass_json(const PassResult& p, int dim) {
   if (!p.window.note.empty()) j["steady_window_note"] = p.window.note;
   j["steps"] = p.steps;
   j["neighbour_rebuilds"] = p.neighbour_rebuilds;
+  // J for the 3D cutter, J per metre of thickness in 2D (as the forces per unit thickness).
+  j["cutter_work_j"] = finite_or_null(p.cutter_work);
+  j["damping_energy_j"] = finite_or_null(p.damping_energy);
+  j["damping_share"] = p.cutter_work > 0.0 ? finite_or_null(p.damping_energy / p.cutter_work)
+                                           : nlohmann::ordered_json(nullptr);
   j["wall_s"] = p.wall_s;
   if (!p.thread_timing.empty()) {
     j["thread_timing"] = nlohmann::ordered_json::array();

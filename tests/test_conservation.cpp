@@ -96,6 +96,50 @@ TEST(Conservation, EnergyOfUndampedBondedCluster) {
   EXPECT_EQ(sim.intact_bonds(), 12u);
 }
 
+// Local damping's energy, by hand: a lone ball from rest under a constant force F along x.
+// While v and F share their sign the damped force is (1 - alpha) F: the ball gains kinetic
+// energy as under (1 - alpha) F, and damping takes alpha F over the same path, so what
+// damping took is alpha / (1 - alpha) times the kinetic energy gained, step by step.
+TEST(Conservation, LocalDampingTakesAlphaOfTheForceOverThePath) {
+  SimulationParams params = undamped_params(0.8);
+  params.local_damping = 0.7;
+  params.gravity = Vec3::Zero();
+  Simulation<Space3D> sim(params);
+  sim.add_particle(Vec3::Zero(), 1e-3);
+  const double force = 2.0;  // N
+  sim.particles().external[0] = Vec3(force, 0.0, 0.0);
+  // From rest sign(v) is 0, so the first step is undamped: count from the second on.
+  sim.step();
+  const double m = sim.particles().mass[0], v1 = sim.particles().v[0].x(), t1 = sim.time();
+  const double d1 = sim.damping_energy();
+  ASSERT_GT(v1, 0.0);
+  sim.run(200);
+  const double v = sim.particles().v[0].x();
+  const double kinetic = 0.5 * m * (v * v - v1 * v1);
+  EXPECT_NEAR(sim.damping_energy() - d1, 0.7 / 0.3 * kinetic, 1e-12 * kinetic);
+  EXPECT_NEAR(v - v1, 0.3 * force * (sim.time() - t1) / m, 1e-12 * v);  // under 0.3 F
+  // Undamped, nothing is taken.
+  Simulation<Space3D> free_ball(undamped_params(0.8));
+  free_ball.add_particle(Vec3::Zero(), 1e-3);
+  free_ball.particles().external[0] = Vec3(force, 0.0, 0.0);
+  free_ball.run(50);
+  EXPECT_EQ(free_ball.damping_energy(), 0.0);
+}
+
+// A damped bonded cluster settles: what it had (kinetic and strain energy) goes to damping.
+TEST(Conservation, ADampedClusterGivesItsEnergyToTheDamping) {
+  SimulationParams params = undamped_params(0.2);
+  params.local_damping = 0.7;
+  Simulation<Space3D> sim(params);
+  build_bonded_cube(sim, 11);
+  const double e0 = sim.kinetic_energy() + sim.strain_energy();
+  ASSERT_GT(e0, 0.0);
+  sim.run(20000);
+  const double left = sim.kinetic_energy() + sim.strain_energy();
+  EXPECT_LT(left, 1e-3 * e0);
+  EXPECT_NEAR(sim.damping_energy() + left, e0, 0.02 * e0);
+}
+
 TEST(Conservation, LinearMomentumWithoutWallsOrDamping) {
   // Every pair force acts on j and, opposite, on i: sum F = 0 to rounding, so the total
   // momentum keeps its initial value to ~1e-12 of the momentum scale sum m |v|.

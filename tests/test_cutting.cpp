@@ -58,6 +58,22 @@ TEST(Cutting, TheCutterCutsRockAndBreaksBonds) {
   EXPECT_GT(r.particles, 0u);
 }
 
+// The pass's energy budget: the cutter's work is its force times its advance, step by step,
+// so it matches the recorded Ft integrated over the travel (sampled: to a few per cent);
+// damping takes a part of it, never more than the cutter gave at 0 MPa.
+TEST(Cutting, TheCuttersWorkIsItsForceOverItsTravelAndDampingTakesPartOfIt) {
+  const PassResult& p = tiny_2d_cut().passes.at(0);
+  const auto& x = p.signals.col("x").values;  // mm
+  const auto& ft = p.signals.col("ft").values;
+  double sampled = 0.0;
+  for (std::size_t i = 1; i < x.size(); ++i)
+    sampled += 0.5 * (ft[i] + ft[i - 1]) * (x[i] - x[i - 1]) * 1e-3;
+  ASSERT_GT(sampled, 0.0);
+  EXPECT_NEAR(p.cutter_work, sampled, 0.05 * sampled);
+  EXPECT_GT(p.damping_energy, 0.0);
+  EXPECT_LT(p.damping_energy, p.cutter_work);
+}
+
 TEST(Cutting, ForcesBeforeTheBlockAreZero) {
   // Until it reaches the block's entry face the cutter moves through empty space.
   const Table& t = tiny_2d_cut().passes.at(0).signals;

@@ -634,12 +634,19 @@ class CutTest {
     double next_sample = 0.0;
     const int every = confinement_interval();
     const std::int64_t steps0 = sim.steps(), rebuilds0 = sim.rebuilds();
+    const double damping0 = sim.damping_energy();
+    double work = 0.0, moved_before = cutter.displacement.x();
     ThreadAlternation alternation(sim, job_, pr);
     for (std::int64_t s = 0;; ++s) {
       alternation.at(s);
       if (confinement_ && s % every == 0) apply_confinement(sim, wall);
       sim.step();
       const double moved = sim.walls().walls()[static_cast<std::size_t>(wall)].displacement.x();
+      // The faces' force on the rock (minus theirs on the cutter) over the step's advance.
+      double fx = 0.0;
+      for (int fi : cutter.faces) fx += sim.walls().faces()[static_cast<std::size_t>(fi)].force.x();
+      work -= fx * (moved - moved_before);
+      moved_before = moved;
       const double x = x0 + moved;  // lowest point, from the block's entry face
       if (moved >= next_sample) {
         next_sample += f_.sample_distance;
@@ -692,6 +699,8 @@ class CutTest {
     cutter.active = false;  // the next pass brings its own cutter
     pr.steps = sim.steps() - steps0;
     pr.neighbour_rebuilds = sim.rebuilds() - rebuilds0;
+    pr.cutter_work = work;
+    pr.damping_energy = sim.damping_energy() - damping0;
     pr.cracks_tension = sim.cracks_of(BondMode::Tension) - t_before;
     pr.cracks_shear = sim.cracks_of(BondMode::Shear) - s_before;
     return rec;

@@ -171,6 +171,11 @@ struct PassResult {
   std::map<std::string, std::string> snapshots;  // particles, cracks, cutter -> VTK file
   std::int64_t steps = 0;
   std::int64_t neighbour_rebuilds = 0;  // what a debris cloud costs: see the signals' column
+  // The pass's energy budget, J (J per metre of thickness in 2D), over its whole travel:
+  // the work the cutter's faces did on the rock, and what local damping took out of the
+  // balls meanwhile (Simulation::damping_energy). Under pressure the mud does work too, so
+  // the two are not a closed budget there.
+  double cutter_work = 0.0, damping_energy = 0.0;
   double wall_s = 0.0;
   std::vector<ThreadTiming> thread_timing;  // in the order of CutJob::alternate_threads
 };

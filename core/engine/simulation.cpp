@@ -59,6 +59,7 @@ std::uint32_t Simulation<Dim>::add_particle(const Vec3& x, double r, int zone) {
   p_.zone.push_back(zone);
   p_.id.push_back(static_cast<std::uint32_t>(p_.id.size()));
   p_.frozen.push_back(0);
+  p_.damping_work.push_back(0.0);
   bond_partners_dirty_ = true;  // the partner index has one entry per ball
   rebuild_needed_ = true;
   return static_cast<std::uint32_t>(p_.size() - 1);
@@ -236,6 +237,7 @@ void Simulation<Dim>::remove_particles(const std::vector<char>& remove) {
   keep(q.zone, p_.zone);
   keep(q.id, p_.id);
   keep(q.frozen, p_.frozen);
+  keep(q.damping_work, p_.damping_work);
   p_ = std::move(q);
   contacts_.clear();
   wall_contacts_.clear();
@@ -353,6 +355,13 @@ double Simulation<Dim>::kinetic_energy() const {
   double e = 0.0;
   for (std::size_t i = 0; i < p_.size(); ++i)
     e += 0.5 * p_.mass[i] * p_.v[i].squaredNorm() + 0.5 * p_.w[i].squaredNorm() / p_.inv_inertia[i];
+  return e;
+}
+
+template <class Dim>
+double Simulation<Dim>::damping_energy() const {
+  double e = 0.0;
+  for (double w : p_.damping_work) e += w;
   return e;
 }
 

@@ -103,6 +103,10 @@ struct ParticleArrays {
   std::vector<std::int32_t> zone;
   std::vector<std::uint32_t> id;  // index in the specimen as loaded (storage is sorted in space)
   std::vector<char> frozen;       // escaped debris, no longer integrated
+  // Energy taken out by local damping on each ball so far (translation and rotation), J
+  // (J per metre of thickness in 2D): per ball, so that the sum does not depend on the
+  // thread count.
+  std::vector<double> damping_work;
   std::size_t size() const { return radius.size(); }
 };
 
@@ -189,6 +193,10 @@ class Simulation {
   std::size_t cracks_of(BondMode m) const;
   double kinetic_energy() const;
   double strain_energy() const;
+  // What local damping has taken out of the system so far (the sum of damping_work, in
+  // ball order), J: -sum over steps of the damping force times the step's displacement,
+  // as PFC's energy tracing counts it.
+  double damping_energy() const;
   // Mean |net force| over mean |contact force|: the equilibrium measure.
   double unbalanced_force_ratio() const;
   // Average stress (compression positive) of the ball-ball forces over `volume`.

@@ -116,8 +116,14 @@ void Simulation<Dim>::integrate() {
     p_.force[i] = f;
     p_.moment[i] = m;
     if (p_.frozen[i]) return;
-    p_.v[i] += damped(f, p_.v[i], alpha) * (p_.inv_mass[i] * dt);
-    p_.w[i] += damped(m, p_.w[i], alpha) * (p_.inv_inertia[i] * dt);
+    // The damping force d = damped(F) - F, times the velocity at t (the mean of the two
+    // half steps') dt: the share of the step's change of kinetic energy that d makes, so
+    // that kinetic energy, the work of the forces and the damping's balance step by step.
+    const Vec3 v0 = p_.v[i], w0 = p_.w[i];
+    const Vec3 fd = damped(f, v0, alpha), md = damped(m, w0, alpha);
+    p_.v[i] += fd * (p_.inv_mass[i] * dt);
+    p_.w[i] += md * (p_.inv_inertia[i] * dt);
+    p_.damping_work[i] -= 0.5 * ((fd - f).dot(v0 + p_.v[i]) + (md - m).dot(w0 + p_.w[i])) * dt;
     p_.x[i] += p_.v[i] * dt;
     const Vec3& x = p_.x[i];
     const double v2 = p_.v[i].squaredNorm();
