@@ -194,8 +194,8 @@ class Simulation {
   double kinetic_energy() const;
   double strain_energy() const;
   // What local damping has taken out of the system so far (the sum of damping_work, in
-  // ball order), J: -sum over steps of the damping force times the step's displacement,
-  // as PFC's energy tracing counts it.
+  // ball order), J: -sum over steps of the damping force times the ball's velocity at the
+  // step's time (the mean of the two half steps'), times dt (integrate says why).
   double damping_energy() const;
   // Mean |net force| over mean |contact force|: the equilibrium measure.
   double unbalanced_force_ratio() const;
