@@ -104,6 +104,7 @@ TEST(Conservation, LocalDampingTakesAlphaOfTheForceOverThePath) {
   SimulationParams params = undamped_params(0.8);
   params.local_damping = 0.7;
   params.gravity = Vec3::Zero();
+  params.count_damping_energy = true;
   Simulation<Space3D> sim(params);
   sim.add_particle(Vec3::Zero(), 1e-3);
   const double force = 2.0;  // N
@@ -119,7 +120,9 @@ TEST(Conservation, LocalDampingTakesAlphaOfTheForceOverThePath) {
   EXPECT_NEAR(sim.damping_energy() - d1, 0.7 / 0.3 * kinetic, 1e-12 * kinetic);
   EXPECT_NEAR(v - v1, 0.3 * force * (sim.time() - t1) / m, 1e-12 * v);  // under 0.3 F
   // Undamped, nothing is taken.
-  Simulation<Space3D> free_ball(undamped_params(0.8));
+  SimulationParams undamped = undamped_params(0.8);
+  undamped.count_damping_energy = true;
+  Simulation<Space3D> free_ball(undamped);
   free_ball.add_particle(Vec3::Zero(), 1e-3);
   free_ball.particles().external[0] = Vec3(force, 0.0, 0.0);
   free_ball.run(50);
@@ -130,6 +133,7 @@ TEST(Conservation, LocalDampingTakesAlphaOfTheForceOverThePath) {
 TEST(Conservation, ADampedClusterGivesItsEnergyToTheDamping) {
   SimulationParams params = undamped_params(0.2);
   params.local_damping = 0.7;
+  params.count_damping_energy = true;
   Simulation<Space3D> sim(params);
   build_bonded_cube(sim, 11);
   const double e0 = sim.kinetic_energy() + sim.strain_energy();

@@ -347,6 +347,7 @@ class CutTest {
     params.domain_lo = Vec3(0.0, k3 ? 0.0 : -0.5, 0.0);
     params.domain_hi = Vec3(length_, k3 ? width_ : 0.5, height_);
     params.freeze_escaped = true;
+    params.count_damping_energy = true;  // the passes' energy budget
     Simulation<Dim> sim(params);
     sim.load_specimen(s);
     add_container(sim, m, doc_max);

@@ -55,6 +55,9 @@ struct SimulationParams {
   // What leaving that box means: a failed run (lab tests), or debris that has left the
   // scene (cutting: chips fly off) and is frozen where it is, out of the dynamics.
   bool freeze_escaped = false;
+  // Count what local damping takes out of each ball (damping_energy): off unless asked,
+  // since the extra store per ball and step costs the kernel a few per cent (the bench).
+  bool count_damping_energy = false;
   int threads = 0;  // 0 = all cores
 };
 
@@ -193,7 +196,8 @@ class Simulation {
   std::size_t cracks_of(BondMode m) const;
   double kinetic_energy() const;
   double strain_energy() const;
-  // What local damping has taken out of the system so far (the sum of damping_work, in
+  // What local damping has taken out of the system so far, with count_damping_energy (0
+  // without it) (the sum of damping_work, in
   // ball order), J: -sum over steps of the damping force times the ball's velocity at the
   // step's time (the mean of the two half steps'), times dt (integrate says why).
   double damping_energy() const;

@@ -11,6 +11,7 @@
 #include <limits>
 #include <mutex>
 #include <numeric>
+#include <type_traits>
 
 #include "core/engine/bond_lanes.h"
 #include "core/engine/lane_transpose.h"
@@ -94,7 +95,8 @@ void Simulation<Dim>::integrate() {
   const double vmax2 = params_.max_speed * params_.max_speed;
   const Vec3 span = params_.domain_hi - params_.domain_lo;
   const Vec3 dom_lo = params_.domain_lo - span, dom_hi = params_.domain_hi + span;
-  parallel_range(p_.size(), 512, [&](std::size_t i) {
+  // The damping's count is a template flag: a test inside the loop slows the kernel too.
+  auto body = [&](std::size_t i, auto count_damping) {
     Vec3 f = p_.external[i] + p_.mass[i] * g;
     Vec3 m = Vec3::Zero();
     for (std::uint32_t e = gather_start_[i]; e < gather_start_[i + 1]; ++e) {
@@ -123,7 +125,8 @@ void Simulation<Dim>::integrate() {
     const Vec3 fd = damped(f, v0, alpha), md = damped(m, w0, alpha);
     p_.v[i] += fd * (p_.inv_mass[i] * dt);
     p_.w[i] += md * (p_.inv_inertia[i] * dt);
-    p_.damping_work[i] -= 0.5 * ((fd - f).dot(v0 + p_.v[i]) + (md - m).dot(w0 + p_.w[i])) * dt;
+    if constexpr (decltype(count_damping)::value)
+      p_.damping_work[i] -= 0.5 * ((fd - f).dot(v0 + p_.v[i]) + (md - m).dot(w0 + p_.w[i])) * dt;
     p_.x[i] += p_.v[i] * dt;
     const Vec3& x = p_.x[i];
     const double v2 = p_.v[i].squaredNorm();
@@ -133,7 +136,11 @@ void Simulation<Dim>::integrate() {
       step_flags_.fetch_or(kFlagBlowup, std::memory_order_relaxed);
     if ((x - x_at_build_[i]).squaredNorm() > move_allowance2_[i])
       step_flags_.fetch_or(kFlagRebuild, std::memory_order_relaxed);
-  });
+  };
+  if (params_.count_damping_energy)
+    parallel_range(p_.size(), 512, [&](std::size_t i) { body(i, std::true_type{}); });
+  else
+    parallel_range(p_.size(), 512, [&](std::size_t i) { body(i, std::false_type{}); });
 }
 
 template <class Dim>
